@@ -1,0 +1,101 @@
+cmake_minimum_required(VERSION 3.25)
+project(mocap VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(MOCAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MOCAP_NATIVE "Optimise for the build machine (-march=native)" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+# GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
+if(MOCAP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(MOCAP_NATIVE AND NOT MOCAP_SANITIZE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+
+# One library per folder; sources are every .cc in the folder (and core/io).
+function(mocap_library name)
+  cmake_parse_arguments(ARG "" "" "DIRS;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  set(sources "")
+  foreach(dir IN LISTS ARG_DIRS)
+    file(GLOB dir_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cc)
+    list(APPEND sources ${dir_sources})
+  endforeach()
+  if(sources)
+    add_library(${name} STATIC ${sources})
+    target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
+    target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  else()
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${CMAKE_SOURCE_DIR})
+    target_link_libraries(${name} INTERFACE ${ARG_PUBLIC_DEPS})
+  endif()
+endfunction()
+
+mocap_library(mocap_core DIRS core core/io PUBLIC_DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_definitions(mocap_core PUBLIC MOCAP_VERSION="${PROJECT_VERSION}"
+                           MOCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+mocap_library(mocap_calib DIRS calib PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS}
+              PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
+mocap_library(mocap_reconstruct DIRS reconstruct PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS}
+              TBB::tbb)
+mocap_library(mocap_ik DIRS ik PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS TBB::tbb)
+mocap_library(mocap_similarity DIRS similarity PUBLIC_DEPS mocap_core PRIVATE_DEPS TBB::tbb)
+mocap_library(mocap_sim DIRS sim PUBLIC_DEPS mocap_core PRIVATE_DEPS nlohmann_json::nlohmann_json)
+
+file(GLOB apps_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cc ${CMAKE_SOURCE_DIR}/bench/*.cc)
+add_executable(mocap ${apps_sources})
+target_link_libraries(mocap PRIVATE mocap_core mocap_calib mocap_reconstruct mocap_ik mocap_similarity mocap_sim
+                      CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS} TBB::tbb)
+
+enable_testing()
+include(GoogleTest)
+# One test executable per folder: tests/<folder>/*_test.cc -> <folder>_tests, ctest names prefixed "<folder>.".
+function(mocap_tests folder)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${folder}/*_test.cc)
+  if(NOT test_sources)
+    return()
+  endif()
+  file(GLOB testing_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/testing/*.cc)
+  add_executable(${folder}_tests ${test_sources} ${testing_sources})
+  target_link_libraries(${folder}_tests PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main
+                        nlohmann_json::nlohmann_json)
+  target_compile_definitions(${folder}_tests PRIVATE MOCAP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${folder}_tests TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "MOCAP_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+endfunction()
+
+mocap_tests(core mocap_core Ceres::ceres ${OpenCV_LIBS})
+mocap_tests(calib mocap_calib mocap_sim)
+mocap_tests(reconstruct mocap_reconstruct mocap_sim)
+mocap_tests(ik mocap_ik mocap_sim)
+mocap_tests(similarity mocap_similarity mocap_sim)
+mocap_tests(sim mocap_sim)
+mocap_tests(apps mocap_core)
+
+# The layering rule of the guide, checked with the tests.
+add_test(NAME layering.StagesMeetOnlyInCore COMMAND ${CMAKE_SOURCE_DIR}/tools/check_layering.sh ${CMAKE_SOURCE_DIR})

@@ -1,0 +1,12 @@
+#include "apps/command.h"
+
+namespace mocap::apps {
+
+const std::vector<Command>& Commands() {
+  static const std::vector<Command> commands = {
+      InfoCommand(),
+  };
+  return commands;
+}
+
+}  // namespace mocap::apps

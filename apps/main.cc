@@ -1,0 +1,44 @@
+// mocap — optical motion capture from raw camera data to compared motions. `mocap --help` lists the commands.
+#include <exception>
+#include <iostream>
+#include <memory>
+
+#include "apps/command.h"
+#include "core/error.h"
+
+int main(int argc, char** argv) {
+  using namespace mocap::apps;
+  CLI::App app("mocap " MOCAP_VERSION " — optical motion capture: calibration, reconstruction, inverse kinematics "
+               "and motion comparison",
+               "mocap");
+  app.set_version_flag("--version", "mocap " MOCAP_VERSION);
+  app.require_subcommand(1);
+  app.fallthrough(false);
+  std::function<int()> action;
+  std::vector<std::pair<CLI::App*, std::function<int()>>> actions;
+  for (const Command& command : Commands()) {
+    CLI::App* sub = app.add_subcommand(command.name, command.summary);
+    actions.emplace_back(sub, command.setup(*sub));
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitSuccess : kExitUsage;
+  }
+  for (auto& [sub, run] : actions) {
+    if (!sub->parsed()) continue;
+    try {
+      return run();
+    } catch (const mocap::Error& e) {
+      std::cerr << "mocap " << sub->get_name() << ": error: " << e.what() << "\n";
+      return kExitFailure;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "mocap " << sub->get_name() << ": usage error: " << e.what() << "\n";
+      return kExitUsage;
+    } catch (const std::exception& e) {
+      std::cerr << "mocap " << sub->get_name() << ": error: " << e.what() << "\n";
+      return kExitFailure;
+    }
+  }
+  return kExitUsage;
+}

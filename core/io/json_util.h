@@ -1,0 +1,54 @@
+// core/io/json_util.h — reading JSON files with errors that name the file and the place: syntax errors give the
+// line and column, semantic errors the JSON path of the offending value (e.g. "cameras[2].fx_px").
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+namespace mocap {
+
+// Parses a file. Throws mocap::Error("PATH:line L, column C: ...") on a syntax error.
+nlohmann::json ReadJsonFile(const std::string& path);
+nlohmann::json ParseJson(const std::string& source_name, const std::string& text);
+// Serialises with two-space indentation and writes atomically.
+void WriteJsonFile(const std::string& path, const nlohmann::json& value);
+
+// A cursor on a JSON value that knows its file and path, for readers.
+class JsonCursor {
+ public:
+  JsonCursor(const nlohmann::json& value, std::string source, std::string path = "")
+      : value_(&value), source_(std::move(source)), path_(std::move(path)) {}
+
+  const nlohmann::json& value() const { return *value_; }
+  const std::string& path() const { return path_; }
+  bool Has(const std::string& key) const;
+  JsonCursor operator[](const std::string& key) const;  // Required member of an object.
+  JsonCursor operator[](std::size_t index) const;       // Element of an array.
+  std::size_t Size() const;                              // Array length (throws unless an array).
+
+  double Double() const;          // Finite number.
+  int Int() const;                // Integer.
+  std::string String() const;
+  bool Bool() const;
+  Eigen::VectorXd Vector(int expected_size = -1) const;  // Array of finite numbers.
+  Eigen::Vector3d Vector3() const { return Vector(3); }
+  Eigen::Matrix3d Matrix3() const;                        // [[r00, r01, r02], [...], [...]].
+  double DoubleOr(const std::string& key, double fallback) const;  // Optional member.
+  std::string StringOr(const std::string& key, const std::string& fallback) const;
+
+  [[noreturn]] void Fail(const std::string& message) const;
+
+ private:
+  void Expect(bool ok, const char* what) const;
+  const nlohmann::json* value_;
+  std::string source_;
+  std::string path_;
+};
+
+nlohmann::json ToJson(const Eigen::Vector3d& v);
+nlohmann::json ToJson(const Eigen::Matrix3d& m);
+
+}  // namespace mocap

@@ -1,0 +1,85 @@
+#include "core/io/markers_csv.h"
+
+#include <map>
+#include <tuple>
+
+#include "core/error.h"
+#include "core/io/csv.h"
+#include "core/io/file_util.h"
+#include "core/io/number_format.h"
+
+namespace mocap {
+
+MarkerTrajectories ReadMarkersCsv(const std::string& path, double frame_rate_hz, int num_frames) {
+  CsvReader csv(path);
+  const int c_frame = csv.RequireColumn("frame");
+  const int c_marker = csv.RequireColumn("marker");
+  const int c_x = csv.RequireColumn("x_m");
+  const int c_y = csv.RequireColumn("y_m");
+  const int c_z = csv.RequireColumn("z_m");
+  const auto c_residual = csv.Column("residual_m");
+  struct Row {
+    int frame, marker, line;
+    MarkerSample sample;
+  };
+  std::vector<Row> rows;
+  std::vector<std::string> names;
+  std::map<std::string, int, std::less<>> index;
+  int max_frame = -1;
+  while (csv.Next()) {
+    Row row;
+    row.line = csv.Line();
+    row.frame = csv.Int(c_frame);
+    if (row.frame < 0) csv.Fail(c_frame, "negative frame");
+    if (num_frames >= 0 && row.frame >= num_frames) {
+      csv.Fail(c_frame, "frame " + std::to_string(row.frame) + " beyond the " + std::to_string(num_frames) + " frames");
+    }
+    const std::string_view name = csv.Field(c_marker);
+    if (name.empty()) csv.Fail(c_marker, "empty marker name");
+    auto it = index.find(name);
+    if (it == index.end()) {
+      it = index.emplace(std::string(name), static_cast<int>(names.size())).first;
+      names.emplace_back(name);
+    }
+    row.marker = it->second;
+    row.sample.position_in_world = {csv.Double(c_x), csv.Double(c_y), csv.Double(c_z)};
+    if (c_residual) row.sample.residual_m = csv.OptionalDouble(*c_residual);
+    max_frame = std::max(max_frame, row.frame);
+    rows.push_back(row);
+  }
+  MarkerTrajectories markers(names, num_frames >= 0 ? num_frames : max_frame + 1, frame_rate_hz);
+  for (const Row& row : rows) {
+    if (markers.At(row.frame, row.marker)) {
+      throw Error(path, "line " + std::to_string(row.line),
+                  "marker '" + names[row.marker] + "' appears twice in frame " + std::to_string(row.frame));
+    }
+    markers.Set(row.frame, row.marker, row.sample);
+  }
+  return markers;
+}
+
+void WriteMarkersCsv(const std::string& path, const MarkerTrajectories& markers) {
+  bool any_residual = false;
+  for (int f = 0; f < markers.NumFrames() && !any_residual; ++f) {
+    for (int m = 0; m < markers.NumMarkers(); ++m) {
+      if (markers.At(f, m) && markers.At(f, m)->residual_m) {
+        any_residual = true;
+        break;
+      }
+    }
+  }
+  std::string text = any_residual ? "frame,marker,x_m,y_m,z_m,residual_m\n" : "frame,marker,x_m,y_m,z_m\n";
+  for (int f = 0; f < markers.NumFrames(); ++f) {
+    for (int m = 0; m < markers.NumMarkers(); ++m) {
+      const auto& s = markers.At(f, m);
+      if (!s) continue;
+      text += std::to_string(f) + "," + markers.MarkerNames()[m] + "," + FormatDouble(s->position_in_world.x()) +
+              "," + FormatDouble(s->position_in_world.y()) + "," + FormatDouble(s->position_in_world.z());
+      if (any_residual) text += "," + (s->residual_m ? FormatDouble(*s->residual_m) : std::string());
+      text += "\n";
+    }
+  }
+  WriteFileAtomically(path, text);
+}
+
+}  // namespace mocap

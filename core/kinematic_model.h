@@ -1,0 +1,124 @@
+// core/kinematic_model.h — the kinematic chain and its marker set (a "model"), immutable after construction.
+//
+// Joints form a tree listed parents-first (joint 0 is the root). Each joint's frame is also its segment's frame: the
+// segment that the joint moves. At the rest pose (every local rotation the identity) a joint's frame is its parent's
+// frame rotated by rest_rotation and moved to offset_in_parent:
+//   parent_from_joint(q) = Rigid3(rest_rotation * q, offset_in_parent),
+// where q is the joint's local rotation (child relative to parent, in the model's rest frame). The root's pose is
+// world_from_root = Rigid3(rest_rotation * q_root, root_position_in_world); its offset_in_parent is not used.
+//
+// Degrees of freedom (configuration size nq, tangent size nv, as Pinocchio keeps them apart):
+//   kFree      root only: position (3) + unit quaternion (4)        nq = 7, nv = 6
+//   kBall      unit quaternion                                       nq = 4, nv = 3
+//   kHinge     angle about axes[0]                                    nq = 1, nv = 1
+//   kUniversal angle about axes[0], then about axes[1] (R = R0 * R1)  nq = 2, nv = 2
+//   kFixed     none                                                  nq = 0, nv = 0
+// Axes are unit vectors in the joint frame. Limits are per angle in radians: hinge and universal per axis; ball
+// limits, when present, bound the three components of the rotation vector (axis * angle) in the joint frame.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "core/rigid3.h"
+
+namespace mocap {
+
+enum class JointType { kFree, kBall, kHinge, kUniversal, kFixed };
+
+const char* JointTypeName(JointType type);                   // "free", "ball", "hinge", "universal", "fixed".
+std::optional<JointType> JointTypeFromName(const std::string& name);
+int ConfigurationSize(JointType type);                       // nq.
+int TangentSize(JointType type);                             // nv.
+
+// A capsule (segment body shape, for occlusion): the points within radius_m of the segment [from, to].
+struct Capsule {
+  Eigen::Vector3d from_in_segment{0, 0, 0};
+  Eigen::Vector3d to_in_segment{0, 0, 0};
+  double radius_m = 0;
+};
+
+struct Joint {
+  std::string name;
+  int parent = -1;  // Index of the parent joint; -1 for the root.
+  JointType type = JointType::kBall;
+  Eigen::Vector3d offset_in_parent{0, 0, 0};              // Metres, in the parent's frame.
+  Eigen::Quaterniond rest_rotation = Eigen::Quaterniond::Identity();  // parent_from_joint rotation at rest.
+  std::vector<Eigen::Vector3d> axes;                      // Hinge: 1, universal: 2; unit, in the joint frame.
+  std::vector<std::pair<double, double>> limits_rad;      // Empty, or one (lower, upper) per angle (see above).
+  std::optional<Capsule> capsule;                         // Body shape of the segment, when known.
+};
+
+// A marker fixed on a segment.
+struct Marker {
+  std::string name;
+  int segment = 0;                                // Joint index whose frame carries the marker.
+  Eigen::Vector3d offset_in_segment{0, 0, 0};     // Metres.
+  double weight = 1;                              // Relative weight in fitting.
+  double diameter_m = 0.014;
+};
+
+class KinematicModel {
+ public:
+  KinematicModel() = default;
+  // Validates: at least one joint, joint 0 the only root, parents listed before children, unique non-empty names,
+  // axes and limits sized for each type and axes unit length, markers on existing segments with unique names,
+  // finite numbers. Throws std::invalid_argument naming the joint or marker.
+  KinematicModel(std::string name, std::vector<Joint> joints, std::vector<Marker> markers = {});
+
+  const std::string& Name() const { return name_; }
+  int NumJoints() const { return static_cast<int>(joints_.size()); }
+  int NumMarkers() const { return static_cast<int>(markers_.size()); }
+  const Joint& joint(int i) const { return joints_.at(i); }
+  const std::vector<Joint>& joints() const { return joints_; }
+  const Marker& marker(int i) const { return markers_.at(i); }
+  const std::vector<Marker>& markers() const { return markers_; }
+  std::optional<int> JointIndex(const std::string& name) const;
+  std::optional<int> MarkerIndex(const std::string& name) const;
+  std::vector<std::string> JointNames() const;
+  std::vector<std::string> MarkerNames() const;
+  const std::vector<int>& Children(int joint) const { return children_.at(joint); }
+
+  int nq() const { return nq_; }  // Sum of ConfigurationSize over joints.
+  int nv() const { return nv_; }  // Sum of TangentSize over joints.
+  int ConfigurationOffset(int joint) const { return q_offsets_.at(joint); }
+  int TangentOffset(int joint) const { return v_offsets_.at(joint); }
+
+  // A copy with another marker set (markers refer to this model's joints).
+  KinematicModel WithMarkers(std::vector<Marker> markers) const;
+
+ private:
+  std::string name_;
+  std::vector<Joint> joints_;
+  std::vector<Marker> markers_;
+  std::vector<std::vector<int>> children_;
+  std::vector<int> q_offsets_, v_offsets_;
+  int nq_ = 0, nv_ = 0;
+};
+
+// The local rotation of a non-root joint from its configuration (ConfigurationSize(type) numbers): a ball's unit
+// quaternion is stored w, x, y, z; hinge and universal angles in radians; fixed gives the identity.
+template <typename T>
+Eigen::Quaternion<T> LocalRotationFromConfiguration(const Joint& joint, const T* q) {
+  switch (joint.type) {
+    case JointType::kFree:
+      return Eigen::Quaternion<T>(q[3], q[4], q[5], q[6]);
+    case JointType::kBall:
+      return Eigen::Quaternion<T>(q[0], q[1], q[2], q[3]);
+    case JointType::kHinge:
+      return QuaternionFromAxisAngle<T>(joint.axes[0].cast<T>(), q[0]);
+    case JointType::kUniversal:
+      return QuaternionFromAxisAngle<T>(joint.axes[0].cast<T>(), q[0]) *
+             QuaternionFromAxisAngle<T>(joint.axes[1].cast<T>(), q[1]);
+    case JointType::kFixed:
+      break;
+  }
+  return Eigen::Quaternion<T>::Identity();
+}
+
+}  // namespace mocap

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# The one entry point: ./run.sh deps|build|test|demo|bench|format-check [args...]
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(cmake ninja-build pkg-config g++ libeigen3-dev libceres-dev libopencv-dev libgtest-dev libgmock-dev
+          libbenchmark-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libtbb-dev clang-format)
+
+deps() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  ((${#missing[@]} == 0)) && return 0
+  echo "run.sh: installing ${missing[*]}" >&2
+  local sudo=""
+  [[ $(id -u) -ne 0 ]] && sudo="sudo"
+  $sudo apt-get update -qq >/dev/null
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+build() {
+  local preset=${1:-release}
+  deps
+  cmake --preset "$preset" -G Ninja >/dev/null
+  cmake --build --preset "$preset"
+}
+
+run_tests() {
+  build release
+  ctest --preset release -j2 "$@"
+  if [[ ${MOCAP_ASAN:-0} == 1 ]]; then
+    build asan
+    ctest --preset asan -j2 -LE integration "$@"
+  fi
+}
+
+case "${1:-}" in
+  deps) deps ;;
+  build) shift; build "${1:-release}" ;;
+  test) shift; run_tests "$@" ;;
+  demo)
+    shift; build release >/dev/null
+    exec build/release/bin/mocap demo "$@" ;;
+  bench)
+    shift; build release >/dev/null
+    exec build/release/bin/mocap bench all "$@" ;;
+  format-check)
+    deps
+    base=$(git merge-base HEAD origin/main 2>/dev/null || git rev-list --max-parents=0 HEAD | tail -n1)
+    files=$( { git diff --name-only "$base"; git diff --name-only; git ls-files -o --exclude-standard; } |
+             sort -u | grep -E '\.(h|cc)$' || true)
+    status=0
+    for f in $files; do
+      [[ -f $f ]] || continue
+      clang-format --dry-run --Werror "$f" || status=1
+    done
+    exit $status ;;
+  *)
+    echo "usage: ./run.sh deps|build [preset]|test [ctest args]|demo [args]|bench [args]|format-check" >&2
+    exit 2 ;;
+esac
