@@ -74,9 +74,9 @@ target_link_libraries(mocap PRIVATE mocap_core mocap_calib mocap_reconstruct moc
 
 enable_testing()
 include(GoogleTest)
-# One test executable per folder: tests/<folder>/*_test.cc -> <folder>_tests, ctest names prefixed "<folder>.".
+# One test executable per folder: tests/<folder>/**/*_test.cc -> <folder>_tests, ctest names prefixed "<folder>.".
 function(mocap_tests folder)
-  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${folder}/*_test.cc)
+  file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${folder}/*_test.cc)
   if(NOT test_sources)
     return()
   endif()
