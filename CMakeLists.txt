@@ -25,6 +25,9 @@ endif()
 if(MOCAP_NATIVE AND NOT MOCAP_SANITIZE)
   add_compile_options(-march=native)
 endif()
+# Debian's Ceres is built for baseline x86-64, where Eigen aligns to 16 bytes. With AVX Eigen would align to 32 and
+# allocate dynamic matrices differently, so objects passed to or freed by Ceres would not match: pin 16 everywhere.
+add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)

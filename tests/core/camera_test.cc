@@ -1,0 +1,178 @@
+#include "core/camera.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <ceres/ceres.h>
+#include <opencv2/calib3d.hpp>
+
+namespace mocap {
+namespace {
+
+constexpr double kMaxRoundTripErrorPx = 1e-9;
+constexpr double kMaxOpenCvDifferencePx = 1e-9;
+
+// A 1920x1080 camera with strong barrel distortion. With k1 = -0.3 and k2 = 0.1 the radial map
+// r -> r (1 - 0.3 r² + 0.1 r⁴) has derivative 1 - 0.9 r² + 0.5 r⁴ > 0 for all r (discriminant 0.81 - 2 < 0), so the
+// distortion is invertible over the whole image, as a real lens's is over its field of view.
+Camera StrongDistortionCamera() {
+  Camera camera;
+  camera.name = "cam01";
+  camera.width_px = 1920;
+  camera.height_px = 1080;
+  camera.fx_px = 1000;
+  camera.fy_px = 1002;
+  camera.cx_px = 955.5;
+  camera.cy_px = 541.25;
+  camera.distortion = {-0.3, 0.1, 1e-3, -5e-4, -0.01};
+  camera.cam_from_world = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized())),
+                                  Eigen::Vector3d(0.1, -0.2, 4.0));
+  return camera;
+}
+
+TEST(Camera, UndistortThenProjectRoundTripsOverWholeImage) {
+  const Camera camera = StrongDistortionCamera();
+  const auto intrinsics = camera.Intrinsics();
+  double max_error_px = 0;
+  int num_pixels = 0;
+  for (double v = -0.5; v <= camera.height_px - 0.5; v += 13.5) {
+    for (double u = -0.5; u <= camera.width_px - 0.5; u += 17.25) {
+      const Eigen::Vector2d pixel(u, v);
+      const auto ray = camera.RayInCamFromPixel(pixel);
+      ASSERT_TRUE(ray.has_value()) << "pixel " << pixel.transpose();
+      const Eigen::Vector2d back = PixelFromCam(intrinsics.data(), Eigen::Vector3d(*ray * 3.7));
+      max_error_px = std::max(max_error_px, (back - pixel).norm());
+      ++num_pixels;
+    }
+  }
+  EXPECT_GT(num_pixels, 8000);
+  EXPECT_LT(max_error_px, kMaxRoundTripErrorPx);
+}
+
+TEST(Camera, ProjectThenUndistortRoundTripsWithK1Only) {
+  Camera camera = StrongDistortionCamera();
+  camera.distortion = {-0.3, 0, 0, 0, 0};
+  // k1 = -0.3 alone folds over at r = 1/sqrt(0.9); keep rays inside r < 0.9 (the image corner at f = 1000 is r ~ 1.1
+  // after distortion, beyond the fold, so such a lens could not have produced it).
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> uniform(-0.63, 0.63);
+  double max_error_px = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Eigen::Vector3d point_in_cam(uniform(rng), uniform(rng), 1.0);
+    const auto intrinsics = camera.Intrinsics();
+    const Eigen::Vector2d pixel = PixelFromCam(intrinsics.data(), point_in_cam);
+    const auto xy = camera.UndistortPixel(pixel);
+    ASSERT_TRUE(xy.has_value());
+    const Eigen::Vector2d back = PixelFromCam(intrinsics.data(), Eigen::Vector3d(xy->x(), xy->y(), 1));
+    max_error_px = std::max(max_error_px, (back - pixel).norm());
+    // The undistorted point itself is recovered too (the map is one-to-one here).
+    EXPECT_LT((*xy - point_in_cam.head<2>()).norm(), 1e-9);
+  }
+  EXPECT_LT(max_error_px, kMaxRoundTripErrorPx);
+}
+
+TEST(Camera, UndistortReportsFailureBeyondTheFold) {
+  Camera camera = StrongDistortionCamera();
+  camera.distortion = {-0.3, 0, 0, 0, 0};
+  // The largest distorted radius k1 = -0.3 can produce is 2/3 / sqrt(0.9) = 0.703; ask for 1.0.
+  EXPECT_FALSE(camera.UndistortPixel({camera.cx_px + 1.0 * camera.fx_px, camera.cy_px}).has_value());
+}
+
+TEST(Camera, ProjectionMatchesOpenCvProjectPoints) {
+  const Camera camera = StrongDistortionCamera();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> uniform(-1.5, 1.5);
+  std::vector<cv::Point3d> points;
+  std::vector<Eigen::Vector3d> points_eigen;
+  while (points.size() < 2000) {
+    const Eigen::Vector3d p(uniform(rng), uniform(rng), uniform(rng));
+    if ((camera.cam_from_world * p).z() < 1.0) continue;
+    points.emplace_back(p.x(), p.y(), p.z());
+    points_eigen.push_back(p);
+  }
+  const Eigen::AngleAxisd angle_axis(camera.cam_from_world.rotation);
+  const Eigen::Vector3d rvec_eigen = angle_axis.axis() * angle_axis.angle();
+  const cv::Mat rvec = (cv::Mat_<double>(3, 1) << rvec_eigen.x(), rvec_eigen.y(), rvec_eigen.z());
+  const Eigen::Vector3d& t = camera.cam_from_world.translation;
+  const cv::Mat tvec = (cv::Mat_<double>(3, 1) << t.x(), t.y(), t.z());
+  const cv::Mat k = (cv::Mat_<double>(3, 3) << camera.fx_px, 0, camera.cx_px, 0, camera.fy_px, camera.cy_px, 0, 0, 1);
+  const auto& d = camera.distortion;
+  const cv::Mat dist = (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3);
+  std::vector<cv::Point2d> projected;
+  cv::projectPoints(points, rvec, tvec, k, dist, projected);
+  double max_difference_px = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto ours = camera.Project(points_eigen[i]);
+    ASSERT_TRUE(ours.has_value());
+    max_difference_px = std::max(max_difference_px, (*ours - Eigen::Vector2d(projected[i].x, projected[i].y)).norm());
+  }
+  EXPECT_LT(max_difference_px, kMaxOpenCvDifferencePx);
+}
+
+TEST(Camera, PointBehindCameraHasNoProjection) {
+  const Camera camera = StrongDistortionCamera();
+  const Eigen::Vector3d behind = camera.cam_from_world.Inverse() * Eigen::Vector3d(0, 0, -1);
+  EXPECT_FALSE(camera.Project(behind).has_value());
+}
+
+// The templated projection as a Ceres cost: residual = pixel of a world point, over intrinsics, pose and point.
+struct ProjectionFunctor {
+  template <typename T>
+  bool operator()(const T* intrinsics, const T* rotation_xyzw, const T* translation, const T* point, T* pixel) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(rotation_xyzw);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(translation);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p(point);
+    Eigen::Map<Eigen::Matrix<T, 2, 1>> out(pixel);
+    out = PixelFromWorld<T>(intrinsics, q, t, p);
+    return true;
+  }
+};
+
+// Automatic-differentiation Jacobians of the templated projection against central differences, per parameter
+// block (intrinsics 9, rotation 4 in Eigen order, translation 3, point 3). Central differences with step h have
+// truncation error O(h²) and rounding error O(eps/h): with h = 1e-6 relative, both are below 1e-6 relative.
+TEST(Camera, TemplatedProjectionJacobiansMatchNumericDifferences) {
+  constexpr double kMaxRelativeJacobianError = 1e-6;
+  const Camera camera = StrongDistortionCamera();
+  auto intrinsics = camera.Intrinsics();
+  Eigen::Quaterniond q = camera.cam_from_world.rotation;
+  Eigen::Vector3d t = camera.cam_from_world.translation;
+  Eigen::Vector3d point(0.4, -0.3, 0.2);
+  ceres::AutoDiffCostFunction<ProjectionFunctor, 2, 9, 4, 3, 3> cost(new ProjectionFunctor);
+  std::vector<double*> blocks = {intrinsics.data(), q.coeffs().data(), t.data(), point.data()};
+  const std::vector<int> sizes = {9, 4, 3, 3};
+  std::vector<std::vector<double>> jacobians;
+  std::vector<double*> jacobian_ptrs;
+  for (int size : sizes) jacobians.emplace_back(2 * size);
+  for (auto& j : jacobians) jacobian_ptrs.push_back(j.data());
+  double residual[2];
+  ASSERT_TRUE(cost.Evaluate(blocks.data(), residual, jacobian_ptrs.data()));
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    for (int k = 0; k < sizes[b]; ++k) {
+      const double saved = blocks[b][k];
+      const double h = 1e-6 * std::max(1.0, std::abs(saved));
+      double plus[2], minus[2];
+      blocks[b][k] = saved + h;
+      cost.Evaluate(blocks.data(), plus, nullptr);
+      blocks[b][k] = saved - h;
+      cost.Evaluate(blocks.data(), minus, nullptr);
+      blocks[b][k] = saved;
+      for (int r = 0; r < 2; ++r) {
+        const double numeric = (plus[r] - minus[r]) / (2 * h);
+        const double analytic = jacobians[b][r * sizes[b] + k];
+        EXPECT_NEAR(analytic, numeric, kMaxRelativeJacobianError * std::max(1.0, std::abs(numeric)))
+            << "block " << b << " parameter " << k << " residual " << r;
+      }
+    }
+  }
+}
+
+TEST(Camera, CheckRejectsNonPositiveFocalLength) {
+  Camera camera = StrongDistortionCamera();
+  camera.fx_px = 0;
+  EXPECT_THROW(camera.Check(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mocap
