@@ -17,8 +17,8 @@ inline constexpr int kExitUsage = 2;
 struct Command {
   const char* name;
   const char* summary;
-  // Adds the command's options to `app` and returns the action to run once parsing succeeded. The action returns
-  // an exit code; it may throw mocap::Error (exit 1) or std::invalid_argument (exit 2).
+  // Adds the command's options to `app` and returns the action to run once parsing succeeded. The action
+  // returns an exit code; it may throw mocap::Error (exit 1) or std::invalid_argument (exit 2).
   std::function<std::function<int()>(CLI::App& app)> setup;
 };
 

@@ -53,9 +53,14 @@ nlohmann::json DescribeJson(const std::string& path) {
   }
   if (format == "mocap-model/1") {
     const KinematicModel model = ModelFromJson(json, path);
-    return {{"kind", "model"},       {"name", model.Name()},        {"num_joints", model.NumJoints()},
-            {"nq", model.nq()},      {"nv", model.nv()},            {"num_markers", model.NumMarkers()},
-            {"joints", model.JointNames()}, {"markers", model.MarkerNames()}};
+    return {{"kind", "model"},
+            {"name", model.Name()},
+            {"num_joints", model.NumJoints()},
+            {"nq", model.nq()},
+            {"nv", model.nv()},
+            {"num_markers", model.NumMarkers()},
+            {"joints", model.JointNames()},
+            {"markers", model.MarkerNames()}};
   }
   if (format == "mocap-take/1") return DescribeTake(std::filesystem::path(path).parent_path().string());
   throw Error(path, "format", "unknown JSON document (expected mocap-rig/1, mocap-model/1 or mocap-take/1)");

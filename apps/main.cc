@@ -8,7 +8,8 @@
 
 int main(int argc, char** argv) {
   using namespace mocap::apps;
-  CLI::App app("mocap " MOCAP_VERSION " — optical motion capture: calibration, reconstruction, inverse kinematics "
+  CLI::App app("mocap " MOCAP_VERSION
+               " — optical motion capture: calibration, reconstruction, inverse kinematics "
                "and motion comparison",
                "mocap");
   app.set_version_flag("--version", "mocap " MOCAP_VERSION);

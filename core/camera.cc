@@ -9,7 +9,8 @@
 namespace mocap {
 
 std::array<double, kNumIntrinsics> Camera::Intrinsics() const {
-  return {fx_px, fy_px, cx_px, cy_px, distortion.k1, distortion.k2, distortion.p1, distortion.p2, distortion.k3};
+  return {fx_px,         fy_px,         cx_px,         cy_px,        distortion.k1,
+          distortion.k2, distortion.p1, distortion.p2, distortion.k3};
 }
 
 void Camera::SetIntrinsics(const std::array<double, kNumIntrinsics>& p) {
@@ -85,11 +86,12 @@ std::optional<Eigen::Vector3d> Camera::RayInCamFromPixel(const Eigen::Vector2d& 
 }
 
 void Camera::Check() const {
-  MOCAP_CHECK(width_px > 0 && height_px > 0, "camera '" << name << "': image size must be positive, got "
-                                                        << width_px << "x" << height_px);
+  MOCAP_CHECK(width_px > 0 && height_px > 0,
+              "camera '" << name << "': image size must be positive, got " << width_px << "x" << height_px);
   MOCAP_CHECK(std::isfinite(fx_px) && std::isfinite(fy_px) && fx_px > 0 && fy_px > 0,
               "camera '" << name << "': focal lengths must be positive and finite");
-  for (double v : Intrinsics()) MOCAP_CHECK(std::isfinite(v), "camera '" << name << "': non-finite intrinsic");
+  for (double v : Intrinsics())
+    MOCAP_CHECK(std::isfinite(v), "camera '" << name << "': non-finite intrinsic");
   MOCAP_CHECK(cam_from_world.translation.allFinite() && cam_from_world.rotation.coeffs().allFinite() &&
                   std::abs(cam_from_world.rotation.norm() - 1) < 1e-9,
               "camera '" << name << "': cam_from_world must be finite with a unit rotation");

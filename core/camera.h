@@ -1,14 +1,15 @@
 // core/camera.h — the camera model: OpenCV pinhole with Brown-Conrady distortion (k1 k2 p1 p2 k3).
 //
-// Frames: the camera frame has x right, y down, z forward (optical axis). Pixels: raw (distorted) image coordinates
-// with pixel centres on integers, the top-left pixel's centre at (0, 0), as OpenCV.
+// Frames: the camera frame has x right, y down, z forward (optical axis). Pixels: raw (distorted) image
+// coordinates with pixel centres on integers, the top-left pixel's centre at (0, 0), as OpenCV.
 //
 // Projection of a point p_in_cam = (X, Y, Z), Z > 0:
 //   x = X / Z, y = Y / Z, r² = x² + y²,
 //   radial = 1 + k1 r² + k2 r⁴ + k3 r⁶,
 //   x_d = x radial + 2 p1 x y + p2 (r² + 2 x²),   y_d = y radial + p1 (r² + 2 y²) + 2 p2 x y,
 //   u = fx x_d + cx,   v = fy y_d + cy.
-// This is cv::projectPoints with the five-coefficient model. The templated functions serve double and ceres::Jet.
+// This is cv::projectPoints with the five-coefficient model. The templated functions serve double and
+// ceres::Jet.
 #pragma once
 
 #include <array>
@@ -55,7 +56,8 @@ Eigen::Matrix<T, 2, 1> PixelFromCam(const T* intrinsics, const Eigen::Matrix<T, 
 
 // Pixel of a world point for a camera with pose cam_from_world = (q (Eigen order x,y,z,w), t).
 template <typename T>
-Eigen::Matrix<T, 2, 1> PixelFromWorld(const T* intrinsics, const Eigen::Quaternion<T>& cam_from_world_rotation,
+Eigen::Matrix<T, 2, 1> PixelFromWorld(const T* intrinsics,
+                                      const Eigen::Quaternion<T>& cam_from_world_rotation,
                                       const Eigen::Matrix<T, 3, 1>& cam_from_world_translation,
                                       const Eigen::Matrix<T, 3, 1>& point_in_world) {
   return PixelFromCam(intrinsics, Eigen::Matrix<T, 3, 1>(cam_from_world_rotation * point_in_world +
@@ -64,7 +66,8 @@ Eigen::Matrix<T, 2, 1> PixelFromWorld(const T* intrinsics, const Eigen::Quaterni
 
 struct UndistortOptions {
   int max_iterations = 50;
-  double tolerance = 1e-15;  // Stop when the distorted residual |d(x) - target| (normalised units) is below this.
+  double tolerance =
+      1e-15;  // Stop when the distorted residual |d(x) - target| (normalised units) is below this.
 };
 
 struct Camera {
@@ -80,14 +83,14 @@ struct Camera {
   Eigen::Vector3d CentreInWorld() const { return cam_from_world.Inverse().translation; }
   bool InImage(const Eigen::Vector2d& pixel) const;  // Inside [-0.5, size - 0.5) on both axes.
 
-  // Pixel of a world point; std::nullopt when the point is not in front of the camera (z <= 0 in the camera frame).
-  // Does not check the image bounds (see InImage).
+  // Pixel of a world point; std::nullopt when the point is not in front of the camera (z <= 0 in the camera
+  // frame). Does not check the image bounds (see InImage).
   std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& point_in_world) const;
 
-  // Undistorted normalised coordinates (x, y) = (X/Z, Y/Z) of a raw pixel: solves distortion(x, y) = target by
-  // Newton's method with the analytic 2x2 Jacobian, started from the distorted point and damped when a step does
-  // not reduce the residual. std::nullopt when it does not converge (a pixel outside the region where the
-  // distortion is invertible).
+  // Undistorted normalised coordinates (x, y) = (X/Z, Y/Z) of a raw pixel: solves distortion(x, y) = target
+  // by Newton's method with the analytic 2x2 Jacobian, started from the distorted point and damped when a
+  // step does not reduce the residual. std::nullopt when it does not converge (a pixel outside the region
+  // where the distortion is invertible).
   std::optional<Eigen::Vector2d> UndistortPixel(const Eigen::Vector2d& pixel,
                                                 const UndistortOptions& options = {}) const;
   // Unit ray through a raw pixel, in the camera frame (z > 0).

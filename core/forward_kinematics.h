@@ -1,5 +1,5 @@
-// core/forward_kinematics.h — segment poses and marker positions of a model in a pose (see kinematic_model.h for
-// the chain's definition). Templated on the scalar so the same code serves double and ceres::Jet.
+// core/forward_kinematics.h — segment poses and marker positions of a model in a pose (see kinematic_model.h
+// for the chain's definition). Templated on the scalar so the same code serves double and ceres::Jet.
 #pragma once
 
 #include <vector>
@@ -10,8 +10,8 @@
 
 namespace mocap {
 
-// world_from_segment[j] for every joint j, from the root position and the local rotations (NumJoints() of them, the
-// root's first). world_from_segment must hold NumJoints() entries.
+// world_from_segment[j] for every joint j, from the root position and the local rotations (NumJoints() of
+// them, the root's first). world_from_segment must hold NumJoints() entries.
 template <typename T>
 void SegmentPosesInWorld(const KinematicModel& model, const Eigen::Matrix<T, 3, 1>& root_position_in_world,
                          const Eigen::Quaternion<T>* local_rotations, Rigid3<T>* world_from_segment) {
@@ -36,7 +36,8 @@ Eigen::Matrix<T, 3, 1> MarkerPositionInWorld(const KinematicModel& model, int ma
 
 // Convenience forms over a Motion frame (the motion's joints must be the model's, in order: checked).
 std::vector<Rigid3d> SegmentPosesInWorld(const KinematicModel& model, const Motion& motion, int frame);
-std::vector<Eigen::Vector3d> JointPositionsInWorld(const KinematicModel& model, const Motion& motion, int frame);
+std::vector<Eigen::Vector3d> JointPositionsInWorld(const KinematicModel& model, const Motion& motion,
+                                                   int frame);
 std::vector<Eigen::Vector3d> MarkerPositionsInWorld(const KinematicModel& model,
                                                     const std::vector<Rigid3d>& world_from_segment);
 // Throws std::invalid_argument unless motion.JointNames() equals model.JointNames().

@@ -9,18 +9,23 @@ namespace mocap {
 
 const char* JointTypeName(JointType type) {
   switch (type) {
-    case JointType::kFree: return "free";
-    case JointType::kBall: return "ball";
-    case JointType::kHinge: return "hinge";
-    case JointType::kUniversal: return "universal";
-    case JointType::kFixed: return "fixed";
+    case JointType::kFree:
+      return "free";
+    case JointType::kBall:
+      return "ball";
+    case JointType::kHinge:
+      return "hinge";
+    case JointType::kUniversal:
+      return "universal";
+    case JointType::kFixed:
+      return "fixed";
   }
   return "?";
 }
 
 std::optional<JointType> JointTypeFromName(const std::string& name) {
-  for (JointType t : {JointType::kFree, JointType::kBall, JointType::kHinge, JointType::kUniversal,
-                      JointType::kFixed}) {
+  for (JointType t :
+       {JointType::kFree, JointType::kBall, JointType::kHinge, JointType::kUniversal, JointType::kFixed}) {
     if (name == JointTypeName(t)) return t;
   }
   return std::nullopt;
@@ -28,35 +33,41 @@ std::optional<JointType> JointTypeFromName(const std::string& name) {
 
 int ConfigurationSize(JointType type) {
   switch (type) {
-    case JointType::kFree: return 7;
-    case JointType::kBall: return 4;
-    case JointType::kHinge: return 1;
-    case JointType::kUniversal: return 2;
-    case JointType::kFixed: return 0;
+    case JointType::kFree:
+      return 7;
+    case JointType::kBall:
+      return 4;
+    case JointType::kHinge:
+      return 1;
+    case JointType::kUniversal:
+      return 2;
+    case JointType::kFixed:
+      return 0;
   }
   return 0;
 }
 
 int TangentSize(JointType type) {
   switch (type) {
-    case JointType::kFree: return 6;
-    case JointType::kBall: return 3;
-    case JointType::kHinge: return 1;
-    case JointType::kUniversal: return 2;
-    case JointType::kFixed: return 0;
+    case JointType::kFree:
+      return 6;
+    case JointType::kBall:
+      return 3;
+    case JointType::kHinge:
+      return 1;
+    case JointType::kUniversal:
+      return 2;
+    case JointType::kFixed:
+      return 0;
   }
   return 0;
 }
 
 namespace {
 
-int NumAxes(JointType type) {
-  return type == JointType::kHinge ? 1 : type == JointType::kUniversal ? 2 : 0;
-}
+int NumAxes(JointType type) { return type == JointType::kHinge ? 1 : type == JointType::kUniversal ? 2 : 0; }
 
-int NumLimitedAngles(JointType type) {
-  return type == JointType::kBall ? 3 : NumAxes(type);
-}
+int NumLimitedAngles(JointType type) { return type == JointType::kBall ? 3 : NumAxes(type); }
 
 }  // namespace
 
@@ -68,18 +79,20 @@ KinematicModel::KinematicModel(std::string name, std::vector<Joint> joints, std:
   for (int i = 0; i < NumJoints(); ++i) {
     const Joint& j = joints_[i];
     MOCAP_CHECK(!j.name.empty(), "model '" << name_ << "': joint " << i << " has no name");
-    MOCAP_CHECK(names.insert(j.name).second, "model '" << name_ << "': joint name '" << j.name << "' used twice");
+    MOCAP_CHECK(names.insert(j.name).second,
+                "model '" << name_ << "': joint name '" << j.name << "' used twice");
     if (i == 0) {
       MOCAP_CHECK(j.parent == -1, "model '" << name_ << "': joint 0 ('" << j.name << "') must be the root");
     } else {
       MOCAP_CHECK(j.parent >= 0 && j.parent < i,
                   "model '" << name_ << "': joint '" << j.name << "' must have a parent listed before it");
-      MOCAP_CHECK(j.type != JointType::kFree, "model '" << name_ << "': only the root may be free ('" << j.name << "')");
+      MOCAP_CHECK(j.type != JointType::kFree,
+                  "model '" << name_ << "': only the root may be free ('" << j.name << "')");
       children_[j.parent].push_back(i);
     }
     MOCAP_CHECK(static_cast<int>(j.axes.size()) == NumAxes(j.type),
-                "model '" << name_ << "': joint '" << j.name << "' of type " << JointTypeName(j.type) << " needs "
-                          << NumAxes(j.type) << " axes, has " << j.axes.size());
+                "model '" << name_ << "': joint '" << j.name << "' of type " << JointTypeName(j.type)
+                          << " needs " << NumAxes(j.type) << " axes, has " << j.axes.size());
     for (const auto& axis : j.axes) {
       MOCAP_CHECK(axis.allFinite() && std::abs(axis.norm() - 1) < 1e-9,
                   "model '" << name_ << "': joint '" << j.name << "' axis must be a unit vector");
@@ -91,9 +104,10 @@ KinematicModel::KinematicModel(std::string name, std::vector<Joint> joints, std:
       MOCAP_CHECK(std::isfinite(lo) && std::isfinite(hi) && lo <= hi,
                   "model '" << name_ << "': joint '" << j.name << "' has an invalid limit");
     }
-    MOCAP_CHECK(j.offset_in_parent.allFinite() && j.rest_rotation.coeffs().allFinite() &&
-                    std::abs(j.rest_rotation.norm() - 1) < 1e-9,
-                "model '" << name_ << "': joint '" << j.name << "' needs a finite offset and unit rest rotation");
+    MOCAP_CHECK(
+        j.offset_in_parent.allFinite() && j.rest_rotation.coeffs().allFinite() &&
+            std::abs(j.rest_rotation.norm() - 1) < 1e-9,
+        "model '" << name_ << "': joint '" << j.name << "' needs a finite offset and unit rest rotation");
     if (j.capsule) {
       MOCAP_CHECK(j.capsule->from_in_segment.allFinite() && j.capsule->to_in_segment.allFinite() &&
                       std::isfinite(j.capsule->radius_m) && j.capsule->radius_m >= 0,
@@ -107,7 +121,8 @@ KinematicModel::KinematicModel(std::string name, std::vector<Joint> joints, std:
   std::set<std::string> marker_names;
   for (const Marker& m : markers_) {
     MOCAP_CHECK(!m.name.empty(), "model '" << name_ << "': a marker has no name");
-    MOCAP_CHECK(marker_names.insert(m.name).second, "model '" << name_ << "': marker '" << m.name << "' used twice");
+    MOCAP_CHECK(marker_names.insert(m.name).second,
+                "model '" << name_ << "': marker '" << m.name << "' used twice");
     MOCAP_CHECK(m.segment >= 0 && m.segment < NumJoints(),
                 "model '" << name_ << "': marker '" << m.name << "' is on a segment that does not exist");
     MOCAP_CHECK(m.offset_in_segment.allFinite() && std::isfinite(m.weight) && m.weight >= 0 &&

@@ -1,11 +1,12 @@
 // core/kinematic_model.h — the kinematic chain and its marker set (a "model"), immutable after construction.
 //
-// Joints form a tree listed parents-first (joint 0 is the root). Each joint's frame is also its segment's frame: the
-// segment that the joint moves. At the rest pose (every local rotation the identity) a joint's frame is its parent's
-// frame rotated by rest_rotation and moved to offset_in_parent:
+// Joints form a tree listed parents-first (joint 0 is the root). Each joint's frame is also its segment's
+// frame: the segment that the joint moves. At the rest pose (every local rotation the identity) a joint's
+// frame is its parent's frame rotated by rest_rotation and moved to offset_in_parent:
 //   parent_from_joint(q) = Rigid3(rest_rotation * q, offset_in_parent),
-// where q is the joint's local rotation (child relative to parent, in the model's rest frame). The root's pose is
-// world_from_root = Rigid3(rest_rotation * q_root, root_position_in_world); its offset_in_parent is not used.
+// where q is the joint's local rotation (child relative to parent, in the model's rest frame). The root's
+// pose is world_from_root = Rigid3(rest_rotation * q_root, root_position_in_world); its offset_in_parent is
+// not used.
 //
 // Degrees of freedom (configuration size nq, tangent size nv, as Pinocchio keeps them apart):
 //   kFree      root only: position (3) + unit quaternion (4)        nq = 7, nv = 6
@@ -13,8 +14,9 @@
 //   kHinge     angle about axes[0]                                    nq = 1, nv = 1
 //   kUniversal angle about axes[0], then about axes[1] (R = R0 * R1)  nq = 2, nv = 2
 //   kFixed     none                                                  nq = 0, nv = 0
-// Axes are unit vectors in the joint frame. Limits are per angle in radians: hinge and universal per axis; ball
-// limits, when present, bound the three components of the rotation vector (axis * angle) in the joint frame.
+// Axes are unit vectors in the joint frame. Limits are per angle in radians: hinge and universal per axis;
+// ball limits, when present, bound the three components of the rotation vector (axis * angle) in the joint
+// frame.
 #pragma once
 
 #include <optional>
@@ -31,10 +33,10 @@ namespace mocap {
 
 enum class JointType { kFree, kBall, kHinge, kUniversal, kFixed };
 
-const char* JointTypeName(JointType type);                   // "free", "ball", "hinge", "universal", "fixed".
+const char* JointTypeName(JointType type);  // "free", "ball", "hinge", "universal", "fixed".
 std::optional<JointType> JointTypeFromName(const std::string& name);
-int ConfigurationSize(JointType type);                       // nq.
-int TangentSize(JointType type);                             // nv.
+int ConfigurationSize(JointType type);  // nq.
+int TangentSize(JointType type);        // nv.
 
 // A capsule (segment body shape, for occlusion): the points within radius_m of the segment [from, to].
 struct Capsule {
@@ -47,28 +49,28 @@ struct Joint {
   std::string name;
   int parent = -1;  // Index of the parent joint; -1 for the root.
   JointType type = JointType::kBall;
-  Eigen::Vector3d offset_in_parent{0, 0, 0};              // Metres, in the parent's frame.
+  Eigen::Vector3d offset_in_parent{0, 0, 0};                          // Metres, in the parent's frame.
   Eigen::Quaterniond rest_rotation = Eigen::Quaterniond::Identity();  // parent_from_joint rotation at rest.
-  std::vector<Eigen::Vector3d> axes;                      // Hinge: 1, universal: 2; unit, in the joint frame.
-  std::vector<std::pair<double, double>> limits_rad;      // Empty, or one (lower, upper) per angle (see above).
-  std::optional<Capsule> capsule;                         // Body shape of the segment, when known.
+  std::vector<Eigen::Vector3d> axes;                  // Hinge: 1, universal: 2; unit, in the joint frame.
+  std::vector<std::pair<double, double>> limits_rad;  // Empty, or one (lower, upper) per angle (see above).
+  std::optional<Capsule> capsule;                     // Body shape of the segment, when known.
 };
 
 // A marker fixed on a segment.
 struct Marker {
   std::string name;
-  int segment = 0;                                // Joint index whose frame carries the marker.
-  Eigen::Vector3d offset_in_segment{0, 0, 0};     // Metres.
-  double weight = 1;                              // Relative weight in fitting.
+  int segment = 0;                             // Joint index whose frame carries the marker.
+  Eigen::Vector3d offset_in_segment{0, 0, 0};  // Metres.
+  double weight = 1;                           // Relative weight in fitting.
   double diameter_m = 0.014;
 };
 
 class KinematicModel {
  public:
   KinematicModel() = default;
-  // Validates: at least one joint, joint 0 the only root, parents listed before children, unique non-empty names,
-  // axes and limits sized for each type and axes unit length, markers on existing segments with unique names,
-  // finite numbers. Throws std::invalid_argument naming the joint or marker.
+  // Validates: at least one joint, joint 0 the only root, parents listed before children, unique non-empty
+  // names, axes and limits sized for each type and axes unit length, markers on existing segments with unique
+  // names, finite numbers. Throws std::invalid_argument naming the joint or marker.
   KinematicModel(std::string name, std::vector<Joint> joints, std::vector<Marker> markers = {});
 
   const std::string& Name() const { return name_; }
@@ -101,8 +103,8 @@ class KinematicModel {
   int nq_ = 0, nv_ = 0;
 };
 
-// The local rotation of a non-root joint from its configuration (ConfigurationSize(type) numbers): a ball's unit
-// quaternion is stored w, x, y, z; hinge and universal angles in radians; fixed gives the identity.
+// The local rotation of a non-root joint from its configuration (ConfigurationSize(type) numbers): a ball's
+// unit quaternion is stored w, x, y, z; hinge and universal angles in radians; fixed gives the identity.
 template <typename T>
 Eigen::Quaternion<T> LocalRotationFromConfiguration(const Joint& joint, const T* q) {
   switch (joint.type) {

@@ -6,7 +6,8 @@
 
 namespace mocap {
 
-MarkerTrajectories::MarkerTrajectories(std::vector<std::string> marker_names, int num_frames, double frame_rate_hz)
+MarkerTrajectories::MarkerTrajectories(std::vector<std::string> marker_names, int num_frames,
+                                       double frame_rate_hz)
     : marker_names_(std::move(marker_names)), num_frames_(num_frames), frame_rate_hz_(frame_rate_hz) {
   MOCAP_CHECK(num_frames >= 0, "negative frame count " << num_frames);
   samples_.resize(static_cast<size_t>(num_frames) * marker_names_.size());

@@ -1,5 +1,5 @@
-// core/marker_trajectories.h — labelled 3-D marker trajectories: per frame, per marker, explicitly missing or a
-// sample with an optional residual and camera mask (as C3D stores them).
+// core/marker_trajectories.h — labelled 3-D marker trajectories: per frame, per marker, explicitly missing or
+// a sample with an optional residual and camera mask (as C3D stores them).
 #pragma once
 
 #include <cstdint>
@@ -14,7 +14,8 @@ namespace mocap {
 struct MarkerSample {
   Eigen::Vector3d position_in_world{0, 0, 0};  // Metres.
   std::optional<double> residual_m;            // Reconstruction residual, when known.
-  std::optional<std::uint16_t> camera_mask;    // Bit i: camera i contributed (C3D's 7 bits, or more), when known.
+  std::optional<std::uint16_t>
+      camera_mask;  // Bit i: camera i contributed (C3D's 7 bits, or more), when known.
 };
 
 class MarkerTrajectories {
@@ -35,8 +36,8 @@ class MarkerTrajectories {
   void Set(int frame, int marker, const MarkerSample& sample) { At(frame, marker) = sample; }
   void SetMissing(int frame, int marker) { At(frame, marker).reset(); }
 
-  int NumMissing() const;           // Missing (frame, marker) samples in all.
-  int NumFramesWithGaps() const;    // Frames in which at least one marker is missing.
+  int NumMissing() const;         // Missing (frame, marker) samples in all.
+  int NumFramesWithGaps() const;  // Frames in which at least one marker is missing.
 
  private:
   std::vector<std::string> marker_names_;

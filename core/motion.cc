@@ -1,7 +1,6 @@
 #include "core/motion.h"
 
 #include <cmath>
-
 #include <utility>
 
 #include "core/error.h"
@@ -12,11 +11,13 @@ Motion::Motion(std::vector<std::string> joint_names, int num_frames, double fram
     : joint_names_(std::move(joint_names)), num_frames_(num_frames), frame_rate_hz_(frame_rate_hz) {
   MOCAP_CHECK(num_frames >= 0, "negative frame count " << num_frames);
   root_positions_in_world_.assign(num_frames, Eigen::Vector3d::Zero());
-  local_rotations_.assign(static_cast<size_t>(num_frames) * joint_names_.size(), Eigen::Quaterniond::Identity());
+  local_rotations_.assign(static_cast<size_t>(num_frames) * joint_names_.size(),
+                          Eigen::Quaterniond::Identity());
 }
 
 const Eigen::Vector3d& Motion::RootPositionInWorld(int frame) const {
-  MOCAP_CHECK(frame >= 0 && frame < num_frames_, "frame " << frame << " out of range [0, " << num_frames_ << ")");
+  MOCAP_CHECK(frame >= 0 && frame < num_frames_,
+              "frame " << frame << " out of range [0, " << num_frames_ << ")");
   return root_positions_in_world_[frame];
 }
 

@@ -1,5 +1,5 @@
-// core/motion.h — a motion on a kinematic model: per frame the root position in the world and every joint's local
-// rotation (child relative to parent, in the model's rest frame; the root's is its world orientation).
+// core/motion.h — a motion on a kinematic model: per frame the root position in the world and every joint's
+// local rotation (child relative to parent, in the model's rest frame; the root's is its world orientation).
 #pragma once
 
 #include <string>
@@ -33,7 +33,8 @@ class Motion {
 
   // Frames [first, first + count) as a new motion.
   Motion Slice(int first, int count) const;
-  // Throws std::invalid_argument unless the rate is positive and every number finite with unit quaternions (1e-6).
+  // Throws std::invalid_argument unless the rate is positive and every number finite with unit quaternions
+  // (1e-6).
   void Check() const;
 
  private:

@@ -10,11 +10,11 @@ namespace mocap {
 
 // One blob seen by one camera in one frame.
 struct Observation2d {
-  int frame = 0;                    // From 0.
-  int camera = 0;                   // Index into Take::cameras (and the rig's camera of that name).
-  Eigen::Vector2d pixel_px{0, 0};   // Raw (distorted) image coordinates, pixel centres on integers.
-  std::string label;                // Empty for an unlabelled blob.
-  double weight = 1;                // Confidence in [0, 1]; 1 when the file has none.
+  int frame = 0;                   // From 0.
+  int camera = 0;                  // Index into Take::cameras (and the rig's camera of that name).
+  Eigen::Vector2d pixel_px{0, 0};  // Raw (distorted) image coordinates, pixel centres on integers.
+  std::string label;               // Empty for an unlabelled blob.
+  double weight = 1;               // Confidence in [0, 1]; 1 when the file has none.
 };
 
 // A recording: the frame rate, the frame count, the cameras by name, and every observation, sorted by

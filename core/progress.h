@@ -1,5 +1,5 @@
-// core/progress.h — progress of long work on stderr: a bar with rate and ETA when stderr is a terminal, nothing
-// otherwise (guide, section 5). Cheap to call in a loop: it redraws at most ten times a second.
+// core/progress.h — progress of long work on stderr: a bar with rate and ETA when stderr is a terminal,
+// nothing otherwise (guide, section 5). Cheap to call in a loop: it redraws at most ten times a second.
 #pragma once
 
 #include <chrono>

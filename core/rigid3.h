@@ -22,7 +22,9 @@ struct Rigid3 {
   Rigid3(const Quaternion& r, const Vector3& t) : rotation(r), translation(t) {}
 
   static Rigid3 Identity() { return Rigid3(); }
-  static Rigid3 FromMatrix(const Eigen::Matrix<T, 3, 3>& r, const Vector3& t) { return Rigid3(Quaternion(r), t); }
+  static Rigid3 FromMatrix(const Eigen::Matrix<T, 3, 3>& r, const Vector3& t) {
+    return Rigid3(Quaternion(r), t);
+  }
 
   // x_in_b = rotation * x_in_a + translation.
   Vector3 operator*(const Vector3& point) const { return rotation * point + translation; }

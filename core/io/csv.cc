@@ -21,7 +21,8 @@ std::vector<std::string_view> Split(std::string_view line) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    fields.push_back(Trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+    fields.push_back(
+        Trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -32,7 +33,8 @@ std::vector<std::string_view> Split(std::string_view line) {
 
 CsvReader::CsvReader(const std::string& path) : source_(path), text_(ReadFileToString(path)) { Init(); }
 
-CsvReader::CsvReader(std::string source_name, std::string text) : source_(std::move(source_name)), text_(std::move(text)) {
+CsvReader::CsvReader(std::string source_name, std::string text)
+    : source_(std::move(source_name)), text_(std::move(text)) {
   Init();
 }
 
@@ -65,8 +67,9 @@ bool CsvReader::Next() {
     if (Trim(line).empty()) continue;
     fields_ = Split(line);
     if (!header_.empty() && fields_.size() != header_.size()) {
-      throw Error(source_, "line " + std::to_string(line_),
-                  "expected " + std::to_string(header_.size()) + " fields, found " + std::to_string(fields_.size()));
+      throw Error(
+          source_, "line " + std::to_string(line_),
+          "expected " + std::to_string(header_.size()) + " fields, found " + std::to_string(fields_.size()));
     }
     return true;
   }

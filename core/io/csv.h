@@ -1,6 +1,6 @@
-// core/io/csv.h — a small reader for the project's comma-separated files (obs.csv, markers.csv, angles.csv, ...):
-// one header line naming the columns, then rows; LF or CRLF; no quoting (our fields never contain commas); blank
-// lines are skipped. Every parse error names the file, the 1-based line and the column.
+// core/io/csv.h — a small reader for the project's comma-separated files (obs.csv, markers.csv, angles.csv,
+// ...): one header line naming the columns, then rows; LF or CRLF; no quoting (our fields never contain
+// commas); blank lines are skipped. Every parse error names the file, the 1-based line and the column.
 #pragma once
 
 #include <optional>
@@ -23,14 +23,14 @@ class CsvReader {
   int RequireColumn(std::string_view name) const;
   const std::vector<std::string>& Header() const { return header_; }
 
-  // Moves to the next non-blank row; false at the end. Throws mocap::Error when the row has fewer fields than the
-  // header or more.
+  // Moves to the next non-blank row; false at the end. Throws mocap::Error when the row has fewer fields than
+  // the header or more.
   bool Next();
-  int Line() const { return line_; }                  // 1-based line of the current row.
-  std::string_view Field(int column) const;           // Raw text of a field of the current row.
-  bool IsBlank(int column) const;                     // Empty or whitespace only.
-  double Double(int column) const;                    // Finite number, else mocap::Error naming line and column.
-  int Int(int column) const;                          // Integer, else mocap::Error.
+  int Line() const { return line_; }         // 1-based line of the current row.
+  std::string_view Field(int column) const;  // Raw text of a field of the current row.
+  bool IsBlank(int column) const;            // Empty or whitespace only.
+  double Double(int column) const;           // Finite number, else mocap::Error naming line and column.
+  int Int(int column) const;                 // Integer, else mocap::Error.
   std::optional<double> OptionalDouble(int column) const;  // Blank field -> nullopt.
   // "FILE:line L" for the caller's own messages.
   std::string Where() const;

@@ -1,10 +1,10 @@
 #include "core/io/file_util.h"
 
-#include <unistd.h>
-
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "core/error.h"
 

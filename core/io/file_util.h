@@ -1,5 +1,5 @@
-// core/io/file_util.h — whole-file reads with clear errors, and atomic writes (temporary file, then rename), so a
-// crash never leaves a half-written output.
+// core/io/file_util.h — whole-file reads with clear errors, and atomic writes (temporary file, then rename),
+// so a crash never leaves a half-written output.
 #pragma once
 
 #include <cstdint>
@@ -12,8 +12,8 @@ namespace mocap {
 // The file's bytes. Throws mocap::Error("PATH: cannot open ...") when it cannot be read.
 std::string ReadFileToString(const std::filesystem::path& path);
 
-// Writes bytes to PATH.tmp-<pid> in the same folder, flushes, then renames over PATH. Creates missing parent folders.
-// Throws mocap::Error naming the path on failure (the temporary file is removed).
+// Writes bytes to PATH.tmp-<pid> in the same folder, flushes, then renames over PATH. Creates missing parent
+// folders. Throws mocap::Error naming the path on failure (the temporary file is removed).
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 
 // 1-based line and column of a byte offset in text, for error messages: "line L, column C".

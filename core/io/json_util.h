@@ -1,5 +1,5 @@
-// core/io/json_util.h — reading JSON files with errors that name the file and the place: syntax errors give the
-// line and column, semantic errors the JSON path of the offending value (e.g. "cameras[2].fx_px").
+// core/io/json_util.h — reading JSON files with errors that name the file and the place: syntax errors give
+// the line and column, semantic errors the JSON path of the offending value (e.g. "cameras[2].fx_px").
 #pragma once
 
 #include <string>
@@ -27,15 +27,15 @@ class JsonCursor {
   bool Has(const std::string& key) const;
   JsonCursor operator[](const std::string& key) const;  // Required member of an object.
   JsonCursor operator[](std::size_t index) const;       // Element of an array.
-  std::size_t Size() const;                              // Array length (throws unless an array).
+  std::size_t Size() const;                             // Array length (throws unless an array).
 
-  double Double() const;          // Finite number.
-  int Int() const;                // Integer.
+  double Double() const;  // Finite number.
+  int Int() const;        // Integer.
   std::string String() const;
   bool Bool() const;
   Eigen::VectorXd Vector(int expected_size = -1) const;  // Array of finite numbers.
   Eigen::Vector3d Vector3() const { return Vector(3); }
-  Eigen::Matrix3d Matrix3() const;                        // [[r00, r01, r02], [...], [...]].
+  Eigen::Matrix3d Matrix3() const;                                 // [[r00, r01, r02], [...], [...]].
   double DoubleOr(const std::string& key, double fallback) const;  // Optional member.
   std::string StringOr(const std::string& key, const std::string& fallback) const;
 

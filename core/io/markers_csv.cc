@@ -32,7 +32,8 @@ MarkerTrajectories ReadMarkersCsv(const std::string& path, double frame_rate_hz,
     row.frame = csv.Int(c_frame);
     if (row.frame < 0) csv.Fail(c_frame, "negative frame");
     if (num_frames >= 0 && row.frame >= num_frames) {
-      csv.Fail(c_frame, "frame " + std::to_string(row.frame) + " beyond the " + std::to_string(num_frames) + " frames");
+      csv.Fail(c_frame, "frame " + std::to_string(row.frame) + " beyond the " + std::to_string(num_frames) +
+                            " frames");
     }
     const std::string_view name = csv.Field(c_marker);
     if (name.empty()) csv.Fail(c_marker, "empty marker name");
@@ -73,8 +74,9 @@ void WriteMarkersCsv(const std::string& path, const MarkerTrajectories& markers)
     for (int m = 0; m < markers.NumMarkers(); ++m) {
       const auto& s = markers.At(f, m);
       if (!s) continue;
-      text += std::to_string(f) + "," + markers.MarkerNames()[m] + "," + FormatDouble(s->position_in_world.x()) +
-              "," + FormatDouble(s->position_in_world.y()) + "," + FormatDouble(s->position_in_world.z());
+      text += std::to_string(f) + "," + markers.MarkerNames()[m] + "," +
+              FormatDouble(s->position_in_world.x()) + "," + FormatDouble(s->position_in_world.y()) + "," +
+              FormatDouble(s->position_in_world.z());
       if (any_residual) text += "," + (s->residual_m ? FormatDouble(*s->residual_m) : std::string());
       text += "\n";
     }

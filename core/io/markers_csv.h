@@ -1,6 +1,6 @@
-// core/io/markers_csv.h — markers.csv: header frame,marker,x_m,y_m,z_m[,residual_m]; one row per present sample, a
-// missing marker has no row. Metres. The file does not store the frame rate or the frame count: the reader takes
-// them (num_frames = -1: one past the largest frame in the file).
+// core/io/markers_csv.h — markers.csv: header frame,marker,x_m,y_m,z_m[,residual_m]; one row per present
+// sample, a missing marker has no row. Metres. The file does not store the frame rate or the frame count: the
+// reader takes them (num_frames = -1: one past the largest frame in the file).
 #pragma once
 
 #include <string>
@@ -10,8 +10,9 @@
 namespace mocap {
 
 MarkerTrajectories ReadMarkersCsv(const std::string& path, double frame_rate_hz, int num_frames = -1);
-// Markers in order of first appearance. Errors name the file and line (bad number, negative frame, a frame beyond
-// num_frames, the same marker twice in a frame).
-void WriteMarkersCsv(const std::string& path, const MarkerTrajectories& markers);  // Atomic; exact round trip.
+// Markers in order of first appearance. Errors name the file and line (bad number, negative frame, a frame
+// beyond num_frames, the same marker twice in a frame).
+void WriteMarkersCsv(const std::string& path,
+                     const MarkerTrajectories& markers);  // Atomic; exact round trip.
 
 }  // namespace mocap

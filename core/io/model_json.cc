@@ -27,7 +27,8 @@ KinematicModel ModelFromJson(const nlohmann::json& json, const std::string& sour
     const JsonCursor j = js[i];
     Joint joint;
     joint.name = j["name"].String();
-    if (joint.name.empty() || index.count(joint.name)) j["name"].Fail("joint names must be unique and non-empty");
+    if (joint.name.empty() || index.count(joint.name))
+      j["name"].Fail("joint names must be unique and non-empty");
     if (j["parent"].value().is_null()) {
       if (i != 0) j["parent"].Fail("only the first joint may be the root");
     } else {
@@ -88,7 +89,8 @@ KinematicModel ModelFromJson(const nlohmann::json& json, const std::string& sour
       const JsonCursor m = ms[i];
       Marker marker;
       marker.name = m["name"].String();
-      if (marker.name.empty() || marker_names.count(marker.name)) m["name"].Fail("marker names must be unique");
+      if (marker.name.empty() || marker_names.count(marker.name))
+        m["name"].Fail("marker names must be unique");
       marker_names[marker.name] = 1;
       const std::string segment = m["segment"].String();
       const auto it = index.find(segment);
@@ -110,10 +112,11 @@ KinematicModel ReadModelJson(const std::string& path) { return ModelFromJson(Rea
 nlohmann::json ModelToJson(const KinematicModel& model) {
   nlohmann::json joints = nlohmann::json::array();
   for (const Joint& joint : model.joints()) {
-    nlohmann::json j = {{"name", joint.name},
-                        {"parent", joint.parent < 0 ? nlohmann::json() : nlohmann::json(model.joint(joint.parent).name)},
-                        {"type", JointTypeName(joint.type)},
-                        {"offset_m", ToJson(joint.offset_in_parent)}};
+    nlohmann::json j = {
+        {"name", joint.name},
+        {"parent", joint.parent < 0 ? nlohmann::json() : nlohmann::json(model.joint(joint.parent).name)},
+        {"type", JointTypeName(joint.type)},
+        {"offset_m", ToJson(joint.offset_in_parent)}};
     if (!joint.rest_rotation.isApprox(Eigen::Quaterniond::Identity(), 0)) {
       const Eigen::Vector4d q = ToWxyz(joint.rest_rotation);
       j["rest_rotation_wxyz"] = {q[0], q[1], q[2], q[3]};
@@ -124,7 +127,8 @@ nlohmann::json ModelToJson(const KinematicModel& model) {
     }
     if (!joint.limits_rad.empty()) {
       j["limits_deg"] = nlohmann::json::array();
-      for (const auto& [lo, hi] : joint.limits_rad) j["limits_deg"].push_back({lo / kRadPerDeg, hi / kRadPerDeg});
+      for (const auto& [lo, hi] : joint.limits_rad)
+        j["limits_deg"].push_back({lo / kRadPerDeg, hi / kRadPerDeg});
     }
     if (joint.capsule) {
       j["capsule"] = {{"from_m", ToJson(joint.capsule->from_in_segment)},

@@ -5,12 +5,14 @@
 //   "joints": [                                 parents before children; the first is the root
 //     {"name": "pelvis", "parent": null, "type": "free",          free | ball | hinge | universal | fixed
 //      "offset_m": [0, 0, 0],                   joint origin in the parent's frame at rest
-//      "rest_rotation_wxyz": [1, 0, 0, 0],      optional, parent_from_joint rotation at rest (default identity)
-//      "axes": [[1, 0, 0]],                     hinge: one axis, universal: two; unit, in the joint frame
-//      "limits_deg": [[-10, 150]],              optional, one [lower, upper] per angle (ball: rotation vector xyz)
-//      "capsule": {"from_m": [0,0,0], "to_m": [0,-0.4,0], "radius_m": 0.06}},   optional body shape
+//      "rest_rotation_wxyz": [1, 0, 0, 0],      optional, parent_from_joint rotation at rest (default
+//      identity) "axes": [[1, 0, 0]],                     hinge: one axis, universal: two; unit, in the joint
+//      frame "limits_deg": [[-10, 150]],              optional, one [lower, upper] per angle (ball: rotation
+//      vector xyz) "capsule": {"from_m": [0,0,0], "to_m": [0,-0.4,0], "radius_m": 0.06}},   optional body
+//      shape
 //     ...],
-//   "markers": [{"name": "LASI", "segment": "pelvis", "offset_m": [..], "weight": 1, "diameter_m": 0.014}, ...]
+//   "markers": [{"name": "LASI", "segment": "pelvis", "offset_m": [..], "weight": 1, "diameter_m": 0.014},
+//   ...]
 // }
 // "parent" and "segment" name joints. weight (default 1) and diameter_m (default 0.014) are optional.
 #pragma once

@@ -1,5 +1,5 @@
-// core/io/number_format.h — shortest decimal text that reads back to the same double (std::to_chars), for writers
-// whose round trips must be exact.
+// core/io/number_format.h — shortest decimal text that reads back to the same double (std::to_chars), for
+// writers whose round trips must be exact.
 #pragma once
 
 #include <string>

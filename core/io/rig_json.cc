@@ -12,7 +12,8 @@ CameraRig RigFromJson(const nlohmann::json& json, const std::string& source_name
   const JsonCursor root(json, source_name);
   if (root["format"].String() != "mocap-rig/1") root["format"].Fail("expected \"mocap-rig/1\"");
   if (root.StringOr("units", "m") != "m") root["units"].Fail("expected \"m\"");
-  if (root.StringOr("up_axis", "y") != "y") root["up_axis"].Fail("expected \"y\" (convert Z-up rigs explicitly)");
+  if (root.StringOr("up_axis", "y") != "y")
+    root["up_axis"].Fail("expected \"y\" (convert Z-up rigs explicitly)");
   CameraRig rig;
   const JsonCursor cameras = root["cameras"];
   std::set<std::string> names;
@@ -44,7 +45,8 @@ CameraRig RigFromJson(const nlohmann::json& json, const std::string& source_name
       pose["R"].Fail("not a rotation matrix (orthonormal with determinant +1)");
     }
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    camera.cam_from_world = Rigid3d::FromMatrix(svd.matrixU() * svd.matrixV().transpose(), pose["t_m"].Vector3());
+    camera.cam_from_world =
+        Rigid3d::FromMatrix(svd.matrixU() * svd.matrixV().transpose(), pose["t_m"].Vector3());
     rig.cameras.push_back(camera);
   }
   return rig;

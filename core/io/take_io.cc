@@ -26,8 +26,8 @@ void ReadObservationsCsv(const std::string& path, Take* take) {
     Observation2d o;
     o.frame = csv.Int(c_frame);
     if (o.frame < 0 || o.frame >= take->num_frames) {
-      csv.Fail(c_frame, "frame " + std::to_string(o.frame) + " outside [0, " + std::to_string(take->num_frames) +
-                            ") of take.json");
+      csv.Fail(c_frame, "frame " + std::to_string(o.frame) + " outside [0, " +
+                            std::to_string(take->num_frames) + ") of take.json");
     }
     const auto it = camera_index.find(csv.Field(c_camera));
     if (it == camera_index.end()) {

@@ -1,6 +1,6 @@
-// core/io/take_io.h — a take folder: obs.csv (header frame,camera,x_px,y_px,label,weight; camera by name; pixels
-// raw; label empty when unlabelled; weight optional, default 1) beside take.json ({"format": "mocap-take/1",
-// "frame_rate_hz", "num_frames", "cameras": [names]}).
+// core/io/take_io.h — a take folder: obs.csv (header frame,camera,x_px,y_px,label,weight; camera by name;
+// pixels raw; label empty when unlabelled; weight optional, default 1) beside take.json ({"format":
+// "mocap-take/1", "frame_rate_hz", "num_frames", "cameras": [names]}).
 #pragma once
 
 #include <string>
@@ -14,8 +14,8 @@ namespace mocap {
 Take ReadTake(const std::string& dir);
 // Parses obs.csv text against the take's camera list (take.json already read).
 void ReadObservationsCsv(const std::string& path, Take* take);
-// Writes DIR/take.json and DIR/obs.csv atomically, observations in their stored order, numbers in the shortest
-// text that reads back exactly.
+// Writes DIR/take.json and DIR/obs.csv atomically, observations in their stored order, numbers in the
+// shortest text that reads back exactly.
 void WriteTake(const std::string& dir, const Take& take);
 
 }  // namespace mocap

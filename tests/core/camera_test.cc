@@ -1,10 +1,9 @@
 #include "core/camera.h"
 
-#include <gtest/gtest.h>
-
 #include <random>
 
 #include <ceres/ceres.h>
+#include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 
 namespace mocap {
@@ -14,8 +13,8 @@ constexpr double kMaxRoundTripErrorPx = 1e-9;
 constexpr double kMaxOpenCvDifferencePx = 1e-9;
 
 // A 1920x1080 camera with strong barrel distortion. With k1 = -0.3 and k2 = 0.1 the radial map
-// r -> r (1 - 0.3 r² + 0.1 r⁴) has derivative 1 - 0.9 r² + 0.5 r⁴ > 0 for all r (discriminant 0.81 - 2 < 0), so the
-// distortion is invertible over the whole image, as a real lens's is over its field of view.
+// r -> r (1 - 0.3 r² + 0.1 r⁴) has derivative 1 - 0.9 r² + 0.5 r⁴ > 0 for all r (discriminant 0.81 - 2 < 0),
+// so the distortion is invertible over the whole image, as a real lens's is over its field of view.
 Camera StrongDistortionCamera() {
   Camera camera;
   camera.name = "cam01";
@@ -26,8 +25,9 @@ Camera StrongDistortionCamera() {
   camera.cx_px = 955.5;
   camera.cy_px = 541.25;
   camera.distortion = {-0.3, 0.1, 1e-3, -5e-4, -0.01};
-  camera.cam_from_world = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized())),
-                                  Eigen::Vector3d(0.1, -0.2, 4.0));
+  camera.cam_from_world =
+      Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized())),
+              Eigen::Vector3d(0.1, -0.2, 4.0));
   return camera;
 }
 
@@ -53,8 +53,8 @@ TEST(Camera, UndistortThenProjectRoundTripsOverWholeImage) {
 TEST(Camera, ProjectThenUndistortRoundTripsWithK1Only) {
   Camera camera = StrongDistortionCamera();
   camera.distortion = {-0.3, 0, 0, 0, 0};
-  // k1 = -0.3 alone folds over at r = 1/sqrt(0.9); keep rays inside r < 0.9 (the image corner at f = 1000 is r ~ 1.1
-  // after distortion, beyond the fold, so such a lens could not have produced it).
+  // k1 = -0.3 alone folds over at r = 1/sqrt(0.9); keep rays inside r < 0.9 (the image corner at f = 1000 is
+  // r ~ 1.1 after distortion, beyond the fold, so such a lens could not have produced it).
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> uniform(-0.63, 0.63);
   double max_error_px = 0;
@@ -96,7 +96,8 @@ TEST(Camera, ProjectionMatchesOpenCvProjectPoints) {
   const cv::Mat rvec = (cv::Mat_<double>(3, 1) << rvec_eigen.x(), rvec_eigen.y(), rvec_eigen.z());
   const Eigen::Vector3d& t = camera.cam_from_world.translation;
   const cv::Mat tvec = (cv::Mat_<double>(3, 1) << t.x(), t.y(), t.z());
-  const cv::Mat k = (cv::Mat_<double>(3, 3) << camera.fx_px, 0, camera.cx_px, 0, camera.fy_px, camera.cy_px, 0, 0, 1);
+  const cv::Mat k =
+      (cv::Mat_<double>(3, 3) << camera.fx_px, 0, camera.cx_px, 0, camera.fy_px, camera.cy_px, 0, 0, 1);
   const auto& d = camera.distortion;
   const cv::Mat dist = (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3);
   std::vector<cv::Point2d> projected;
@@ -105,7 +106,8 @@ TEST(Camera, ProjectionMatchesOpenCvProjectPoints) {
   for (std::size_t i = 0; i < points.size(); ++i) {
     const auto ours = camera.Project(points_eigen[i]);
     ASSERT_TRUE(ours.has_value());
-    max_difference_px = std::max(max_difference_px, (*ours - Eigen::Vector2d(projected[i].x, projected[i].y)).norm());
+    max_difference_px =
+        std::max(max_difference_px, (*ours - Eigen::Vector2d(projected[i].x, projected[i].y)).norm());
   }
   EXPECT_LT(max_difference_px, kMaxOpenCvDifferencePx);
 }
@@ -116,10 +118,12 @@ TEST(Camera, PointBehindCameraHasNoProjection) {
   EXPECT_FALSE(camera.Project(behind).has_value());
 }
 
-// The templated projection as a Ceres cost: residual = pixel of a world point, over intrinsics, pose and point.
+// The templated projection as a Ceres cost: residual = pixel of a world point, over intrinsics, pose and
+// point.
 struct ProjectionFunctor {
   template <typename T>
-  bool operator()(const T* intrinsics, const T* rotation_xyzw, const T* translation, const T* point, T* pixel) const {
+  bool operator()(const T* intrinsics, const T* rotation_xyzw, const T* translation, const T* point,
+                  T* pixel) const {
     const Eigen::Map<const Eigen::Quaternion<T>> q(rotation_xyzw);
     const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(translation);
     const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p(point);
@@ -130,8 +134,9 @@ struct ProjectionFunctor {
 };
 
 // Automatic-differentiation Jacobians of the templated projection against central differences, per parameter
-// block (intrinsics 9, rotation 4 in Eigen order, translation 3, point 3). Central differences with step h have
-// truncation error O(h²) and rounding error O(eps/h): with h = 1e-6 relative, both are below 1e-6 relative.
+// block (intrinsics 9, rotation 4 in Eigen order, translation 3, point 3). Central differences with step h
+// have truncation error O(h²) and rounding error O(eps/h): with h = 1e-6 relative, both are below 1e-6
+// relative.
 TEST(Camera, TemplatedProjectionJacobiansMatchNumericDifferences) {
   constexpr double kMaxRelativeJacobianError = 1e-6;
   const Camera camera = StrongDistortionCamera();

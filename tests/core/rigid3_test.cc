@@ -1,8 +1,7 @@
 #include "core/rigid3.h"
 
-#include <gtest/gtest.h>
-
 #include <ceres/rotation.h>
+#include <gtest/gtest.h>
 
 namespace mocap {
 namespace {

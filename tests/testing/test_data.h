@@ -1,4 +1,5 @@
-// tests/testing/test_data.h — where tests find real data (../shared/data, or $MOCAP_TEST_DATA) and scratch folders.
+// tests/testing/test_data.h — where tests find real data (../shared/data, or $MOCAP_TEST_DATA) and scratch
+// folders.
 #pragma once
 
 #include <filesystem>
@@ -17,10 +18,10 @@ std::filesystem::path ScratchDir(const std::string& name);
 
 }  // namespace mocap::testing
 
-// Sets `var` (a std::string) to the path of a file or folder under the test-data root, or skips the test loudly
-// when it is absent. Usage: MOCAP_TEST_DATA_PATH(path, "c3d/c3dorg-sample01/Eb015pi.c3d");
-#define MOCAP_TEST_DATA_PATH(var, relative)                                                           \
-  const std::string var = (::mocap::testing::TestDataRoot() / (relative)).string();                   \
-  if (!std::filesystem::exists(var)) {                                                                \
+// Sets `var` (a std::string) to the path of a file or folder under the test-data root, or skips the test
+// loudly when it is absent. Usage: MOCAP_TEST_DATA_PATH(path, "c3d/c3dorg-sample01/Eb015pi.c3d");
+#define MOCAP_TEST_DATA_PATH(var, relative)                                                             \
+  const std::string var = (::mocap::testing::TestDataRoot() / (relative)).string();                     \
+  if (!std::filesystem::exists(var)) {                                                                  \
     GTEST_SKIP() << "real test data not found: " << var << " (set MOCAP_TEST_DATA to the data folder)"; \
   }

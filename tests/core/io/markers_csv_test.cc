@@ -1,0 +1,59 @@
+#include "core/io/markers_csv.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/io/file_util.h"
+#include "tests/testing/test_data.h"
+
+namespace mocap {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(MarkersCsv, RoundTripKeepsMissingSamplesAndResiduals) {
+  MarkerTrajectories markers({"LASI", "RASI"}, 4, 100);
+  markers.Set(0, 0, {{0.1, 0.9, -0.2}, 0.0012, std::nullopt});
+  markers.Set(0, 1, {{0.3, 0.91, -0.2}, std::nullopt, std::nullopt});
+  markers.Set(3, 1, {{1.0 / 3.0, 2e-9, -7}, 0.0, std::nullopt});
+  const std::string path = (testing::ScratchDir("markers") / "markers.csv").string();
+  WriteMarkersCsv(path, markers);
+  const MarkerTrajectories back = ReadMarkersCsv(path, 100, 4);
+  EXPECT_EQ(back.MarkerNames(), markers.MarkerNames());
+  EXPECT_EQ(back.NumFrames(), 4);
+  EXPECT_EQ(back.NumMissing(), 5);
+  EXPECT_EQ(back.NumFramesWithGaps(), 3);
+  EXPECT_EQ(back.At(3, 1)->position_in_world, markers.At(3, 1)->position_in_world);
+  EXPECT_EQ(back.At(0, 0)->residual_m, 0.0012);
+  EXPECT_FALSE(back.At(0, 1)->residual_m.has_value());
+  EXPECT_FALSE(back.At(1, 0).has_value());
+}
+
+std::string ErrorOf(const std::string& text) {
+  const std::string path = (testing::ScratchDir("bad") / "markers.csv").string();
+  WriteFileAtomically(path, text);
+  try {
+    ReadMarkersCsv(path, 100);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(MarkersCsv, DuplicateSampleNamesLine) {
+  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,2,3\n0,A,1,2,3\n"),
+              HasSubstr("markers.csv:line 3: marker 'A' appears twice in frame 0"));
+}
+
+TEST(MarkersCsv, NegativeFrameAndNanAreRejected) {
+  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m\n-1,A,1,2,3\n"), HasSubstr("negative frame"));
+  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,inf,3\n"), HasSubstr("line 2, column 'y_m'"));
+}
+
+TEST(MarkersCsv, BinaryGarbageIsRejected) {
+  EXPECT_THAT(ErrorOf(std::string("\x89PNG\r\n\x1a\n\0\0\0", 11)), HasSubstr("not a text file"));
+}
+
+}  // namespace
+}  // namespace mocap

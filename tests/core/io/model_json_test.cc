@@ -1,0 +1,106 @@
+#include "core/io/model_json.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/io/file_util.h"
+#include "tests/testing/test_data.h"
+
+namespace mocap {
+namespace {
+
+using ::testing::HasSubstr;
+
+KinematicModel Leg() {
+  std::vector<Joint> joints(4);
+  joints[0] = {"pelvis", -1, JointType::kFree};
+  joints[0].capsule = Capsule{{-0.1, 0, 0}, {0.1, 0, 0}, 0.12};
+  joints[1] = {"hip_r", 0, JointType::kBall, {0.09, -0.07, 0}};
+  joints[1].limits_rad = {{-0.5, 2.0}, {-0.8, 0.6}, {-0.7, 0.7}};
+  joints[2] = {"knee_r", 1, JointType::kHinge, {0, -0.42, 0}};
+  joints[2].axes = {Eigen::Vector3d::UnitX()};
+  joints[2].limits_rad = {{-2.4, 0.05}};
+  joints[2].rest_rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()));
+  joints[3] = {"ankle_r", 2, JointType::kUniversal, {0, -0.41, 0}};
+  joints[3].axes = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()};
+  std::vector<Marker> markers = {{"RASI", 0, {0.12, 0.05, 0.1}, 1, 0.014},
+                                 {"RKNE", 2, {0.05, 0, 0}, 0.5, 0.01}};
+  return KinematicModel("leg", joints, markers);
+}
+
+TEST(ModelJson, RoundTrip) {
+  const KinematicModel model = Leg();
+  const std::string path = (testing::ScratchDir("model") / "model.json").string();
+  WriteModelJson(path, model);
+  const KinematicModel back = ReadModelJson(path);
+  ASSERT_EQ(back.NumJoints(), model.NumJoints());
+  EXPECT_EQ(back.Name(), "leg");
+  for (int j = 0; j < model.NumJoints(); ++j) {
+    const Joint& a = model.joint(j);
+    const Joint& b = back.joint(j);
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.parent, b.parent);
+    EXPECT_EQ(a.type, b.type);
+    EXPECT_EQ(a.offset_in_parent, b.offset_in_parent);
+    EXPECT_TRUE(a.rest_rotation.isApprox(b.rest_rotation, 1e-15));
+    EXPECT_EQ(a.axes, b.axes);
+    ASSERT_EQ(a.limits_rad.size(), b.limits_rad.size());
+    for (std::size_t k = 0; k < a.limits_rad.size(); ++k) {
+      // Limits are stored in degrees: equal to the rounding of two conversions.
+      EXPECT_NEAR(a.limits_rad[k].first, b.limits_rad[k].first, 1e-15);
+      EXPECT_NEAR(a.limits_rad[k].second, b.limits_rad[k].second, 1e-15);
+    }
+    EXPECT_EQ(a.capsule.has_value(), b.capsule.has_value());
+  }
+  ASSERT_EQ(back.NumMarkers(), 2);
+  EXPECT_EQ(back.marker(1).name, "RKNE");
+  EXPECT_EQ(back.marker(1).segment, 2);
+  EXPECT_EQ(back.marker(1).offset_in_segment, model.marker(1).offset_in_segment);
+  EXPECT_EQ(back.marker(1).weight, 0.5);
+  EXPECT_EQ(back.marker(1).diameter_m, 0.01);
+}
+
+std::string ErrorOf(const nlohmann::json& json) {
+  try {
+    ModelFromJson(json, "model.json");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ModelJson, UnknownParentNamesTheJoint) {
+  nlohmann::json json = ModelToJson(Leg());
+  json["joints"][2]["parent"] = "femur";
+  EXPECT_THAT(ErrorOf(json), HasSubstr("model.json:joints[2].parent: parent 'femur' is not listed before"));
+}
+
+TEST(ModelJson, UnknownJointTypeIsRejected) {
+  nlohmann::json json = ModelToJson(Leg());
+  json["joints"][1]["type"] = "spherical";
+  EXPECT_THAT(ErrorOf(json), HasSubstr("joints[1].type"));
+}
+
+TEST(ModelJson, MarkerOnUnknownSegmentIsRejected) {
+  nlohmann::json json = ModelToJson(Leg());
+  json["markers"][0]["segment"] = "tibia";
+  EXPECT_THAT(ErrorOf(json), HasSubstr("markers[0].segment: unknown segment 'tibia'"));
+}
+
+TEST(ModelJson, HingeNeedsOneAxis) {
+  nlohmann::json json = ModelToJson(Leg());
+  json["joints"][2]["axes"].push_back({0, 1, 0});
+  EXPECT_THAT(ErrorOf(json), HasSubstr("joints[2].axes: a hinge joint needs 1 axes"));
+}
+
+TEST(ModelJson, NonFiniteOffsetIsRejected) {
+  // JSON has no NaN; nlohmann writes it as null, which must not read back as a number.
+  nlohmann::json json = ModelToJson(Leg());
+  json["joints"][1]["offset_m"][0] = std::nan("");
+  EXPECT_THAT(ErrorOf(nlohmann::json::parse(json.dump())),
+              HasSubstr("joints[1].offset_m[0]: expected a number"));
+}
+
+}  // namespace
+}  // namespace mocap

@@ -1,0 +1,102 @@
+#include "core/io/rig_json.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/io/file_util.h"
+#include "tests/testing/test_data.h"
+
+namespace mocap {
+namespace {
+
+using ::testing::HasSubstr;
+
+CameraRig TwoCameras() {
+  CameraRig rig;
+  for (int i = 0; i < 2; ++i) {
+    Camera c;
+    c.name = "cam0" + std::to_string(i + 1);
+    c.width_px = 1920;
+    c.height_px = 1080;
+    c.fx_px = 1400.125 + i;
+    c.fy_px = 1401.5;
+    c.cx_px = 959.5;
+    c.cy_px = 539.25;
+    c.distortion = {-0.12, 0.034, 1e-4, -2e-4, 0.001};
+    c.cam_from_world =
+        Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.7 * (i + 1), Eigen::Vector3d(0, 1, 0.2).normalized())),
+                Eigen::Vector3d(0.1 * i, -1.2, 3.7));
+    rig.cameras.push_back(c);
+  }
+  return rig;
+}
+
+TEST(RigJson, RoundTripIsExactToRotationPrecision) {
+  const CameraRig rig = TwoCameras();
+  const std::string path = (testing::ScratchDir("rig") / "rig.json").string();
+  WriteRigJson(path, rig);
+  const CameraRig back = ReadRigJson(path);
+  ASSERT_EQ(back.NumCameras(), 2);
+  for (int i = 0; i < 2; ++i) {
+    const Camera& a = rig.cameras[i];
+    const Camera& b = back.cameras[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.Intrinsics(), b.Intrinsics());
+    EXPECT_EQ(a.width_px, b.width_px);
+    // R goes through a 3x3 matrix and re-orthonormalisation: equal to rounding.
+    EXPECT_LT((a.cam_from_world.RotationMatrix() - b.cam_from_world.RotationMatrix()).norm(), 1e-15);
+    EXPECT_EQ(a.cam_from_world.translation, b.cam_from_world.translation);
+  }
+}
+
+std::string WriteText(const std::string& name, const std::string& text) {
+  const std::string path = (testing::ScratchDir("bad") / name).string();
+  WriteFileAtomically(path, text);
+  return path;
+}
+
+std::string ErrorOf(const std::string& path) {
+  try {
+    ReadRigJson(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(RigJson, TruncatedFileNamesFileAndLine) {
+  std::string text = RigToJson(TwoCameras()).dump(2);
+  const std::string path = WriteText("rig.json", text.substr(0, text.size() / 2));
+  const std::string message = ErrorOf(path);
+  EXPECT_THAT(message, HasSubstr(path));
+  EXPECT_THAT(message, HasSubstr("line "));
+}
+
+TEST(RigJson, WrongTypeNamesTheField) {
+  nlohmann::json json = RigToJson(TwoCameras());
+  json["cameras"][1]["fx_px"] = "fast";
+  const std::string message = ErrorOf(WriteText("rig.json", json.dump()));
+  EXPECT_THAT(message, HasSubstr("cameras[1].fx_px"));
+  EXPECT_THAT(message, HasSubstr("expected a number"));
+}
+
+TEST(RigJson, NotARotationIsRejected) {
+  nlohmann::json json = RigToJson(TwoCameras());
+  json["cameras"][0]["cam_from_world"]["R"][0][0] = 2.0;
+  EXPECT_THAT(ErrorOf(WriteText("rig.json", json.dump())), HasSubstr("cameras[0].cam_from_world.R"));
+}
+
+TEST(RigJson, DuplicateCameraNameIsRejected) {
+  nlohmann::json json = RigToJson(TwoCameras());
+  json["cameras"][1]["name"] = "cam01";
+  EXPECT_THAT(ErrorOf(WriteText("rig.json", json.dump())), HasSubstr("used twice"));
+}
+
+TEST(RigJson, EmptyAndMissingFilesAreErrors) {
+  EXPECT_THAT(ErrorOf(WriteText("empty.json", "")), HasSubstr("invalid JSON"));
+  EXPECT_THAT(ErrorOf("/nonexistent/rig.json"), HasSubstr("cannot open"));
+}
+
+}  // namespace
+}  // namespace mocap
