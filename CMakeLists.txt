@@ -102,3 +102,12 @@ mocap_tests(apps mocap_core)
 
 # The layering rule of the guide, checked with the tests.
 add_test(NAME layering.StagesMeetOnlyInCore COMMAND ${CMAKE_SOURCE_DIR}/tools/check_layering.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME layering.CheckFailsOnViolations COMMAND ${CMAKE_SOURCE_DIR}/tools/check_layering_test.sh)
+
+# The command line's contract: help lists the commands, usage errors exit 2, bad files exit 1.
+set(expect_exit ${CMAKE_SOURCE_DIR}/tools/expect_exit.sh)
+add_test(NAME cli.HelpListsCommands COMMAND ${expect_exit} 0 "info" $<TARGET_FILE:mocap> --help)
+add_test(NAME cli.VersionPrintsVersion COMMAND ${expect_exit} 0 "mocap ${PROJECT_VERSION}" $<TARGET_FILE:mocap> --version)
+add_test(NAME cli.WrongOptionExitsTwo COMMAND ${expect_exit} 2 "bogus" $<TARGET_FILE:mocap> info --bogus x)
+add_test(NAME cli.UnknownCommandExitsTwo COMMAND ${expect_exit} 2 "frobnicate" $<TARGET_FILE:mocap> frobnicate)
+add_test(NAME cli.MissingFileExitsOne COMMAND ${expect_exit} 1 "no_such_file.json" $<TARGET_FILE:mocap> info no_such_file.json)

@@ -2,6 +2,7 @@
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include "apps/command.h"
 #include "core/error.h"
@@ -20,6 +21,16 @@ int main(int argc, char** argv) {
   for (const Command& command : Commands()) {
     CLI::App* sub = app.add_subcommand(command.name, command.summary);
     actions.emplace_back(sub, command.setup(*sub));
+  }
+  const auto is_command = [](const char* name) {
+    for (const Command& command : Commands()) {
+      if (std::string(command.name) == name) return true;
+    }
+    return false;
+  };
+  if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
+    std::cerr << "mocap: unknown command '" << argv[1] << "'; `mocap --help` lists the commands\n";
+    return kExitUsage;
   }
   try {
     app.parse(argc, argv);
