@@ -9,15 +9,24 @@ namespace {
 
 constexpr double kTolM = 1e-12;
 
+Joint MakeJoint(const std::string& name, int parent, JointType type, const Eigen::Vector3d& offset = {0, 0, 0}) {
+  Joint joint;
+  joint.name = name;
+  joint.parent = parent;
+  joint.type = type;
+  joint.offset_in_parent = offset;
+  return joint;
+}
+
 // A planar 3-joint arm: root (free) at the origin, a shoulder (ball) at the root, an elbow (hinge about z)
 // 0.3 m down the upper arm along +x, a hand end (fixed) 0.25 m further.
 KinematicModel Arm() {
   std::vector<Joint> joints(4);
-  joints[0] = {"root", -1, JointType::kFree};
-  joints[1] = {"shoulder", 0, JointType::kBall, {0, 0, 0}};
-  joints[2] = {"elbow", 1, JointType::kHinge, {0.3, 0, 0}};
+  joints[0] = MakeJoint("root", -1, JointType::kFree);
+  joints[1] = MakeJoint("shoulder", 0, JointType::kBall, {0, 0, 0});
+  joints[2] = MakeJoint("elbow", 1, JointType::kHinge, {0.3, 0, 0});
   joints[2].axes = {Eigen::Vector3d::UnitZ()};
-  joints[3] = {"hand", 2, JointType::kFixed, {0.25, 0, 0}};
+  joints[3] = MakeJoint("hand", 2, JointType::kFixed, {0.25, 0, 0});
   std::vector<Marker> markers = {{"ELB", 2, {0, 0.02, 0}}, {"HAND", 3, {0, 0, 0}}};
   return KinematicModel("arm", joints, markers);
 }
@@ -71,7 +80,7 @@ TEST(ForwardKinematics, ConfigurationSizesFollowJointTypes) {
 }
 
 TEST(ForwardKinematics, UniversalJointAppliesFirstAxisThenSecond) {
-  Joint joint{"wrist", 0, JointType::kUniversal};
+  Joint joint = MakeJoint("wrist", 0, JointType::kUniversal);
   joint.axes = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()};
   const double angles[2] = {0.4, -0.7};
   const Eigen::Quaterniond expected = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX())) *
@@ -81,21 +90,21 @@ TEST(ForwardKinematics, UniversalJointAppliesFirstAxisThenSecond) {
 
 TEST(KinematicModel, RejectsParentAfterChild) {
   std::vector<Joint> joints(2);
-  joints[0] = {"root", -1, JointType::kFree};
-  joints[1] = {"a", 1, JointType::kBall};
+  joints[0] = MakeJoint("root", -1, JointType::kFree);
+  joints[1] = MakeJoint("a", 1, JointType::kBall);
   EXPECT_THROW(KinematicModel("bad", joints), std::invalid_argument);
 }
 
 TEST(KinematicModel, RejectsHingeWithoutAxis) {
   std::vector<Joint> joints(2);
-  joints[0] = {"root", -1, JointType::kFree};
-  joints[1] = {"knee", 0, JointType::kHinge};
+  joints[0] = MakeJoint("root", -1, JointType::kFree);
+  joints[1] = MakeJoint("knee", 0, JointType::kHinge);
   EXPECT_THROW(KinematicModel("bad", joints), std::invalid_argument);
 }
 
 TEST(KinematicModel, RejectsMarkerOnMissingSegment) {
   std::vector<Joint> joints(1);
-  joints[0] = {"root", -1, JointType::kFree};
+  joints[0] = MakeJoint("root", -1, JointType::kFree);
   EXPECT_THROW(KinematicModel("bad", joints, {{"M", 3, {0, 0, 0}}}), std::invalid_argument);
 }
 

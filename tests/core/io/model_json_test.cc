@@ -12,17 +12,26 @@ namespace {
 
 using ::testing::HasSubstr;
 
+Joint MakeJoint(const std::string& name, int parent, JointType type, const Eigen::Vector3d& offset = {0, 0, 0}) {
+  Joint joint;
+  joint.name = name;
+  joint.parent = parent;
+  joint.type = type;
+  joint.offset_in_parent = offset;
+  return joint;
+}
+
 KinematicModel Leg() {
   std::vector<Joint> joints(4);
-  joints[0] = {"pelvis", -1, JointType::kFree};
+  joints[0] = MakeJoint("pelvis", -1, JointType::kFree);
   joints[0].capsule = Capsule{{-0.1, 0, 0}, {0.1, 0, 0}, 0.12};
-  joints[1] = {"hip_r", 0, JointType::kBall, {0.09, -0.07, 0}};
+  joints[1] = MakeJoint("hip_r", 0, JointType::kBall, {0.09, -0.07, 0});
   joints[1].limits_rad = {{-0.5, 2.0}, {-0.8, 0.6}, {-0.7, 0.7}};
-  joints[2] = {"knee_r", 1, JointType::kHinge, {0, -0.42, 0}};
+  joints[2] = MakeJoint("knee_r", 1, JointType::kHinge, {0, -0.42, 0});
   joints[2].axes = {Eigen::Vector3d::UnitX()};
   joints[2].limits_rad = {{-2.4, 0.05}};
   joints[2].rest_rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()));
-  joints[3] = {"ankle_r", 2, JointType::kUniversal, {0, -0.41, 0}};
+  joints[3] = MakeJoint("ankle_r", 2, JointType::kUniversal, {0, -0.41, 0});
   joints[3].axes = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()};
   std::vector<Marker> markers = {{"RASI", 0, {0.12, 0.05, 0.1}, 1, 0.014},
                                  {"RKNE", 2, {0.05, 0, 0}, 0.5, 0.01}};
