@@ -1,0 +1,211 @@
+#include "similarity/dtw_linear_memory.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "core/error.h"
+#include "similarity/dtw_kernel.h"
+
+namespace mocap {
+
+using internal::kInfinity;
+
+namespace {
+
+class DivideAndConquer {
+ public:
+  DivideAndConquer(const LocalCost& cost, const DtwWindow& window, const DtwStepWeights& w,
+                   const LinearMemoryDtwOptions& options, LinearMemoryDtwSummary& summary)
+      : cost_(cost),
+        window_(window),
+        w_(w),
+        options_(options),
+        summary_(summary),
+        prev_(window.cols + 1),
+        cur_(window.cols + 1),
+        next_b_(window.cols + 1),
+        next_c_(window.cols + 1),
+        row_b_(window.cols + 1),
+        row_c_(window.cols + 1) {}
+
+  // Appends the path from (i0, j0) to (i1, j1), with each cell's cost, to path_ and costs_.
+  void Solve(int i0, int j0, int i1, int j1, int depth) {
+    summary_.max_depth = std::max(summary_.max_depth, depth);
+    const std::int64_t box = static_cast<std::int64_t>(i1 - i0 + 1) * (j1 - j0 + 1);
+    if (i1 - i0 <= 1 || box <= options_.base_case_cells) {
+      BaseCase(i0, j0, i1, j1);
+      return;
+    }
+    const int mid = (i0 + i1) / 2;
+    Forward(i0, j0, mid, j1);       // prev_/cur_: F(mid, .) in cur_.
+    Backward(mid + 1, j0, i1, j1);  // row_b_: B(mid + 1, .), row_c_: c(mid + 1, .).
+    const int lo = Lo(mid, j0), hi = Hi(mid, j1), lo1 = Lo(mid + 1, j0), hi1 = Hi(mid + 1, j1);
+    double best = kInfinity;
+    int best_j = -1, best_j1 = -1;
+    // Larger j' first, the diagonal before the vertical step: strict improvement keeps the first on ties.
+    for (int jn = hi1; jn >= lo1; --jn) {
+      const double finish = row_c_[jn];
+      if (jn - 1 >= lo && jn - 1 <= hi) {
+        const double total = cur_[jn] + w_.diagonal * finish + row_b_[jn];  // cur_[jn] = F(mid, jn - 1).
+        if (total < best) best = total, best_j = jn - 1, best_j1 = jn;
+      }
+      if (jn >= lo && jn <= hi) {
+        const double total = cur_[jn + 1] + w_.vertical * finish + row_b_[jn];
+        if (total < best) best = total, best_j = jn, best_j1 = jn;
+      }
+    }
+    MOCAP_CHECK(best_j >= 0, "linear-memory DTW: no path crosses row " << mid << " (window not connected?)");
+    Solve(i0, j0, mid, best_j, depth + 1);
+    Solve(mid + 1, best_j1, i1, j1, depth + 1);
+  }
+
+  std::vector<PathCell> path_;
+  std::vector<double> costs_;
+
+ private:
+  int Lo(int i, int j0) const { return std::max(window_.first[i], j0); }
+  int Hi(int i, int j1) const { return std::min(window_.last[i], j1); }
+
+  // Costs of rows [r0, r1) over columns [c0, c1] into chunk_; returns the pointer for row i at absolute
+  // column 0.
+  void Fetch(int r0, int r1, int c0, int c1) {
+    chunk_r0_ = r0;
+    chunk_c0_ = c0;
+    chunk_width_ = c1 - c0 + 1;
+    chunk_.resize(static_cast<std::size_t>(r1 - r0) * chunk_width_);
+    cost_.Block(r0, r1, c0, c1 + 1, chunk_.data(), chunk_width_);
+    summary_.cost_cells_evaluated += static_cast<std::int64_t>(r1 - r0) * chunk_width_;
+  }
+  const double* Row(int i) const {
+    return chunk_.data() + static_cast<std::ptrdiff_t>(i - chunk_r0_) * chunk_width_ - chunk_c0_;
+  }
+  // Row pointer for any row, fetching chunks forward (rows ascending) or backward (descending).
+  const double* RowAscending(int i, int i_last, int j0, int j1) {
+    if (chunk_.empty() || i < chunk_r0_ || i >= chunk_r0_ + chunk_rows_) {
+      const int r1 = std::min(i_last + 1, i + options_.chunk_rows);
+      Fetch(i, r1, Lo(i, j0), Hi(r1 - 1, j1));
+      chunk_rows_ = r1 - i;
+    }
+    return Row(i);
+  }
+  const double* RowDescending(int i, int i_first, int j0, int j1) {
+    if (chunk_.empty() || i < chunk_r0_ || i >= chunk_r0_ + chunk_rows_) {
+      const int r0 = std::max(i_first, i - options_.chunk_rows + 1);
+      Fetch(r0, i + 1, Lo(r0, j0), Hi(i, j1));
+      chunk_rows_ = i + 1 - r0;
+    }
+    return Row(i);
+  }
+  void ResetChunk() { chunk_.clear(); }
+
+  // F over rows i0..i1 from (i0, j0); leaves row i1 in cur_ (shifted layout).
+  void Forward(int i0, int j0, int i1, int j1) {
+    ResetChunk();
+    const double* c = RowAscending(i0, i1, j0, j1);
+    internal::DtwFirstRow(c, cur_.data(), j0, Hi(i0, j1), w_, 0.0, nullptr);
+    for (int i = i0 + 1; i <= i1; ++i) {
+      std::swap(prev_, cur_);
+      const int lo = Lo(i, j0), hi = Hi(i, j1), prev_hi = Hi(i - 1, j1);
+      std::fill(prev_.begin() + std::min(prev_hi + 2, hi + 2), prev_.begin() + hi + 2, kInfinity);
+      internal::DtwRow(RowAscending(i, i1, j0, j1), prev_.data(), cur_.data(), lo, hi, w_, nullptr);
+    }
+  }
+
+  // B(i, j) = best cost after (i, j) to (i1, j1), over rows i1 down to i0; leaves row i0's B in row_b_ and
+  // its costs in row_c_ (absolute columns, +inf outside the row's range).
+  void Backward(int i0, int j0, int i1, int j1) {
+    ResetChunk();
+    // Row i1: horizontal steps only.
+    {
+      const double* c = RowDescending(i1, i0, j0, j1);
+      const int lo = Lo(i1, j0);
+      std::fill(row_b_.begin(), row_b_.end(), kInfinity);
+      std::fill(row_c_.begin(), row_c_.end(), kInfinity);
+      row_b_[j1] = 0;
+      row_c_[j1] = c[j1];
+      for (int j = j1 - 1; j >= lo; --j) {
+        row_c_[j] = c[j];
+        row_b_[j] = w_.horizontal * c[j + 1] + row_b_[j + 1];
+      }
+    }
+    for (int i = i1 - 1; i >= i0; --i) {
+      std::swap(next_b_, row_b_);
+      std::swap(next_c_, row_c_);
+      const double* c = RowDescending(i, i0, j0, j1);
+      const int lo = Lo(i, j0), hi = Hi(i, j1), next_lo = Lo(i + 1, j0), next_hi = Hi(i + 1, j1);
+      // Clear what the older row left in row_b_/row_c_ and bound the next row's range with +inf.
+      std::fill(row_b_.begin() + lo, row_b_.begin() + std::max(hi, next_hi) + 1, kInfinity);
+      std::fill(row_c_.begin() + lo, row_c_.begin() + std::max(hi, next_hi) + 1, kInfinity);
+      double right_b = kInfinity, right_c = kInfinity;  // B and c of (i, j + 1).
+      for (int j = hi; j >= lo; --j) {
+        const bool down = j >= next_lo && j <= next_hi, diag = j + 1 >= next_lo && j + 1 <= next_hi;
+        double best = down ? w_.vertical * next_c_[j] + next_b_[j] : kInfinity;
+        if (diag) best = std::min(best, w_.diagonal * next_c_[j + 1] + next_b_[j + 1]);
+        if (j < hi) best = std::min(best, w_.horizontal * right_c + right_b);
+        row_b_[j] = best;
+        row_c_[j] = c[j];
+        right_b = best;
+        right_c = c[j];
+      }
+    }
+  }
+
+  void BaseCase(int i0, int j0, int i1, int j1) {
+    const int rows = i1 - i0 + 1, width = j1 - j0 + 1;
+    Fetch(i0, i1 + 1, j0, j1);
+    std::vector<std::uint8_t> dirs(static_cast<std::size_t>(rows) * width);
+    auto dir_row = [&](int i) { return dirs.data() + static_cast<std::size_t>(i - i0) * width - j0; };
+    internal::DtwFirstRow(Row(i0), cur_.data(), j0, Hi(i0, j1), w_, 0.0, dir_row(i0) + j0);
+    for (int i = i0 + 1; i <= i1; ++i) {
+      std::swap(prev_, cur_);
+      const int lo = Lo(i, j0), hi = Hi(i, j1), prev_hi = Hi(i - 1, j1);
+      std::fill(prev_.begin() + std::min(prev_hi + 2, hi + 2), prev_.begin() + hi + 2, kInfinity);
+      internal::DtwRow(Row(i), prev_.data(), cur_.data(), lo, hi, w_, dir_row(i) + lo);
+    }
+    const DtwPath sub = internal::Backtrack(i1, j1, [&](int i, int j) { return dir_row(i)[j]; });
+    MOCAP_CHECK(sub.front() == (PathCell{i0, j0}), "linear-memory DTW: base case did not reach its start");
+    for (const PathCell& cell : sub) {
+      path_.push_back(cell);
+      costs_.push_back(Row(cell.a)[cell.b]);
+    }
+  }
+
+  const LocalCost& cost_;
+  const DtwWindow& window_;
+  DtwStepWeights w_;
+  LinearMemoryDtwOptions options_;
+  LinearMemoryDtwSummary& summary_;
+  std::vector<double> prev_, cur_, next_b_, next_c_, row_b_, row_c_;
+  std::vector<double> chunk_;
+  int chunk_r0_ = 0, chunk_c0_ = 0, chunk_rows_ = 0;
+  Eigen::Index chunk_width_ = 0;
+};
+
+}  // namespace
+
+DtwResult DtwLinearMemory(const LocalCost& cost, const DtwOptions& options,
+                          const LinearMemoryDtwOptions& linear_options, LinearMemoryDtwSummary* summary) {
+  MOCAP_CHECK(linear_options.base_case_cells >= 4 && linear_options.chunk_rows >= 1,
+              "linear-memory DTW: base_case_cells must be >= 4 and chunk_rows >= 1");
+  const DtwWindow window = MakeDtwWindow(cost.Rows(), cost.Cols(), options);
+  LinearMemoryDtwSummary local_summary;
+  DivideAndConquer solver(cost, window, options.step_weights, linear_options, local_summary);
+  solver.Solve(0, 0, window.rows - 1, window.cols - 1, 0);
+  for (double c : solver.costs_) {
+    MOCAP_CHECK(std::isfinite(c), "the local costs have non-finite entries (NaN or infinity in a motion?)");
+  }
+  DtwResult result;
+  result.path = std::move(solver.path_);
+  const DtwStepWeights& w = options.step_weights;
+  result.total_cost = solver.costs_[0];
+  for (std::size_t k = 1; k < result.path.size(); ++k) {
+    const int da = result.path[k].a - result.path[k - 1].a, db = result.path[k].b - result.path[k - 1].b;
+    result.total_cost += (da && db ? w.diagonal : da ? w.vertical : w.horizontal) * solver.costs_[k];
+  }
+  result.cost_per_path_cell = result.total_cost / static_cast<double>(result.path.size());
+  result.cost_per_frame_sum = result.total_cost / (window.rows + window.cols);
+  if (summary) *summary = local_summary;
+  return result;
+}
+
+}  // namespace mocap

@@ -1,0 +1,42 @@
+// similarity/dtw_linear_memory.h — the exact DTW path without the M x N matrices: divide and conquer in
+// linear memory (Hirschberg 1975, applied to DTW).
+//
+// Method. To find the optimal path from (i0, j0) to (i1, j1): a forward pass over rows i0..mid gives the best
+// cost F(mid, j) of reaching each cell of row mid; a backward pass over rows i1..mid+1 gives the best cost
+// B(mid+1, j') of finishing from each cell of row mid+1 (not counting that cell). The optimal path leaves row
+// mid at the step (mid, j) -> (mid+1, j'), j' in {j, j+1}, minimising F + w(step) c(mid+1, j') + B; the two
+// halves are solved recursively. Small subproblems (at most base_case_cells) are solved with the full DTW and
+// its backtrack. Costs come from a LocalCost by blocks of rows, so the cost matrix is never stored: memory is
+// O(M + N + base_case_cells). Each level evaluates the costs of its subproblems once (forward or backward
+// half) and the areas about halve from level to level, so every cell's cost is evaluated about twice in
+// total: the price of linear memory is mostly those extra cost evaluations.
+//
+// Exactness: the path is optimal and its cost equals Dtw()'s. When the optimal path is unique it is Dtw()'s
+// path; with ties (equal-cost alternatives), both pick an optimal path and the rule at a split (larger j'
+// first, then the diagonal step) approximates the backtrack's tie-break, so the paths may differ while their
+// costs agree.
+#pragma once
+
+#include <cstdint>
+
+#include "similarity/cost_matrix.h"
+#include "similarity/dtw.h"
+
+namespace mocap {
+
+struct LinearMemoryDtwOptions {
+  std::int64_t base_case_cells = 1 << 16;  // Subproblems up to this bounding-box size use the full DTW.
+  int chunk_rows = 32;                     // Rows of costs requested from the LocalCost at a time.
+};
+
+struct LinearMemoryDtwSummary {
+  std::int64_t cost_cells_evaluated = 0;  // Sum of block areas requested from the LocalCost.
+  int max_depth = 0;
+};
+
+// Same result as Dtw(full matrix, options) (see above); options.constraint is honoured.
+DtwResult DtwLinearMemory(const LocalCost& cost, const DtwOptions& options = {},
+                          const LinearMemoryDtwOptions& linear_options = {},
+                          LinearMemoryDtwSummary* summary = nullptr);
+
+}  // namespace mocap

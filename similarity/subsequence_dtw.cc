@@ -1,0 +1,60 @@
+#include "similarity/subsequence_dtw.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "core/error.h"
+#include "similarity/dtw_kernel.h"
+
+namespace mocap {
+
+using internal::kInfinity;
+
+void SubsequenceDtwOptions::Check() const {
+  step_weights.Check();
+  MOCAP_CHECK(num_matches >= 1, "num_matches must be >= 1, got " << num_matches);
+}
+
+SubsequenceDtwResult SubsequenceDtw(const CostMatrix& cost, const SubsequenceDtwOptions& options) {
+  options.Check();
+  MOCAP_CHECK(cost.rows() > 0 && cost.cols() > 0,
+              "empty cost matrix (" << cost.rows() << " x " << cost.cols() << ")");
+  MOCAP_CHECK(cost.allFinite(), "the cost matrix has non-finite entries (NaN or infinity in a motion?)");
+  const int rows = static_cast<int>(cost.rows()), cols = static_cast<int>(cost.cols());
+  std::vector<std::uint8_t> dirs(static_cast<std::size_t>(rows) * cols, internal::kStart);
+  std::vector<double> prev(cols + 1, kInfinity), cur(cols + 1, kInfinity);
+  for (int n = 0; n < cols; ++n) cur[n + 1] = cost(0, n);  // Free start: every cell of row 0 starts a path.
+  for (int i = 1; i < rows; ++i) {
+    std::swap(prev, cur);
+    internal::DtwRow(cost.row(i).data(), prev.data(), cur.data(), 0, cols - 1, options.step_weights,
+                     dirs.data() + static_cast<std::size_t>(i) * cols);
+  }
+  SubsequenceDtwResult result;
+  result.matching_function = Eigen::Map<const Eigen::VectorXd>(cur.data() + 1, cols);
+  std::vector<int> order(cols);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int x, int y) { return result.matching_function[x] < result.matching_function[y]; });
+  std::vector<bool> taken(cols, false);
+  for (int end : order) {
+    if (static_cast<int>(result.matches.size()) >= options.num_matches) break;
+    if (taken[end]) continue;
+    DtwPath path = internal::Backtrack(
+        rows - 1, end, [&](int i, int j) { return dirs[static_cast<std::size_t>(i) * cols + j]; });
+    const int start = path.front().b;
+    bool overlaps = false;
+    for (int n = start; n <= end && !overlaps; ++n) overlaps = taken[n];
+    if (overlaps) continue;
+    for (int n = start; n <= end; ++n) taken[n] = true;
+    SubsequenceMatch match;
+    match.start = start;
+    match.end = end;
+    match.cost = result.matching_function[end];
+    match.cost_per_path_cell = match.cost / static_cast<double>(path.size());
+    match.path = std::move(path);
+    result.matches.push_back(std::move(match));
+  }
+  return result;
+}
+
+}  // namespace mocap
