@@ -27,5 +27,6 @@ const std::vector<Command>& Commands();
 
 // One factory per command, defined in the command's own file (apps/<name>_command.cc).
 Command InfoCommand();
+Command SimulateCommand();
 
 }  // namespace mocap::apps
