@@ -108,43 +108,37 @@ class PointCloudCost : public LocalCost {
     MOCAP_CHECK(0 <= i0 && i0 <= i1 && i1 <= Rows() && 0 <= j0 && j0 <= j1 && j1 <= Cols(),
                 "block out of range");
     if (i0 == i1 || j0 == j1) return;
-    const int span = 2 * rho_, rows = i1 - i0 + span, cols = j1 - j0 + span;
-    CostMatrix g1(rows, cols), g2(rows, cols), g3(rows, cols);
+    const int span = 2 * rho_, rows = i1 - i0 + span, cols = j1 - j0 + span, width = j1 - j0;
+    // G with a zero first row and column, so that after the diagonal running sums the window (r..r+span,
+    // k..k+span) of the products is G(r + span + 1, k + span + 1) - G(r, k), with no edge cases.
+    CostMatrix g1 = CostMatrix::Zero(rows + 1, cols + 1), g2 = CostMatrix::Zero(rows + 1, cols + 1),
+               g3 = CostMatrix::Zero(rows + 1, cols + 1);
     const auto lhs_xz = a_.xz_weighted.middleRows(i0, rows);
-    g1.noalias() = lhs_xz * b_.xz.middleRows(j0, cols).transpose();
-    g2.noalias() = lhs_xz * b_.zx_negated.middleRows(j0, cols).transpose();
-    g3.noalias() = a_.y_weighted.middleRows(i0, rows) * b_.y.middleRows(j0, cols).transpose();
+    g1.bottomRightCorner(rows, cols).noalias() = lhs_xz * b_.xz.middleRows(j0, cols).transpose();
+    g2.bottomRightCorner(rows, cols).noalias() = lhs_xz * b_.zx_negated.middleRows(j0, cols).transpose();
+    g3.bottomRightCorner(rows, cols).noalias() =
+        a_.y_weighted.middleRows(i0, rows) * b_.y.middleRows(j0, cols).transpose();
     DiagonalRunningSums(g1);
     DiagonalRunningSums(g2);
     DiagonalRunningSums(g3);
     const double inv_w = 1 / window_weight_;
+    const auto xb = b_.xbar.segment(j0, width).array(), zb = b_.zbar.segment(j0, width).array();
+    const Eigen::ArrayXd self_b = b_.self_y.segment(j0, width).array() +
+                                  b_.self_xz.segment(j0, width).array() - (xb * xb + zb * zb) * inv_w;
+    Eigen::ArrayXd s1(width), s2(width), s3(width), big_a(width), big_b(width);
     for (int m = i0; m < i1; ++m) {
       const int r = m - i0;
       const double xa = a_.xbar[m], za = a_.zbar[m];
       const double self_a = a_.self_y[m] + a_.self_xz[m] - (xa * xa + za * za) * inv_w;
-      const double* s1_end = g1.row(r + span).data() + span;
-      const double* s2_end = g2.row(r + span).data() + span;
-      const double* s3_end = g3.row(r + span).data() + span;
-      // The window's start is one step before along the diagonal; absent (0) in row 0 or column 0.
-      const double* s1_before = r > 0 ? g1.row(r - 1).data() - 1 : nullptr;
-      const double* s2_before = r > 0 ? g2.row(r - 1).data() - 1 : nullptr;
-      const double* s3_before = r > 0 ? g3.row(r - 1).data() - 1 : nullptr;
-      double* row_out = out + static_cast<Eigen::Index>(r) * stride;
-      for (int k = 0; k < j1 - j0; ++k) {
-        const int n = j0 + k;
-        double s1 = s1_end[k], s2 = s2_end[k], s3 = s3_end[k];
-        if (s1_before && k > 0) {
-          s1 -= s1_before[k];
-          s2 -= s2_before[k];
-          s3 -= s3_before[k];
-        }
-        const double xb = b_.xbar[n], zb = b_.zbar[n];
-        const double self_b = b_.self_y[n] + b_.self_xz[n] - (xb * xb + zb * zb) * inv_w;
-        const double big_a = s1 - (xa * xb + za * zb) * inv_w;
-        const double big_b = s2 - (xa * zb - xb * za) * inv_w;
-        const double value = self_a + self_b - 2 * s3 - 2 * std::sqrt(big_a * big_a + big_b * big_b);
-        row_out[k] = options_.Normalize(value);
-      }
+      s1 = g1.row(r + span + 1).segment(span + 1, width).array() - g1.row(r).head(width).array();
+      s2 = g2.row(r + span + 1).segment(span + 1, width).array() - g2.row(r).head(width).array();
+      s3 = g3.row(r + span + 1).segment(span + 1, width).array() - g3.row(r).head(width).array();
+      big_a = s1 - (xa * xb + za * zb) * inv_w;
+      big_b = s2 - (xa * zb - xb * za) * inv_w;
+      Eigen::Map<Eigen::ArrayXd> row_out(out + static_cast<Eigen::Index>(r) * stride, width);
+      row_out = (self_a + self_b - 2 * s3 - 2 * (big_a.square() + big_b.square()).sqrt()).max(0.0);
+      if (options_.divide_by_window_size) row_out /= 2 * rho_ + 1;
+      if (options_.square_root) row_out = row_out.sqrt();
     }
   }
 

@@ -13,41 +13,34 @@
 namespace mocap::internal {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
-inline constexpr std::uint8_t kFromDiagonal = 0, kFromVertical = 1, kFromHorizontal = 2, kStart = 3;
+inline constexpr std::uint8_t kFromDiagonal = 0, kFromVertical = 1, kFromHorizontal = 2, kStart = 4;
 
 // Row i over columns [lo, hi]. c[j] = cost(i, j) (absolute column index). prev holds row i-1 (shifted), +inf
 // at every index in [lo, hi + 1] outside row i-1's range. Writes cur[lo .. hi + 1] (cur[lo] = +inf) and, when
-// dir is not null, dir[j - lo]. Pass 1 (vectorisable) takes the better of diagonal and vertical (diagonal on
-// ties), pass 2 (serial) the horizontal step when strictly better.
+// dir is not null, dir[j - lo]: bit 0 set when the vertical step beat the diagonal one, bit 1 set when the
+// horizontal step beat both (so 0 = diagonal, 1 = vertical, 2 or 3 = horizontal). One pass, branch-free: the
+// only serial dependency is D(i, j-1) -> D(i, j) through one add and one min.
 inline void DtwRow(const double* __restrict c, const double* __restrict prev, double* __restrict cur, int lo,
                    int hi, const DtwStepWeights& w, std::uint8_t* __restrict dir) {
   const double wd = w.diagonal, wv = w.vertical, wh = w.horizontal;
   cur[lo] = kInfinity;
+  double left = kInfinity;
   if (dir) {
     for (int j = lo; j <= hi; ++j) {
-      const double diag = prev[j] + wd * c[j], vert = prev[j + 1] + wv * c[j];
-      const bool take_diag = diag <= vert;
-      cur[j + 1] = take_diag ? diag : vert;
-      dir[j - lo] = take_diag ? kFromDiagonal : kFromVertical;
-    }
-    double left = kInfinity;
-    for (int j = lo; j <= hi; ++j) {
-      const double h = left + wh * c[j];
-      const double t = cur[j + 1];
-      const bool take_h = h < t;
+      const double cj = c[j];
+      const double diag = prev[j] + wd * cj, vert = prev[j + 1] + wv * cj, h = left + wh * cj;
+      const bool take_vert = vert < diag;  // Diagonal on ties.
+      const double t = take_vert ? vert : diag;
+      const bool take_h = h < t;  // Horizontal only when strictly better.
       left = take_h ? h : t;
       cur[j + 1] = left;
-      dir[j - lo] = take_h ? kFromHorizontal : dir[j - lo];
+      dir[j - lo] = static_cast<std::uint8_t>(take_vert | (take_h << 1));
     }
   } else {
     for (int j = lo; j <= hi; ++j) {
-      const double diag = prev[j] + wd * c[j], vert = prev[j + 1] + wv * c[j];
-      cur[j + 1] = diag <= vert ? diag : vert;
-    }
-    double left = kInfinity;
-    for (int j = lo; j <= hi; ++j) {
-      const double h = left + wh * c[j];
-      const double t = cur[j + 1];
+      const double cj = c[j];
+      const double diag = prev[j] + wd * cj, vert = prev[j + 1] + wv * cj, h = left + wh * cj;
+      const double t = vert < diag ? vert : diag;
       left = h < t ? h : t;
       cur[j + 1] = left;
     }
@@ -76,12 +69,12 @@ DtwPath Backtrack(int end_i, int end_j, DirOf dir_of) {
     path.push_back({i, j});
     const std::uint8_t d = dir_of(i, j);
     if (d == kStart) break;
-    if (d == kFromDiagonal) {
-      --i;
+    if (d & kFromHorizontal) {
       --j;
-    } else if (d == kFromVertical) {
+    } else if (d & kFromVertical) {
       --i;
     } else {
+      --i;
       --j;
     }
   }
