@@ -28,5 +28,8 @@ const std::vector<Command>& Commands();
 // One factory per command, defined in the command's own file (apps/<name>_command.cc).
 Command InfoCommand();
 Command SimulateCommand();
+Command CompareCommand();
+Command SelfsimCommand();
+Command BenchCommand();
 
 }  // namespace mocap::apps

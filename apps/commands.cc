@@ -6,6 +6,9 @@ const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       InfoCommand(),
       SimulateCommand(),
+      CompareCommand(),
+      SelfsimCommand(),
+      BenchCommand(),
   };
   return commands;
 }

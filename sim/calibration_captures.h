@@ -1,10 +1,10 @@
 // sim/calibration_captures.h — the calibration objects of a capture session, as moving 3-D points that go
 // through the same observation synthesis as the subject's markers.
 //
-// Wand wave: a rigid wand with collinear markers at distances `marker_positions_m` from its first marker, its
-// midpoint following a Lissajous path through the capture volume,
-//   centre(t) = volume centre + half extent .* sin(2 pi k_i t / T + phi_i),  k = (2, 3, 5) / 2 * (1 + 0.1
-//   u_i),
+// Wand wave: a rigid wand with collinear markers at distances `marker_positions_m` from its first marker,
+// its midpoint following a Lissajous path through the capture volume,
+//   centre(t) = volume centre + half extent .* sin(2 pi k_i t / T + phi_i),
+//   k = (2, 3, 5) / 2 * (1 + 0.1 u_i),
 // (T the take's duration, u_i and phi_i random) so that a take of a few seconds sweeps the whole volume, and
 // its direction turning smoothly: azimuth 2 pi (1.5 t / T) + phi, elevation 0.7 sin(2 pi 2 t / T + phi').
 // L-frame: markers at fixed points of the floor frame (default (0,0,0), (0.2,0,0), (0.6,0,0) on the long arm

@@ -96,7 +96,8 @@ void WriteMotionCsv(const fs::path& dir, const Motion& motion) {
 }
 
 void WriteBlobTruth(const fs::path& dir, const SynthesizedTake& st,
-                    const std::vector<std::string>& point_names) {
+                    const std::vector<std::string>& point_names,
+                    const std::vector<std::string>& segment_names) {
   std::string blobs = "frame,camera,x_px,y_px,kind,markers,true_x_px,true_y_px,reflection\n";
   for (std::size_t i = 0; i < st.blobs.size(); ++i) {
     const Observation2d& o = st.take.observations[i];
@@ -113,7 +114,7 @@ void WriteBlobTruth(const fs::path& dir, const SynthesizedTake& st,
   for (const HiddenTruth& h : st.hidden) {
     hidden += std::to_string(h.frame) + "," + st.take.cameras[h.camera] + "," + point_names[h.point] + "," +
               HiddenReasonName(h.reason) + "," +
-              (h.occluder_segment >= 0 ? std::to_string(h.occluder_segment) : "") + "\n";
+              (h.occluder_segment >= 0 ? segment_names.at(h.occluder_segment) : "") + "\n";
   }
   WriteFileAtomically(dir / "hidden.csv", hidden);
 }
@@ -294,7 +295,7 @@ CaptureSummary RunCapture(const Scenario& s, const std::string& out_dir, const C
     SynthesizedTake st = synth.Finish();
     WriteTake(take_dir.string(), st.take);
     WriteMarkersCsv((take_dir / "truth" / "markers.csv").string(), truth);
-    WriteBlobTruth(take_dir / "truth", st, track.names);
+    WriteBlobTruth(take_dir / "truth", st, track.names, {});
     VisibilityWarnings(what, st, track.names, static_cast<int>(track.names.size()), &warnings);
     json r = {{"num_frames", st.take.num_frames},
               {"num_observations", st.take.observations.size()},
@@ -385,7 +386,7 @@ CaptureSummary RunCapture(const Scenario& s, const std::string& out_dir, const C
     WriteMotionCsv(truth_dir, motion);
     WriteBvh((truth_dir / "motion.bvh").string(), model, motion);
     WriteModelJson((truth_dir / "model.json").string(), model);
-    WriteBlobTruth(truth_dir, st, model.MarkerNames());
+    WriteBlobTruth(truth_dir, st, model.MarkerNames(), model.JointNames());
     VisibilityWarnings(where, st, model.MarkerNames(), model.NumMarkers(), &warnings);
     if (s.images.enabled) RenderImages(s, options, rig, st, take_dir / "images", stream);
     if (m.type == "warp") {

@@ -40,8 +40,8 @@ Motion SampleMotion(const Motion& a, const std::vector<double>& a_frames);
 Motion RotateTranslate(const Motion& motion, double yaw_deg, const Eigen::Vector3d& translation_m);
 
 // Uniform scale of a subject: every joint offset, capsule (end points and radius) and marker offset times
-// `scale` (marker diameters unchanged). The motion's root positions scale with it (ScaleMotion); rotations do
-// not.
+// `scale` (marker diameters unchanged). The motion's root positions scale with it (ScaleMotion); rotations
+// do not.
 KinematicModel ScaleModel(const KinematicModel& model, double scale);
 Motion ScaleMotion(const Motion& motion, double scale);
 
@@ -51,10 +51,9 @@ Motion HoldFrame(const Motion& motion, int frame, double duration_s);
 // A range-of-motion take for subject calibration: from the pose of base frame 0, each listed joint (all
 // non-root, non-fixed joints when the list is empty) is exercised about each of its axes in turn (ball: the
 // x, y and z rotation-vector components; hinge and universal: their axes), one smooth excursion per axis
-// lasting seconds_per_axis: 0 -> fraction * upper limit -> fraction * lower limit -> 0. Joints without limits
-// use
-// +-default_limit_deg. The result is put on the floor (PlaceOnFloor). An unknown joint name, or the root,
-// throws std::invalid_argument naming it.
+// lasting seconds_per_axis: 0 -> fraction * upper limit -> fraction * lower limit -> 0. Joints without
+// limits use +-default_limit_deg. The result is put on the floor (PlaceOnFloor). An unknown joint name, or
+// the root, throws std::invalid_argument naming it.
 struct RangeOfMotionOptions {
   std::vector<std::string> joints;
   double seconds_per_axis = 0.8;

@@ -4,33 +4,27 @@
 //
 // Per camera and frame, in this order:
 //  1. Projection with the camera's distortion (core/camera.h). A point less than near_m in front of the
-//  camera is
-//     dropped as kBehind; one whose pixel is outside the image, or whose undistorted direction lies more than
-//     20% beyond the image's field of view (where the distortion polynomial can fold back into the image), as
-//     kOutside.
+//     camera is dropped as kBehind; one whose pixel is outside the image, or whose undistorted direction lies
+//     more than 20% beyond the image's field of view (where the distortion polynomial can fold back into the
+//     image), as kOutside.
 //  2. Self-occlusion (occlusion = true): the segment from the camera centre to the point passes within an
-//  occluder
-//     capsule's radius -> kOccluded, with the occluding segment. A capsule that contains the point does not
-//     occlude it (markers sit on the skin of their own segment's capsule; a marker pushed inside stays
-//     visible).
+//     occluder capsule's radius -> kOccluded, with the occluding segment. A capsule that contains the point
+//     does not occlude it (markers sit on the skin of their own segment's capsule; a marker pushed inside
+//     stays visible).
 //  3. Merging (merging = true): a blob's image diameter is max(min_blob_diameter_px, fx * diameter / depth);
-//  two
-//     blobs closer than the mean of their diameters merge (transitively) into one blob at the centroid of
-//     their true pixels weighted by blob area (diameter squared). The truth lists every point of a merged
+//     two blobs closer than the mean of their diameters merge (transitively) into one blob at the centroid
+//     of their true pixels weighted by blob area (diameter squared). The truth lists every point of a merged
 //     blob.
 //  4. Drop-out: each remaining blob is lost with probability dropout_rate (kDropped for each of its points).
-//  5. Centroid noise: independent N(0, noise_px^2) on x and y of every blob (none when noise_px = 0: the blob
-//  is then
-//     exactly the projection).
+//  5. Centroid noise: independent N(0, noise_px^2) on x and y of every blob (none when noise_px = 0: the
+//     blob is then exactly the projection).
 //  6. Ghosts: Poisson(ghost_rate) random false blobs per camera and frame, uniform over the image; and
-//  reflections:
-//     Poisson(reflection_rate) new reflections per camera and frame, each at a uniform random pixel,
-//     persisting for a uniform integer number of frames in [reflection_min_frames, reflection_max_frames],
-//     with the centroid noise.
+//     reflections: Poisson(reflection_rate) new reflections per camera and frame, each at a uniform random
+//     pixel, persisting for a uniform integer number of frames in [reflection_min_frames,
+//     reflection_max_frames], with the centroid noise.
 //  7. The blobs of each camera and frame are shuffled, so the order in obs.csv says nothing about identity.
 // Randomness: four streams per take (see sim/random.h): "<stream>/dropout", "<stream>/noise",
-// "<stream>/ghosts",
-// "<stream>/shuffle", where <stream> names the take (e.g. "take/walk_fast").
+// "<stream>/ghosts" and "<stream>/shuffle", where <stream> names the take (e.g. "take/walk_fast").
 #pragma once
 
 #include <array>

@@ -10,10 +10,10 @@
 //   "subject": {"model": "data/models/fullbody.json", "height_scale": 1, "segment_length_variation": 0.1,
 //               "marker_offset_variation_m": 0.02, "soft_tissue_amplitude_m": 0,
 //               "soft_tissue_frequency_hz": 1.5},
-//   "rig": {"file": "", "num_cameras": 12, "rings": [{"radius_m", "height_m", "fraction"}], "aim_point_m":
-//   [x,y,z],
-//           "aim_jitter_m", "azimuth_jitter_deg", "image_size_px": [w, h], "fx_px": [lo, hi],
-//           "aspect_jitter", "principal_offset_px": [lo, hi], "k1": [lo, hi], "k2", "p1", "p2", "k3"},
+//   "rig": {"file": "", "num_cameras": 12, "rings": [{"radius_m", "height_m", "fraction"}],
+//           "aim_point_m": [x,y,z], "aim_jitter_m", "azimuth_jitter_deg", "image_size_px": [w, h],
+//           "fx_px": [lo, hi], "aspect_jitter", "principal_offset_px": [lo, hi], "k1": [lo, hi], "k2", "p1",
+//           "p2", "k3"},
 //   "volume": {"min_m": [x,y,z], "max_m": [x,y,z]},          capture volume, for the rig checks and the wand
 //   "observation": {"noise_px", "dropout_rate", "occlusion", "merging", "min_blob_diameter_px", "ghost_rate",
 //                   "reflection_rate", "reflection_min_frames", "reflection_max_frames", "near_m"},
@@ -25,24 +25,24 @@
 // }
 // MOTION is {"type": T, ...parameters of T...} with T one of
 //   static, walk, hops, jumping_jacks, steps_in_place, squats, knee_to_elbow, arm_circles
-//   (procedural_motions.h), rom                 {"joints": [...], "seconds_per_axis", "fraction_of_limits",
-//   "default_limit_deg"}, from the
-//                       static pose,
-//   sequence            {"parts": [MOTION, ...], "blend_s": 0.25},
-//   warp                {"of": "<earlier take>", "duration_ratio", "wiggle", "cycles"}: take B = that take
-//   warped
-//                       (writes pairs/<of>__<this>/warp.csv),
-//   file                {"path": "x.bvh" | "x.amc", "skeleton": "x.asf", "markerset":
-//   "data/markersets/cmu.json",
-//                        "first_frame": 0, "num_frames": -1}: the file's skeleton and motion, markers from
-//                        the set.
+//              the procedural motions, parameters as in procedural_motions.h;
+//   rom        {"joints": [...], "seconds_per_axis", "fraction_of_limits", "default_limit_deg"}, from the
+//              static pose;
+//   sequence   {"parts": [MOTION, ...], "blend_s": 0.25};
+//   warp       {"of": "<earlier take>", "duration_ratio", "wiggle", "cycles"}: take B = that take warped
+//              (writes pairs/<of>__<this>/warp.csv);
+//   file       {"path": "x.bvh" | "x.amc", "skeleton": "x.asf", "markerset": "data/markersets/cmu.json",
+//              "first_frame": 0, "num_frames": -1}: the file's skeleton and motion, resampled to the
+//              scenario's frame rate, with the markers and capsules of the marker set (sim/capture.h).
+// Files start from the option structs' defaults (no noise, the template subject); the built-ins add a lab
+// observation model (noise 0.2 px, drop-out 0.2%, 0.02 ghosts and 0.001 new reflections per camera frame)
+// and a varied subject (segment lengths +-10%, marker offsets up to 2 cm).
 // A take's yaw_deg, translation_m and scale are applied last (motion_modifiers.h); scale != 1 also scales the
 // take's model. Relative paths are looked up next to the scenario file, then in the working folder, then in
 // the source tree (MOCAP_SOURCE_DIR), so built-in scenarios find data/.
 //
 // Errors: mocap::Error naming the source and the JSON path ("scenario.json:takes[2].motion.type: unknown
-// motion type 'wlak' (expected ...)"), also for unknown keys, so a typo never silently falls back to a
-// default.
+// motion type 'wlak' (expected ...)"), also for unknown keys, so a typo never falls back to a default.
 #pragma once
 
 #include <cstdint>

@@ -12,11 +12,11 @@
 // radially out so that its centre lies one marker radius (plus 1 mm) outside the capsule surface: markers sit
 // on the skin.
 //
-// Soft tissue. With soft_tissue_amplitude_m > 0 every marker moves smoothly relative to its segment:
-//   offset_i(t) = A * (sin(2 pi f_i t + phi_ix), sin(2 pi f_i t + phi_iy), sin(2 pi f_i t + phi_iz))  in the
-//   segment
-// frame, f_i = soft_tissue_frequency_hz * uniform[0.8, 1.2], phases uniform in [0, 2 pi). The model keeps the
-// mean (artefact-free) offsets; SkinMarkerPositions adds the artefact.
+// Soft tissue. With soft_tissue_amplitude_m > 0 every marker moves smoothly relative to its segment, in the
+// segment frame:
+//   offset_i(t) = A * (sin(2 pi f_i t + phi_ix), sin(2 pi f_i t + phi_iy), sin(2 pi f_i t + phi_iz)),
+// f_i = soft_tissue_frequency_hz * uniform[0.8, 1.2], phases uniform in [0, 2 pi). The model keeps the mean
+// (artefact-free) offsets; SkinMarkerPositions adds the artefact.
 #pragma once
 
 #include <cstdint>

@@ -1,0 +1,364 @@
+#include "sim/capture.h"
+
+#include <filesystem>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/forward_kinematics.h"
+#include "core/io/bvh.h"
+#include "core/io/c3d.h"
+#include "core/io/csv.h"
+#include "core/io/file_util.h"
+#include "core/io/json_util.h"
+#include "core/io/markers_csv.h"
+#include "core/io/model_json.h"
+#include "core/io/motion_file.h"
+#include "core/io/rig_json.h"
+#include "core/io/take_io.h"
+#include "tests/testing/test_data.h"
+
+namespace mocap::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A small session: 4 cameras, short takes, every effect of the observation model switched on.
+json SmallScenario() {
+  return {{"seed", 5},
+          {"subject", {{"segment_length_variation", 0.1}, {"marker_offset_variation_m", 0.02}}},
+          {"rig", {{"num_cameras", 4}, {"image_size_px", {640, 480}}, {"fx_px", {480, 520}}}},
+          {"observation",
+           {{"noise_px", 0.2}, {"dropout_rate", 0.01}, {"ghost_rate", 0.1}, {"reflection_rate", 0.01}}},
+          {"wand", {{"num_frames", 20}}},
+          {"lframe", {{"num_frames", 2}}},
+          {"takes",
+           {{{"name", "walk_a"}, {"motion", {{"type", "walk"}, {"num_steps", 2}}}},
+            {{"name", "walk_b"},
+             {"motion", {{"type", "warp"}, {"of", "walk_a"}, {"duration_ratio", 1.2}}},
+             {"yaw_deg", 30},
+             {"translation_m", {0.3, 0, -0.2}}}}}};
+}
+
+CaptureOptions Quiet() {
+  CaptureOptions options;
+  options.show_progress = false;
+  return options;
+}
+
+CaptureSummary Simulate(const json& scenario, const fs::path& dir) {
+  return RunCapture(ScenarioFromJson(scenario, "test", ""), dir.string(), Quiet());
+}
+
+// angles.csv + root.csv as a Motion on the model.
+Motion ReadTruthMotion(const fs::path& truth, const KinematicModel& model, double rate) {
+  CsvReader root((truth / "root.csv").string());
+  std::vector<Eigen::Vector3d> positions;
+  while (root.Next()) positions.emplace_back(root.Double(1), root.Double(2), root.Double(3));
+  Motion motion(model.JointNames(), static_cast<int>(positions.size()), rate);
+  for (int f = 0; f < motion.NumFrames(); ++f) motion.RootPositionInWorld(f) = positions[f];
+  CsvReader angles((truth / "angles.csv").string());
+  while (angles.Next()) {
+    const int f = angles.Int(0);
+    const int j = *model.JointIndex(std::string(angles.Field(1)));
+    motion.LocalRotation(f, j) =
+        Eigen::Quaterniond(angles.Double(2), angles.Double(3), angles.Double(4), angles.Double(5));
+  }
+  return motion;
+}
+
+TEST(Capture, TruthMarkersAreForwardKinematicsOfTheTruthAngles) {
+  const fs::path dir = testing::ScratchDir("out");
+  Simulate(SmallScenario(), dir);
+  constexpr double kMaxErrorM = 1e-9;
+  for (const char* take : {"walk_a", "walk_b"}) {
+    const fs::path truth = dir / "takes" / take / "truth";
+    const KinematicModel model = ReadModelJson((truth / "model.json").string());
+    const Motion motion = ReadTruthMotion(truth, model, 120);
+    const MarkerTrajectories markers = ReadMarkersCsv((truth / "markers.csv").string(), 120);
+    ASSERT_EQ(markers.NumFrames(), motion.NumFrames());
+    ASSERT_EQ(markers.NumMarkers(), 40);
+    for (int f = 0; f < motion.NumFrames(); ++f) {
+      const auto fk = MarkerPositionsInWorld(model, SegmentPosesInWorld(model, motion, f));
+      for (int i = 0; i < model.NumMarkers(); ++i) {
+        const auto& sample = markers.At(f, *markers.IndexOf(model.marker(i).name));
+        ASSERT_TRUE(sample.has_value());
+        ASSERT_LT((sample->position_in_world - fk[i]).norm(), kMaxErrorM) << take << " frame " << f;
+      }
+    }
+  }
+  // The subject is not the template.
+  const KinematicModel subject = ReadModelJson((dir / "truth/model.json").string());
+  const KinematicModel templ = ReadModelJson((testing::SourceRoot() / "data/models/fullbody.json").string());
+  EXPECT_NE(subject.joint(*subject.JointIndex("l_knee")).offset_in_parent,
+            templ.joint(*templ.JointIndex("l_knee")).offset_in_parent);
+}
+
+TEST(Capture, SameSeedGivesByteIdenticalOutput) {
+  const fs::path a = testing::ScratchDir("a"), b = testing::ScratchDir("b");
+  json scenario = SmallScenario();
+  scenario["takes"].erase(1);
+  Simulate(scenario, a);
+  Simulate(scenario, b);
+  int files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(a)) {
+    if (!entry.is_regular_file()) continue;
+    const fs::path relative = fs::relative(entry.path(), a);
+    ASSERT_TRUE(fs::exists(b / relative)) << relative;
+    if (relative == "report.json") {
+      json ra = ReadJsonFile(entry.path().string()), rb = ReadJsonFile((b / relative).string());
+      ra.erase("elapsed_s"), rb.erase("elapsed_s");
+      EXPECT_EQ(ra, rb);
+    } else {
+      EXPECT_EQ(ReadFileToString(entry.path()), ReadFileToString(b / relative)) << relative;
+    }
+    ++files;
+  }
+  EXPECT_EQ(files, 24);  // 4 top-level and truth files, 5 per calibration take, 10 for the take.
+  // Another seed gives other blobs.
+  scenario["seed"] = 6;
+  const fs::path c = testing::ScratchDir("c");
+  Simulate(scenario, c);
+  EXPECT_NE(ReadFileToString(a / "takes/walk_a/obs.csv"), ReadFileToString(c / "takes/walk_a/obs.csv"));
+}
+
+TEST(Capture, WarpCsvIsMonotoneAndMatchesTakeB) {
+  const fs::path dir = testing::ScratchDir("out");
+  Simulate(SmallScenario(), dir);
+  CsvReader warp((dir / "pairs/walk_a__walk_b/warp.csv").string());
+  std::vector<double> a_frame;
+  while (warp.Next()) {
+    EXPECT_EQ(warp.Int(0), static_cast<int>(a_frame.size()));
+    a_frame.push_back(warp.Double(1));
+  }
+  for (std::size_t b = 1; b < a_frame.size(); ++b) ASSERT_GT(a_frame[b], a_frame[b - 1]);
+  const KinematicModel model = ReadModelJson((dir / "takes/walk_a/truth/model.json").string());
+  const Motion a = ReadTruthMotion(dir / "takes/walk_a/truth", model, 120);
+  const Motion b = ReadTruthMotion(dir / "takes/walk_b/truth", model, 120);
+  ASSERT_EQ(static_cast<int>(a_frame.size()), b.NumFrames());
+  EXPECT_EQ(a_frame.front(), 0);
+  EXPECT_EQ(a_frame.back(), a.NumFrames() - 1);
+  // B = R_y(30 deg) * A(a(b)) + t, with A interpolated linearly between its frames.
+  const Eigen::Quaterniond r(Eigen::AngleAxisd(30 * M_PI / 180, Eigen::Vector3d::UnitY()));
+  constexpr double kMaxErrorM = 1e-9;
+  for (int f = 0; f < b.NumFrames(); ++f) {
+    const double x = a_frame[f];
+    const int f0 = std::min(static_cast<int>(x), a.NumFrames() - 1), f1 = std::min(f0 + 1, a.NumFrames() - 1);
+    const Eigen::Vector3d pa =
+        a.RootPositionInWorld(f0) + (x - f0) * (a.RootPositionInWorld(f1) - a.RootPositionInWorld(f0));
+    ASSERT_LT((b.RootPositionInWorld(f) - (r * pa + Eigen::Vector3d(0.3, 0, -0.2))).norm(), kMaxErrorM) << f;
+  }
+}
+
+TEST(Capture, NoiseFreeBlobsAreTheTruthMarkersProjectedThroughTheTruthRig) {
+  const fs::path dir = testing::ScratchDir("out");
+  json scenario = SmallScenario();
+  scenario["observation"] = {{"noise_px", 0.0}};
+  scenario["takes"].erase(1);
+  Simulate(scenario, dir);
+  const CameraRig rig = ReadRigJson((dir / "truth/rig.json").string());
+  const MarkerTrajectories markers = ReadMarkersCsv((dir / "takes/walk_a/truth/markers.csv").string(), 120);
+  CsvReader blobs((dir / "takes/walk_a/truth/blobs.csv").string());
+  constexpr double kMaxErrorPx = 1e-9;
+  int checked = 0;
+  while (blobs.Next()) {
+    if (blobs.Field(4) != "marker") continue;
+    const Camera& cam = rig.cameras[*rig.IndexOf(std::string(blobs.Field(1)))];
+    const auto& sample = markers.At(blobs.Int(0), *markers.IndexOf(std::string(blobs.Field(5))));
+    const Eigen::Vector2d projected = *cam.Project(sample->position_in_world);
+    ASSERT_LT((Eigen::Vector2d(blobs.Double(2), blobs.Double(3)) - projected).norm(), kMaxErrorPx);
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+TEST(Capture, TruthAccountsForEveryMarkerInEveryCameraFrame) {
+  const fs::path dir = testing::ScratchDir("out");
+  json scenario = SmallScenario();
+  scenario["takes"].erase(1);
+  const CaptureSummary summary = Simulate(scenario, dir);
+  const fs::path truth = dir / "takes/walk_a/truth";
+  std::map<std::tuple<int, std::string, std::string>, int> count;
+  std::map<std::string, int> kinds, reasons;
+  CsvReader blobs((truth / "blobs.csv").string());
+  while (blobs.Next()) {
+    ++kinds[std::string(blobs.Field(4))];
+    std::string list(blobs.Field(5));
+    for (std::size_t start = 0; !list.empty() && start <= list.size();) {
+      const std::size_t end = std::min(list.find(';', start), list.size());
+      ++count[{blobs.Int(0), std::string(blobs.Field(1)), list.substr(start, end - start)}];
+      start = end + 1;
+    }
+  }
+  CsvReader hidden((truth / "hidden.csv").string());
+  while (hidden.Next()) {
+    ++reasons[std::string(hidden.Field(3))];
+    ++count[{hidden.Int(0), std::string(hidden.Field(1)), std::string(hidden.Field(2))}];
+  }
+  const Take take = ReadTake((dir / "takes/walk_a").string());
+  EXPECT_EQ(count.size(), static_cast<std::size_t>(take.num_frames) * 4 * 40);
+  for (const auto& [key, n] : count) ASSERT_EQ(n, 1);
+  // Every effect happened and the report's counts are the truth's.
+  const json& counts = summary.report["takes"]["walk_a"]["counts"];
+  EXPECT_GT(reasons["occluded"], 0);
+  EXPECT_GT(reasons["dropped"], 0);
+  EXPECT_GT(kinds["ghost"], 0);
+  EXPECT_EQ(reasons["occluded"], counts["occluded"].get<int>());
+  EXPECT_EQ(reasons["dropped"], counts["dropped_markers"].get<int>());
+  EXPECT_EQ(kinds["ghost"], counts["ghosts"].get<int>());
+  EXPECT_EQ(kinds["merged"], counts["merged_blobs"].get<int>());
+  EXPECT_EQ(kinds["reflection"], counts["reflection_blobs"].get<int>());
+}
+
+TEST(Capture, EveryOutputReadsBackWithTheProjectsReaders) {
+  const fs::path dir = testing::ScratchDir("out");
+  Simulate(SmallScenario(), dir);
+  EXPECT_EQ(ReadRigJson((dir / "truth/rig.json").string()).NumCameras(), 4);
+  EXPECT_EQ(ReadModelJson((dir / "truth/model.json").string()).NumMarkers(), 40);
+  for (const char* take : {"calibration/wand", "calibration/lframe", "takes/walk_a", "takes/walk_b"}) {
+    const Take t = ReadTake((dir / take).string());
+    EXPECT_GT(t.observations.size(), 0u) << take;
+    for (const Observation2d& o : t.observations) ASSERT_TRUE(o.label.empty());
+  }
+  const fs::path truth = dir / "takes/walk_a/truth";
+  const MarkerTrajectories csv = ReadMarkersCsv((truth / "markers.csv").string(), 120);
+  const C3dFile c3d = ReadC3d((truth / "markers.c3d").string());
+  ASSERT_EQ(c3d.points.NumFrames(), csv.NumFrames());
+  ASSERT_EQ(c3d.points.NumMarkers(), csv.NumMarkers());
+  EXPECT_NEAR(c3d.points.FrameRateHz(), 120, 1e-9);
+  // C3D stores 32-bit floats in mm: 1e-4 m is far above float rounding at 2 m (~1e-7 m).
+  EXPECT_LT((c3d.points.At(10, 3)->position_in_world - csv.At(10, 3)->position_in_world).norm(), 1e-4);
+  // The BVH plays the same motion: its joints are where the truth model's are.
+  const KinematicModel model = ReadModelJson((truth / "model.json").string());
+  const Motion motion = ReadTruthMotion(truth, model, 120);
+  const MotionFile bvh = ReadBvh((truth / "motion.bvh").string());
+  ASSERT_EQ(bvh.motion.NumFrames(), motion.NumFrames());
+  constexpr double kMaxBvhErrorM = 1e-8;  // Degrees and Euler angles in text: ~1e-12 rad.
+  for (int f : {0, 50, motion.NumFrames() - 1}) {
+    const auto expected = JointPositionsInWorld(model, motion, f);
+    const auto actual = JointPositionsInWorld(bvh.model, bvh.motion, f);
+    for (int j = 0; j < model.NumJoints(); ++j) {
+      const auto k = bvh.model.JointIndex(model.joint(j).name);
+      ASSERT_TRUE(k.has_value()) << model.joint(j).name;
+      EXPECT_LT((actual[*k] - expected[j]).norm(), kMaxBvhErrorM) << model.joint(j).name;
+    }
+  }
+  // obs.csv and blobs.csv list the same blobs in the same order.
+  const Take t = ReadTake((dir / "takes/walk_a").string());
+  CsvReader blobs((truth / "blobs.csv").string());
+  std::size_t row = 0;
+  while (blobs.Next()) {
+    ASSERT_LT(row, t.observations.size());
+    ASSERT_EQ(blobs.Double(2), t.observations[row].pixel_px.x());
+    ++row;
+  }
+  EXPECT_EQ(row, t.observations.size());
+}
+
+TEST(Capture, ProblemsAreWarningsOrErrors) {
+  const fs::path dir = testing::ScratchDir("out");
+  // A rig whose second camera sits inside the volume looking away: warnings, the capture still runs.
+  CameraRig rig = GenerateRig(RigOptions{.num_cameras = 3}, 1);
+  rig.cameras[1].cam_from_world = LookAt({0, 1, 1}, {0, 1, 8});
+  rig.cameras[2].cam_from_world = LookAt({0, 1, 9}, {0, 1, 20});
+  WriteRigJson((dir / "bad_rig.json").string(), rig);
+  json scenario = SmallScenario();
+  scenario["rig"] = {{"file", (dir / "bad_rig.json").string()}};
+  scenario["takes"].erase(1);
+  const CaptureSummary summary = Simulate(scenario, dir / "capture");
+  const std::string warnings = summary.report["warnings"].dump();
+  EXPECT_NE(warnings.find("cam02 is inside the capture volume"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("cam03 sees no part of the capture volume"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("camera cam03 sees no marker"), std::string::npos) << warnings;
+  EXPECT_EQ(ReadJsonFile((dir / "capture/report.json").string())["warnings"], summary.report["warnings"]);
+  // An unknown joint stops the run with its name.
+  scenario = SmallScenario();
+  scenario["takes"] = {{{"name", "rom"}, {"motion", {{"type", "rom"}, {"joints", {"l_knee", "l_elbw"}}}}}};
+  try {
+    Simulate(scenario, dir / "rom");
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown joint 'l_elbw'"), std::string::npos) << e.what();
+  }
+  // A missing motion file names the take.
+  scenario["takes"] = {{{"name", "f"}, {"motion", {{"type", "file"}, {"path", "missing.bvh"}}}}};
+  EXPECT_THROW(Simulate(scenario, dir / "file"), Error);
+}
+
+TEST(Capture, FromFileMarkersFollowTheJointsOfCmu131) {
+  MOCAP_TEST_DATA_PATH(bvh_path, "motion/cmu-131-bvh/131_01.bvh");
+  const fs::path dir = testing::ScratchDir("out");
+  json scenario = {
+      {"rig", {{"num_cameras", 2}}},
+      {"wand", {{"enabled", false}}},
+      {"lframe", {{"enabled", false}}},
+      {"takes",
+       {{{"name", "cmu"},
+         {"motion", {{"type", "file"}, {"path", bvh_path}, {"first_frame", 400}, {"num_frames", 40}}}}}}};
+  Simulate(scenario, dir);
+  const MotionFile file = ReadMotionFile(bvh_path);
+  const KinematicModel model =
+      ApplyMarkerSet(file.model, (testing::SourceRoot() / "data/markersets/cmu.json").string());
+  const MarkerTrajectories markers = ReadMarkersCsv((dir / "takes/cmu/truth/markers.csv").string(), 120);
+  ASSERT_EQ(markers.NumFrames(), 40);
+  ASSERT_EQ(markers.NumMarkers(), 40);
+  constexpr double kMaxErrorM = 1e-9;
+  for (int f = 0; f < 40; ++f) {
+    const auto poses = SegmentPosesInWorld(model, file.motion, 400 + f);
+    for (int i = 0; i < model.NumMarkers(); ++i) {
+      const Marker& m = model.marker(i);
+      const Eigen::Vector3d p = markers.At(f, *markers.IndexOf(m.name))->position_in_world;
+      // Where the file's segment puts the marker, and at a fixed distance from the segment's joint.
+      ASSERT_LT((p - poses[m.segment] * m.offset_in_segment).norm(), kMaxErrorM) << m.name;
+      ASSERT_NEAR((p - poses[m.segment].translation).norm(), m.offset_in_segment.norm(), kMaxErrorM);
+    }
+  }
+  // The subject walks: the pelvis markers move.
+  const int lasi = *markers.IndexOf("LASI");
+  EXPECT_GT((markers.At(39, lasi)->position_in_world - markers.At(0, lasi)->position_in_world).norm(), 0.1);
+}
+
+TEST(Capture, CmuMarkerSetSitsOutsideTheCapsules) {
+  MOCAP_TEST_DATA_PATH(bvh_path, "motion/cmu-131-bvh/131_01.bvh");
+  const KinematicModel model = ApplyMarkerSet(ReadMotionFile(bvh_path).model,
+                                              (testing::SourceRoot() / "data/markersets/cmu.json").string());
+  EXPECT_EQ(model.NumMarkers(), 40);
+  const Motion rest(model.JointNames(), 1, 1.0);
+  const auto poses = SegmentPosesInWorld(model, rest, 0);
+  const auto markers = MarkerPositionsInWorld(model, poses);
+  // Every marker's centre is outside every capsule, and its whole ball outside its own segment's (at rest the
+  // wrist markers touch the thighs).
+  auto m_segment = [&](int i) { return model.marker(i).segment; };
+  for (int i = 0; i < model.NumMarkers(); ++i) {
+    for (int j = 0; j < model.NumJoints(); ++j) {
+      const auto& c = model.joint(j).capsule;
+      if (!c) continue;
+      const Eigen::Vector3d a = poses[j] * c->from_in_segment, b = poses[j] * c->to_in_segment;
+      const double t =
+          std::clamp((markers[i] - a).dot(b - a) / std::max((b - a).squaredNorm(), 1e-30), 0.0, 1.0);
+      EXPECT_GT((a + t * (b - a) - markers[i]).norm(),
+                c->radius_m + (m_segment(i) == j ? 0.5 * model.marker(i).diameter_m : 0.0))
+          << model.marker(i).name << " in " << model.joint(j).name;
+    }
+  }
+}
+
+TEST(Capture, MarkerSetErrorsNameTheEntry) {
+  const fs::path dir = testing::ScratchDir("out");
+  const KinematicModel skeleton("s", {Joint{"Hips", -1, JointType::kFree}});
+  WriteJsonFile((dir / "set.json").string(),
+                {{"format", "mocap-markerset/1"},
+                 {"markers", {{{"name", "A"}, {"segment", "Hipz"}, {"offset_m", {0, 0, 0}}}}}});
+  try {
+    ApplyMarkerSet(skeleton, (dir / "set.json").string());
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("markers[0].segment"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Hipz"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mocap::sim
