@@ -1,0 +1,41 @@
+// bench/bench.h — the registry behind `mocap bench <stage>|all [--json]`: each stage contributes a function
+// that measures its kernels in one process (a fast path against a plain reference where one exists) and
+// returns the figures. To add a stage: write bench/<stage>_bench.cc with a Run<Stage>Bench() declared here
+// and add one line to BenchStages() in bench/bench_registry.cc.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace mocap::bench {
+
+// One measured figure: `work` units (cells, flops, bytes, ...) done in `seconds` (best of several runs). When
+// a reference was timed on the same work, reference_seconds > 0 and the ratio is reference_seconds / seconds.
+struct BenchFigure {
+  std::string name;  // What ran, e.g. "d^p fast (1 thread)".
+  double seconds = 0;
+  double work = 0;
+  std::string unit;       // Of work; the rate is work / seconds in unit/s.
+  std::string reference;  // Name of the reference, empty when none.
+  double reference_seconds = 0;
+  std::string note;  // How it was measured (sizes, scaling, fraction of peak, ...).
+  double Rate() const { return seconds > 0 ? work / seconds : 0; }
+  double Ratio() const { return seconds > 0 && reference_seconds > 0 ? reference_seconds / seconds : 0; }
+};
+
+struct BenchStage {
+  std::string name;
+  std::string summary;
+  std::function<std::vector<BenchFigure>()> run;
+};
+
+// Every stage's benchmark, in the order `mocap bench all` runs them.
+const std::vector<BenchStage>& BenchStages();
+
+// Best wall time of `run` over repetitions (at least min_runs, until min_seconds have passed), seconds.
+double BestTimeS(const std::function<void()>& run, int min_runs = 5, double min_seconds = 0.5);
+
+std::vector<BenchFigure> RunSimilarityBench();  // bench/similarity_bench.cc
+
+}  // namespace mocap::bench

@@ -1,0 +1,28 @@
+#include <chrono>
+
+#include "bench/bench.h"
+
+namespace mocap::bench {
+
+const std::vector<BenchStage>& BenchStages() {
+  static const std::vector<BenchStage> stages = {
+      {"similarity", "cost matrices (d^p, d^q) and DTW against plain references", RunSimilarityBench},
+  };
+  return stages;
+}
+
+double BestTimeS(const std::function<void()>& run, int min_runs, double min_seconds) {
+  using Clock = std::chrono::steady_clock;
+  double best = 1e300, total = 0;
+  for (int k = 0; k < min_runs || total < min_seconds; ++k) {
+    const auto start = Clock::now();
+    run();
+    const double s = std::chrono::duration<double>(Clock::now() - start).count();
+    best = std::min(best, s);
+    total += s;
+    if (k > 1000) break;
+  }
+  return best;
+}
+
+}  // namespace mocap::bench

@@ -1,0 +1,250 @@
+// `mocap bench similarity`: fast d^p against its brute-force definition, d^q, DTW (full path, distance only,
+// linear memory, multiscale) against plain loops, with this machine's measured GEMM rate and memory bandwidth
+// as the limits the kernels are compared with.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+
+#include <Eigen/Core>
+
+#include "bench/bench.h"
+#include "similarity/cost_matrix.h"
+#include "similarity/dtw.h"
+#include "similarity/dtw_linear_memory.h"
+#include "similarity/multiscale_dtw.h"
+
+namespace mocap::bench {
+
+namespace {
+
+std::string Format(const char* format, double a, double b = 0, double c = 0) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer, format, a, b, c);
+  return buffer;
+}
+
+// Smooth random features: J joints wandering around a body-sized cloud, unit quaternions drifting.
+PoseFeatures RandomFeatures(int frames, int joints, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0, 1);
+  PoseFeatures f;
+  for (int j = 0; j < joints; ++j) f.joint_names.push_back("j" + std::to_string(j));
+  f.rotates.assign(joints, true);
+  f.frame_rate_hz = 120;
+  f.x_m.resize(frames, joints);
+  f.y_m.resize(frames, joints);
+  f.z_m.resize(frames, joints);
+  f.rotations_wxyz.resize(frames, 4 * joints);
+  Eigen::MatrixXd p = Eigen::MatrixXd::Random(joints, 3) * 0.5;
+  Eigen::MatrixXd q = Eigen::MatrixXd::Random(joints, 4);
+  for (int i = 0; i < frames; ++i) {
+    for (int j = 0; j < joints; ++j) {
+      for (int c = 0; c < 3; ++c) p(j, c) += 0.01 * n(rng);
+      for (int c = 0; c < 4; ++c) q(j, c) += 0.05 * n(rng);
+      q.row(j).normalize();
+      f.x_m(i, j) = p(j, 0) + 0.01 * i;
+      f.y_m(i, j) = p(j, 1) + 1;
+      f.z_m(i, j) = p(j, 2);
+      for (int c = 0; c < 4; ++c) f.rotations_wxyz(i, 4 * j + c) = q(j, c);
+    }
+  }
+  return f;
+}
+
+// The textbook DTW: the full accumulated-cost matrix, three-way min per cell (the same sums as dtw.h, so the
+// same tie-break gives the same path), backtrack over it.
+double PlainDtw(const CostMatrix& c, DtwPath* path) {
+  const Eigen::Index m = c.rows(), n = c.cols();
+  CostMatrix d(m, n);
+  d(0, 0) = c(0, 0);
+  for (Eigen::Index j = 1; j < n; ++j) d(0, j) = d(0, j - 1) + c(0, j);
+  for (Eigen::Index i = 1; i < m; ++i) {
+    d(i, 0) = d(i - 1, 0) + c(i, 0);
+    for (Eigen::Index j = 1; j < n; ++j)
+      d(i, j) = c(i, j) + std::min({d(i - 1, j - 1), d(i - 1, j), d(i, j - 1)});
+  }
+  path->clear();
+  Eigen::Index i = m - 1, j = n - 1;
+  path->push_back({static_cast<int>(i), static_cast<int>(j)});
+  while (i > 0 || j > 0) {
+    if (i == 0) {
+      --j;
+    } else if (j == 0) {
+      --i;
+    } else {
+      const double diag = d(i - 1, j - 1) + c(i, j), up = d(i - 1, j) + c(i, j), left = d(i, j - 1) + c(i, j);
+      if (diag <= up && diag <= left) {
+        --i, --j;
+      } else if (up <= left) {
+        --i;
+      } else {
+        --j;
+      }
+    }
+    path->push_back({static_cast<int>(i), static_cast<int>(j)});
+  }
+  std::reverse(path->begin(), path->end());
+  return d(m - 1, n - 1);
+}
+
+}  // namespace
+
+std::vector<BenchFigure> RunSimilarityBench() {
+  std::vector<BenchFigure> figures;
+  // Limits of this machine: a known GEMM (Eigen, double, one thread) and a streaming triad.
+  double gemm_flops_per_s = 0;
+  {
+    constexpr int kN = 1000;
+    const Eigen::MatrixXd a = Eigen::MatrixXd::Random(kN, kN), b = Eigen::MatrixXd::Random(kN, kN);
+    Eigen::MatrixXd c(kN, kN);
+    const double s = BestTimeS([&] { c.noalias() = a * b; }, 3, 0.5);
+    gemm_flops_per_s = 2.0 * kN * kN * kN / s;
+    figures.push_back({"peak: Eigen GEMM 1000^3 (1 thread)", s, 2.0 * kN * kN * kN, "flop", "", 0,
+                       "the practical double-precision flop limit of one core"});
+  }
+  double bytes_per_s = 0;
+  {
+    constexpr Eigen::Index kN = 1 << 22;  // 3 x 32 MiB, beyond the caches.
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(kN), b = Eigen::VectorXd::Random(kN),
+                    c = Eigen::VectorXd::Random(kN);
+    const double s = BestTimeS([&] { a.noalias() = b + 0.5 * c; }, 5, 0.3);
+    bytes_per_s = 3.0 * 8 * kN / s;
+    figures.push_back({"peak: triad a = b + s c (1 thread)", s, 3.0 * 8 * kN, "B", "", 0,
+                       "streaming memory bandwidth of one core"});
+  }
+
+  constexpr int kFrames = 2000, kJoints = 31, kRho = 5;
+  const PoseFeatures fa = RandomFeatures(kFrames, kJoints, 1), fb = RandomFeatures(kFrames, kJoints, 2);
+  const double cells = static_cast<double>(kFrames) * kFrames;
+
+  // d^p: fast (1 and 2 threads) against the definition on a sub-block, scaled to the whole matrix.
+  {
+    CostOptions options;
+    options.measure = CostMeasure::kPoints;
+    options.points.window_radius = kRho;
+    options.parallel = false;
+    CostMatrix fast;
+    const double s1 = BestTimeS([&] { fast = ComputeCostMatrix(fa, fb, options); }, 8, 1.0);
+    constexpr int kSubRows = 20, kSubCols = 500;
+    CostMatrix slow;
+    const double s_sub = BestTimeS(
+        [&] {
+          slow = ComputeCostBlockBruteForce(fa, fb, options, 1000, 1000 + kSubRows, 700, 700 + kSubCols);
+        },
+        2, 0.3);
+    const double s_ref = s_sub * cells / (kSubRows * kSubCols);
+    const double err = ((fast.block(1000, 700, kSubRows, kSubCols) - slow).cwiseAbs().array() /
+                        slow.cwiseAbs().array().max(1e-3 * slow.maxCoeff()))
+                           .maxCoeff();
+    // GEMM work per cell: 3 products of inner size 2J, 2J and J (2 flops per multiply-add).
+    const double gemm_flops = cells * (4.0 * kJoints + 4.0 * kJoints + 2.0 * kJoints);
+    figures.push_back(
+        {"d^p fast, J=31 rho=5 2000x2000 (1 thread)", s1, cells, "cell", "brute force (definition)", s_ref,
+         Format("brute force timed on a %.0fx%.0f sub-block and scaled; max relative difference %.1e; ",
+                kSubRows, kSubCols, err) +
+             Format("GEMM flops alone %.2f Gflop/s = %.0f%% of the GEMM peak", gemm_flops / s1 / 1e9,
+                    100 * gemm_flops / s1 / gemm_flops_per_s)});
+    options.parallel = true;
+    const double s2 = BestTimeS([&] { fast = ComputeCostMatrix(fa, fb, options); }, 8, 1.0);
+    figures.push_back({"d^p fast, 2000x2000 (2 threads)", s2, cells, "cell", "d^p fast (1 thread)", s1,
+                       "ratio = parallel speed-up over row blocks"});
+  }
+  // d^q: blocked kernel (1 and 2 threads) against the definition on a sub-block.
+  {
+    CostOptions options;
+    options.measure = CostMeasure::kQuaternions;
+    options.parallel = false;
+    CostMatrix fast;
+    const double s1 = BestTimeS([&] { fast = ComputeCostMatrix(fa, fb, options); }, 8, 1.0);
+    constexpr int kSubRows = 100, kSubCols = 2000;
+    CostMatrix slow;
+    const double s_sub = BestTimeS(
+        [&] { slow = ComputeCostBlockBruteForce(fa, fb, options, 0, kSubRows, 0, kSubCols); }, 2, 0.3);
+    const double s_ref = s_sub * cells / (kSubRows * kSubCols);
+    const double err = (fast.topRows(kSubRows) - slow).cwiseAbs().maxCoeff();
+    const double flops = cells * (kJoints - 1) * 9.0;  // Root excluded; 9 flops per joint and cell.
+    figures.push_back({"d^q blocked, J=31 2000x2000 (1 thread)", s1, cells, "cell", "plain loop (definition)",
+                       s_ref,
+                       Format("%.2f Gflop/s = %.0f%% of the GEMM peak; ", flops / s1 / 1e9,
+                              100 * flops / s1 / gemm_flops_per_s) +
+                           Format("reference timed on %.0fx%.0f and scaled; max difference %.1e", kSubRows,
+                                  kSubCols, err)});
+    options.parallel = true;
+    const double s2 = BestTimeS([&] { fast = ComputeCostMatrix(fa, fb, options); }, 8, 1.0);
+    figures.push_back({"d^q blocked, 2000x2000 (2 threads)", s2, cells, "cell", "d^q blocked (1 thread)", s1,
+                       "ratio = parallel speed-up over row blocks"});
+  }
+  // DTW on a 2000 x 2000 matrix.
+  {
+    CostOptions options;
+    const CostMatrix c = ComputeCostMatrix(fa, fb, options);
+    DtwPath plain_path;
+    double plain_cost = 0;
+    const double s_plain = BestTimeS([&] { plain_cost = PlainDtw(c, &plain_path); }, 8, 0.5);
+    DtwResult full;
+    const double s_full = BestTimeS([&] { full = Dtw(c); }, 8, 0.5);
+    figures.push_back(
+        {"DTW full path 2000x2000", s_full, cells, "cell", "plain loop, full D matrix", s_plain,
+         std::string("same path as the plain loop: ") + (full.path == plain_path ? "yes" : "NO") +
+             Format("; cost difference %.1e; streaming the costs and a direction byte (9 B/cell) "
+                    "would allow %.2e cells/s",
+                    std::abs(full.total_cost - plain_cost), bytes_per_s / 9)});
+    DtwDistanceResult distance;
+    const double s_dist = BestTimeS([&] { distance = DtwDistance(c); }, 8, 0.5);
+    figures.push_back({"DTW distance only (two rows) 2000x2000", s_dist, cells, "cell",
+                       "plain loop, full D matrix", s_plain,
+                       Format("cost difference %.1e; streaming the costs (8 B/cell) would allow %.2e cells/s",
+                              std::abs(distance.total_cost - plain_cost), bytes_per_s / 8)});
+    DtwResult linear;
+    LinearMemoryDtwSummary summary;
+    const auto matrix_cost = MakeMatrixCost(c);
+    const double s_lin = BestTimeS([&] { linear = DtwLinearMemory(*matrix_cost, {}, {}, &summary); }, 2, 0.3);
+    figures.push_back(
+        {"DTW linear memory (stored costs) 2000x2000", s_lin, cells, "cell", "DTW full path", s_full,
+         std::string("path equal to the full path: ") + (linear.path == full.path ? "yes" : "NO") +
+             Format("; %.2f cost evaluations per cell", summary.cost_cells_evaluated / cells)});
+    // Linear memory with d^q computed on demand (no matrix at all), against matrix + full DTW.
+    const auto on_demand = MakeLocalCost(fa, fb, options);
+    CostOptions serial = options;
+    serial.parallel = false;
+    const double s_matrix_dtw = BestTimeS([&] { full = Dtw(ComputeCostMatrix(fa, fb, serial)); }, 2, 0.3);
+    const double s_lin_q = BestTimeS([&] { linear = DtwLinearMemory(*on_demand, {}, {}, &summary); }, 2, 0.3);
+    figures.push_back({"DTW linear memory, d^q on demand 2000x2000", s_lin_q, cells, "cell",
+                       "d^q matrix + full DTW (1 thread)", s_matrix_dtw,
+                       std::string("path equal: ") + (linear.path == full.path ? "yes" : "NO") +
+                           Format("; %.2f d^q evaluations per cell", summary.cost_cells_evaluated / cells)});
+    // Multiscale: on a pair with a real correspondence (B a time-warped copy of A's features).
+    std::vector<int> take;
+    for (double t = 0; t < kFrames - 1; t += 0.8 + 0.4 * std::sin(take.size() * 0.01))
+      take.push_back(static_cast<int>(t));
+    PoseFeatures warped = fa;
+    warped.x_m.resize(take.size(), kJoints);
+    warped.y_m.resize(take.size(), kJoints);
+    warped.z_m.resize(take.size(), kJoints);
+    warped.rotations_wxyz.resize(take.size(), 4 * kJoints);
+    for (std::size_t k = 0; k < take.size(); ++k) {
+      warped.x_m.row(k) = fa.x_m.row(take[k]);
+      warped.y_m.row(k) = fa.y_m.row(take[k]);
+      warped.z_m.row(k) = fa.z_m.row(take[k]);
+      warped.rotations_wxyz.row(k) = fa.rotations_wxyz.row(take[k]);
+    }
+    const double pair_cells = static_cast<double>(kFrames) * take.size();
+    DtwResult exact;
+    const double s_exact = BestTimeS([&] { exact = Dtw(ComputeCostMatrix(fa, warped, serial)); }, 2, 0.3);
+    MultiscaleDtwSummary ms;
+    DtwResult approx;
+    const double s_ms = BestTimeS([&] { approx = MultiscaleDtw(fa, warped, serial, {}, {}, &ms); }, 2, 0.3);
+    const PathDeviation dev = ComparePaths(exact.path, approx.path, kFrames);
+    figures.push_back(
+        {"DTW multiscale, d^q 2000x" + std::to_string(take.size()), s_ms, pair_cells, "cell",
+         "d^q matrix + full DTW (1 thread)", s_exact,
+         Format("cost excess %.2e relative; path deviation mean %.3f max %.1f frames; ",
+                approx.total_cost / exact.total_cost - 1, dev.mean_abs_frames, dev.max_abs_frames) +
+             Format("%.0f levels, %.3f of the cells evaluated", ms.levels, ms.cells_evaluated / pair_cells)});
+  }
+  return figures;
+}
+
+}  // namespace mocap::bench
