@@ -11,7 +11,7 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(MOCAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(MOCAP_NATIVE "Optimise for the build machine (-march=native)" ON)
+option(MOCAP_NATIVE "Use AVX2 and FMA (x86-64-v3) when the build machine has them" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329).
@@ -22,8 +22,13 @@ if(MOCAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
-if(MOCAP_NATIVE AND NOT MOCAP_SANITIZE)
-  add_compile_options(-march=native)
+# x86-64-v3 rather than -march=native: AVX-512 code paths in Eigen trip GCC 12's -Wmaybe-uninitialized, and v3 is
+# what the similarity kernels are written for (4 doubles per vector, FMA).
+if(MOCAP_NATIVE AND NOT MOCAP_SANITIZE AND EXISTS /proc/cpuinfo)
+  file(READ /proc/cpuinfo cpuinfo)
+  if(cpuinfo MATCHES " avx2 " AND cpuinfo MATCHES " fma " AND cpuinfo MATCHES " bmi2 ")
+    add_compile_options(-march=x86-64-v3)
+  endif()
 endif()
 # Debian's Ceres is built for baseline x86-64, where Eigen aligns to 16 bytes. With AVX Eigen would align to 32 and
 # allocate dynamic matrices differently, so objects passed to or freed by Ceres would not match: pin 16 everywhere.
