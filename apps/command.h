@@ -27,6 +27,7 @@ const std::vector<Command>& Commands();
 
 // One factory per command, defined in the command's own file (apps/<name>_command.cc).
 Command InfoCommand();
+Command ConvertCommand();
 Command SimulateCommand();
 Command CompareCommand();
 Command SelfsimCommand();

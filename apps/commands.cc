@@ -5,6 +5,7 @@ namespace mocap::apps {
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       InfoCommand(),
+      ConvertCommand(),
       SimulateCommand(),
       CompareCommand(),
       SelfsimCommand(),

@@ -1,14 +1,22 @@
-// mocap info FILE [--json]: a summary of any file or take folder the project reads.
+// mocap info FILE [--json] [--frame N] [--skeleton ASF]: a summary of any file or take folder the project
+// reads.
+#include <cctype>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "apps/command.h"
 #include "core/error.h"
+#include "core/io/asf_amc.h"
+#include "core/io/bvh.h"
+#include "core/io/c3d.h"
 #include "core/io/json_util.h"
 #include "core/io/markers_csv.h"
 #include "core/io/model_json.h"
+#include "core/io/motion_file.h"
 #include "core/io/rig_json.h"
 #include "core/io/take_io.h"
+#include "core/io/trc.h"
 
 namespace mocap::apps {
 
@@ -78,16 +86,122 @@ nlohmann::json DescribeMarkersCsv(const std::string& path) {
           {"warnings", {"markers.csv stores no frame rate"}}};
 }
 
-nlohmann::json Describe(const std::string& path) {
+struct InfoOptions {
+  std::optional<int> frame;  // C3D: list the points of this frame.
+  std::string skeleton;      // AMC: the ASF (default: the single .asf beside it).
+};
+
+nlohmann::json MarkerCounts(const MarkerTrajectories& markers) {
+  return {{"frame_rate_hz", markers.FrameRateHz()},
+          {"num_frames", markers.NumFrames()},
+          {"duration_s", markers.FrameRateHz() > 0 ? markers.NumFrames() / markers.FrameRateHz() : 0.0},
+          {"num_markers", markers.NumMarkers()},
+          {"markers", markers.MarkerNames()},
+          {"num_missing", markers.NumMissing()},
+          {"num_frames_with_gaps", markers.NumFramesWithGaps()}};
+}
+
+nlohmann::json DescribeC3d(const std::string& path, const InfoOptions& options) {
+  const C3dFile file = ReadC3d(path);
+  nlohmann::json info = {{"kind", "c3d"},
+                         {"processor", C3dProcessorName(file.processor)},
+                         {"storage", file.float_storage ? "float" : "integer"},
+                         {"point_scale", file.point_scale},
+                         {"first_frame", file.first_frame}};
+  info.update(MarkerCounts(file.points));
+  info["num_points"] = file.points.NumMarkers();
+  info["units"] = file.point_units;
+  info["num_analog_channels"] = file.analog.NumChannels();
+  info["analog_rate_hz"] = file.analog.rate_hz;
+  info["analog_samples_per_frame"] = file.analog.samples_per_frame;
+  info["analog_channels"] = file.analog.names;
+  nlohmann::json groups = nlohmann::json::array();
+  for (const C3dGroup& g : file.parameters.groups) groups.push_back(g.name);
+  info["parameter_groups"] = groups;
+  info["num_parameters"] = file.parameters.NumParameters();
+  info["warnings"] = file.warnings;
+  if (options.frame) {
+    const int f = *options.frame;
+    MOCAP_CHECK(f >= 0 && f < file.points.NumFrames(),
+                "--frame " << f << " out of range [0, " << file.points.NumFrames() << ")");
+    bool known = true;
+    const std::string units = file.point_units;
+    const double to_m = units == "m" ? 1 : units == "cm" ? 1e-2 : (known = units == "mm", 1e-3);
+    const std::string unit = known ? units : "mm";
+    nlohmann::json points = nlohmann::json::array();
+    for (int i = 0; i < file.points.NumMarkers(); ++i) {
+      const auto& s = file.points.At(f, i);
+      if (!s) {
+        points.push_back({{"name", file.points.MarkerNames()[i]}, {"missing", true}});
+        continue;
+      }
+      const Eigen::Vector3d p = s->position_in_world / to_m;
+      points.push_back({{"name", file.points.MarkerNames()[i]},
+                        {"position_" + unit, {p.x(), p.y(), p.z()}},
+                        {"residual_" + unit, s->residual_m.value_or(0) / to_m},
+                        {"camera_mask", s->camera_mask.value_or(0)}});
+    }
+    info["frame"] = f;
+    info["frame_points"] = points;
+  }
+  return info;
+}
+
+nlohmann::json DescribeTrc(const std::string& path) {
+  const TrcFile file = ReadTrc(path);
+  nlohmann::json info = {{"kind", "trc"}};
+  info.update(MarkerCounts(file.markers));
+  info["units"] = file.units;
+  info["first_frame_number"] = file.first_frame_number;
+  info["warnings"] = file.warnings;
+  return info;
+}
+
+nlohmann::json DescribeMotion(const std::string& path, const std::string& extension,
+                              const InfoOptions& options) {
+  const MotionFile file = ReadMotionFile(path, options.skeleton);
+  const Motion& motion = file.motion;
+  nlohmann::json warnings = nlohmann::json::array();
+  std::string units;
+  if (extension == ".bvh") {
+    units = "file lengths x " + std::to_string(kCmuLengthToM) + " = m (CMU unit)";
+  } else {
+    units = "file lengths x 0.0254 / ':units length' = m";
+    if (extension == ".amc") warnings.push_back("AMC stores no frame rate: 120 Hz (CMU) assumed");
+  }
+  int num_end = 0;
+  for (int j = 0; j < file.model.NumJoints(); ++j) {
+    num_end += file.model.joint(j).type == JointType::kFixed && file.model.Children(j).empty();
+  }
+  return {{"kind", extension.substr(1)},
+          {"frame_rate_hz", motion.FrameRateHz()},
+          {"num_frames", motion.NumFrames()},
+          {"duration_s", motion.NumFrames() / motion.FrameRateHz()},
+          {"num_joints", file.model.NumJoints()},
+          {"num_end_points", num_end},
+          {"joints", file.model.JointNames()},
+          {"units", units},
+          {"up_axis", "y"},
+          {"warnings", warnings}};
+}
+
+nlohmann::json Describe(const std::string& path, const InfoOptions& options) {
   namespace fs = std::filesystem;
   if (!fs::exists(path)) throw Error(path, "", "no such file or folder");
   if (fs::is_directory(path)) {
     if (fs::exists(fs::path(path) / "take.json")) return DescribeTake(path);
     throw Error(path, "", "a folder, but not a take (no take.json)");
   }
-  const std::string extension = fs::path(path).extension().string();
+  std::string extension = fs::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  MOCAP_CHECK(!options.frame || extension == ".c3d", "--frame applies to C3D files only");
   if (extension == ".json") return DescribeJson(path);
   if (extension == ".csv") return DescribeMarkersCsv(path);
+  if (extension == ".c3d") return DescribeC3d(path, options);
+  if (extension == ".trc") return DescribeTrc(path);
+  if (extension == ".bvh" || extension == ".amc" || extension == ".asf") {
+    return DescribeMotion(path, extension, options);
+  }
   throw Error(path, "", "unknown file type '" + extension + "'");
 }
 
@@ -110,13 +224,21 @@ void PrintHuman(const nlohmann::json& info, int indent = 0) {
 }  // namespace
 
 Command InfoCommand() {
-  return {"info", "Summarise a file or take folder (rig, model, take, markers, ...)", [](CLI::App& app) {
+  return {"info", "Summarise a file or take folder (rig, model, take, markers, c3d, trc, bvh, asf, amc)",
+          [](CLI::App& app) {
             auto path = std::make_shared<std::string>();
             auto json = std::make_shared<bool>(false);
+            auto options = std::make_shared<InfoOptions>();
+            auto frame = std::make_shared<int>(-1);
             app.add_option("FILE", *path, "File or take folder")->required();
             app.add_flag("--json", *json, "Machine-readable output");
-            return [path, json]() {
-              const nlohmann::json info = Describe(*path);
+            app.add_option("--frame", *frame,
+                           "C3D: list the points of this frame (from 0) with residual and camera mask");
+            app.add_option("--skeleton", options->skeleton,
+                           "AMC: its ASF skeleton (default: the single .asf beside it)");
+            return [path, json, options, frame]() {
+              if (*frame >= 0) options->frame = *frame;
+              const nlohmann::json info = Describe(*path, *options);
               if (*json) {
                 std::cout << info.dump(2) << "\n";
               } else {
