@@ -116,3 +116,6 @@ add_test(NAME cli.VersionPrintsVersion COMMAND ${expect_exit} 0 "mocap ${PROJECT
 add_test(NAME cli.WrongOptionExitsTwo COMMAND ${expect_exit} 2 "bogus" $<TARGET_FILE:mocap> info --bogus x)
 add_test(NAME cli.UnknownCommandExitsTwo COMMAND ${expect_exit} 2 "frobnicate" $<TARGET_FILE:mocap> frobnicate)
 add_test(NAME cli.MissingFileExitsOne COMMAND ${expect_exit} 1 "no_such_file.json" $<TARGET_FILE:mocap> info no_such_file.json)
+add_test(NAME cli.DemoRunsTheChain COMMAND ${expect_exit} 0 "demo: outputs in" $<TARGET_FILE:mocap> demo
+         --out ${CMAKE_BINARY_DIR}/test-scratch/demo)
+set_tests_properties(cli.DemoRunsTheChain PROPERTIES LABELS integration)

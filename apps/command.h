@@ -32,5 +32,6 @@ Command SimulateCommand();
 Command CompareCommand();
 Command SelfsimCommand();
 Command BenchCommand();
+Command DemoCommand();
 
 }  // namespace mocap::apps

@@ -10,6 +10,7 @@ const std::vector<Command>& Commands() {
       CompareCommand(),
       SelfsimCommand(),
       BenchCommand(),
+      DemoCommand(),
   };
   return commands;
 }
