@@ -187,6 +187,17 @@ TEST(C3d, IntegerRoundTripIsWithinTheScale) {
             << " mm (file scale " << scale_mm << " mm)\n";
 }
 
+TEST(C3d, IntegerFileWrittenAsIntegerKeepsEveryParameterAndValue) {
+  MOCAP_TEST_DATA_PATH(path, Sample01("Eb015pi"));
+  const C3dFile original = ReadC3d(path);
+  const C3dFile again = ParseC3d("again.c3d", FormatC3d(original, {.integer = true}));
+  EXPECT_EQ(again.point_scale, original.point_scale);
+  EXPECT_EQ(MaxPointDifferenceM(original.points, again.points), 0);
+  EXPECT_EQ(again.analog.values, original.analog.values);
+  ExpectSameParameters(original.parameters, again.parameters, {"POINT:DATA_START"});
+  EXPECT_EQ(again.parameters.NumParameters(), original.parameters.NumParameters());
+}
+
 TEST(C3d, WritesMarkerTrajectories) {
   MarkerTrajectories markers({"A", "B", "C"}, 4, 120);
   for (int f = 0; f < 4; ++f) {
