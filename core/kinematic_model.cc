@@ -31,37 +31,33 @@ std::optional<JointType> JointTypeFromName(const std::string& name) {
   return std::nullopt;
 }
 
-int ConfigurationSize(JointType type) {
+namespace {
+
+struct JointTypeSizes {
+  int nq, nv;
+};
+
+JointTypeSizes Sizes(JointType type) {
   switch (type) {
     case JointType::kFree:
-      return 7;
+      return {7, 6};
     case JointType::kBall:
-      return 4;
+      return {4, 3};
     case JointType::kHinge:
-      return 1;
+      return {1, 1};
     case JointType::kUniversal:
-      return 2;
+      return {2, 2};
     case JointType::kFixed:
-      return 0;
+      return {0, 0};
   }
-  return 0;
+  return {0, 0};
 }
 
-int TangentSize(JointType type) {
-  switch (type) {
-    case JointType::kFree:
-      return 6;
-    case JointType::kBall:
-      return 3;
-    case JointType::kHinge:
-      return 1;
-    case JointType::kUniversal:
-      return 2;
-    case JointType::kFixed:
-      return 0;
-  }
-  return 0;
-}
+}  // namespace
+
+int ConfigurationSize(JointType type) { return Sizes(type).nq; }
+
+int TangentSize(JointType type) { return Sizes(type).nv; }
 
 namespace {
 

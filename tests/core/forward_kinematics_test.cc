@@ -4,19 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/testing/model_builders.h"
+
 namespace mocap {
 namespace {
 
-constexpr double kTolM = 1e-12;
+using testing::MakeJoint;
 
-Joint MakeJoint(const std::string& name, int parent, JointType type, const Eigen::Vector3d& offset = {0, 0, 0}) {
-  Joint joint;
-  joint.name = name;
-  joint.parent = parent;
-  joint.type = type;
-  joint.offset_in_parent = offset;
-  return joint;
-}
+constexpr double kTolM = 1e-12;
 
 // A planar 3-joint arm: root (free) at the origin, a shoulder (ball) at the root, an elbow (hinge about z)
 // 0.3 m down the upper arm along +x, a hand end (fixed) 0.25 m further.

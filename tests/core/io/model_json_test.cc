@@ -5,21 +5,15 @@
 
 #include "core/error.h"
 #include "core/io/file_util.h"
+#include "tests/testing/model_builders.h"
 #include "tests/testing/test_data.h"
 
 namespace mocap {
 namespace {
 
-using ::testing::HasSubstr;
+using testing::MakeJoint;
 
-Joint MakeJoint(const std::string& name, int parent, JointType type, const Eigen::Vector3d& offset = {0, 0, 0}) {
-  Joint joint;
-  joint.name = name;
-  joint.parent = parent;
-  joint.type = type;
-  joint.offset_in_parent = offset;
-  return joint;
-}
+using ::testing::HasSubstr;
 
 KinematicModel Leg() {
   std::vector<Joint> joints(4);
