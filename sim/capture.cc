@@ -58,8 +58,7 @@ Motion BuildProcedural(const MotionSpec& spec, const KinematicModel& model, doub
     }
     return Sequence(parts, spec.blend_s);
   }
-  MOCAP_CHECK(false, "motion type '" << t << "' cannot be built here");
-  return {};
+  throw std::invalid_argument("motion type '" + t + "' is not a procedural motion");
 }
 
 // Capsules along the bones, for skeletons (files) without body shape: from each joint to its child (the

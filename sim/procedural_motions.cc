@@ -310,15 +310,16 @@ Motion Squats(const KinematicModel& model, const SquatsOptions& o, double frame_
   MOCAP_CHECK(o.depth >= 0 && o.depth <= 1.2, "squat depth must be in [0, 1.2], got " << o.depth);
   return Generate(model, o.count * o.period_s, frame_rate_hz, [&](Pose& pose, double t, double*) {
     const double d = o.depth * Bump(std::fmod(t / o.period_s, 1.0));
-    // Pelvis tilt 30 d, hip flexion 50 d (thigh 80 d from vertical), knee 100 d; the ankle keeps the foot
-    // flat.
+    // Pelvis tilted forward 30 d, which turns the thighs back by as much: hip flexion 110 d puts the thighs
+    // 80 d forward of vertical; knee 100 d leaves the shanks 20 d forward, and ankle dorsiflexion 20 d keeps
+    // the feet flat.
     for (int side : {1, -1}) {
-      pose.Hip(side, 50 * d, 8 * d);
+      pose.Hip(side, 110 * d, 8 * d);
       pose.Knee(side, 100 * d);
       pose.Ankle(side, 20 * d);
       pose.Shoulder(side, o.arm_flexion_deg * d, 5);
     }
-    pose.Spine("lumbar", -5 * d);
+    pose.Spine("lumbar", -10 * d);
     pose.Root({0, 0, 0}, Rx(30 * d));
   });
 }

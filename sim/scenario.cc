@@ -508,9 +508,8 @@ Scenario BuiltinScenario(const std::string& name) {
   }
   std::ostringstream list;
   for (const Builtin& b : kBuiltins) list << " " << b.name;
-  MOCAP_CHECK(false,
-              "unknown scenario '" << name << "' (built-ins:" << list.str() << "; or a scenario .json file)");
-  return {};
+  throw std::invalid_argument("unknown scenario '" + name + "' (built-ins:" + list.str() +
+                              "; or a scenario .json file)");
 }
 
 Scenario LoadScenario(const std::string& name_or_path) {

@@ -362,3 +362,45 @@ TEST(Capture, MarkerSetErrorsNameTheEntry) {
 
 }  // namespace
 }  // namespace mocap::sim
+
+namespace mocap::sim {
+namespace {
+
+TEST(Capture, ImagesShowTheBlobsOfEachCameraFrame) {
+  const fs::path dir = testing::ScratchDir("out");
+  json scenario = {{"rig", {{"num_cameras", 2}, {"image_size_px", {320, 240}}, {"fx_px", {240, 260}}}},
+                   {"wand", {{"enabled", false}}},
+                   {"lframe", {{"enabled", false}}},
+                   {"images", {{"enabled", true}, {"every_n_frames", 3}}},
+                   {"takes", {{{"name", "still"}, {"motion", {{"type", "static"}, {"duration_s", 0.05}}}}}}};
+  std::map<std::string, Image8> images;
+  CaptureOptions options = Quiet();
+  options.write_image = [&](const std::string& path, const Image8& image) { images[path] = image; };
+  RunCapture(ScenarioFromJson(scenario, "test", ""), dir.string(), options);
+  // 7 frames, every third: frames 0, 3 and 6 of both cameras.
+  ASSERT_EQ(images.size(), 6u);
+  const std::string first = (dir / "takes/still/images/cam01/000000.png").string();
+  ASSERT_TRUE(images.count(first));
+  ASSERT_TRUE(images.count((dir / "takes/still/images/cam02/000006.png").string()));
+  const Image8& image = images[first];
+  EXPECT_EQ(image.width, 320);
+  EXPECT_EQ(image.height, 240);
+  // Each blob of frame 0 is bright in the image; the corner is background.
+  const Take take = ReadTake((dir / "takes/still").string());
+  int blobs = 0;
+  for (const Observation2d& o : take.observations) {
+    if (o.frame != 0 || o.camera != 0) continue;
+    const int x = static_cast<int>(std::lround(o.pixel_px.x())),
+              y = static_cast<int>(std::lround(o.pixel_px.y()));
+    EXPECT_GT(image.At(x, y), 100) << x << ", " << y;
+    ++blobs;
+  }
+  EXPECT_GT(blobs, 10);
+  EXPECT_LT(image.At(0, 0), 30);
+  // Without a writer, images cannot be produced.
+  EXPECT_THROW(RunCapture(ScenarioFromJson(scenario, "test", ""), dir.string(), Quiet()),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mocap::sim
