@@ -14,6 +14,7 @@
 #include "core/io/json_util.h"
 #include "core/io/markers_csv.h"
 #include "core/io/model_json.h"
+#include "core/io/motion_csv.h"
 #include "core/io/motion_file.h"
 #include "core/io/number_format.h"
 #include "core/io/rig_json.h"
@@ -74,24 +75,6 @@ std::vector<Joint> WithBoneCapsules(const KinematicModel& model) {
       joints[j].capsule = Capsule{{0, 0, 0}, longest, std::clamp(0.12 * longest.norm(), 0.02, 0.07)};
   }
   return joints;
-}
-
-// angles.csv and root.csv (guide, section 4).
-void WriteMotionCsv(const fs::path& dir, const Motion& motion) {
-  std::string angles = "frame,joint,qw,qx,qy,qz\n";
-  std::string root = "frame,x_m,y_m,z_m\n";
-  for (int f = 0; f < motion.NumFrames(); ++f) {
-    const std::string frame = std::to_string(f);
-    for (int j = 0; j < motion.NumJoints(); ++j) {
-      const Eigen::Quaterniond& q = motion.LocalRotation(f, j);
-      angles += frame + "," + motion.JointNames()[j] + "," + FormatDouble(q.w()) + "," + FormatDouble(q.x()) +
-                "," + FormatDouble(q.y()) + "," + FormatDouble(q.z()) + "\n";
-    }
-    const Eigen::Vector3d& p = motion.RootPositionInWorld(f);
-    root += frame + "," + FormatDouble(p.x()) + "," + FormatDouble(p.y()) + "," + FormatDouble(p.z()) + "\n";
-  }
-  WriteFileAtomically(dir / "angles.csv", angles);
-  WriteFileAtomically(dir / "root.csv", root);
 }
 
 void WriteBlobTruth(const fs::path& dir, const SynthesizedTake& st,
@@ -382,7 +365,7 @@ CaptureSummary RunCapture(const Scenario& s, const std::string& out_dir, const C
     const fs::path truth_dir = take_dir / "truth";
     WriteMarkersCsv((truth_dir / "markers.csv").string(), truth);
     WriteC3d((truth_dir / "markers.c3d").string(), C3dFromMarkers(truth));
-    WriteMotionCsv(truth_dir, motion);
+    WriteMotionCsv((truth_dir / "angles.csv").string(), (truth_dir / "root.csv").string(), motion);
     WriteBvh((truth_dir / "motion.bvh").string(), model, motion);
     WriteModelJson((truth_dir / "model.json").string(), model);
     WriteBlobTruth(truth_dir, st, model.MarkerNames(), model.JointNames());

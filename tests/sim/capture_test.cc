@@ -14,6 +14,7 @@
 #include "core/io/json_util.h"
 #include "core/io/markers_csv.h"
 #include "core/io/model_json.h"
+#include "core/io/motion_csv.h"
 #include "core/io/motion_file.h"
 #include "core/io/rig_json.h"
 #include "core/io/take_io.h"
@@ -233,6 +234,10 @@ TEST(Capture, EveryOutputReadsBackWithTheProjectsReaders) {
   // The BVH plays the same motion: its joints are where the truth model's are.
   const KinematicModel model = ReadModelJson((truth / "model.json").string());
   const Motion motion = ReadTruthMotion(truth, model, 120);
+  EXPECT_EQ(
+      ReadMotionCsv((truth / "angles.csv").string(), (truth / "root.csv").string(), model.JointNames(), 120)
+          .NumFrames(),
+      motion.NumFrames());
   const MotionFile bvh = ReadBvh((truth / "motion.bvh").string());
   ASSERT_EQ(bvh.motion.NumFrames(), motion.NumFrames());
   constexpr double kMaxBvhErrorM = 1e-8;  // Degrees and Euler angles in text: ~1e-12 rad.
