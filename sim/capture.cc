@@ -135,12 +135,13 @@ void VisibilityWarnings(const std::string& what, const SynthesizedTake& st,
   for (const BlobTruth& b : st.blobs) {
     for (int p : b.points) ++seen[p];
   }
+  std::string few;
   for (int p = 0; p < num_points; ++p) {
-    if (seen[p] < 2 * static_cast<std::int64_t>(st.take.num_frames)) {
-      warnings->push_back(
-          what + ": marker " + names[p] + " is recorded by fewer than two cameras per frame on average (" +
-          std::to_string(seen[p]) + " blobs in " + std::to_string(st.take.num_frames) + " frames)");
-    }
+    if (seen[p] < 2 * static_cast<std::int64_t>(st.take.num_frames))
+      few += (few.empty() ? "" : ", ") + names[p];
+  }
+  if (!few.empty()) {
+    warnings->push_back(what + ": recorded by fewer than two cameras per frame on average: " + few);
   }
 }
 
