@@ -41,7 +41,7 @@
 namespace mocap::sim {
 
 struct ObservationOptions {
-  double noise_px = 0.0;
+  double noise_px = 0.0;      // Standard deviation of the centroid noise per axis, pixels.
   double dropout_rate = 0.0;  // In [0, 1].
   bool occlusion = true;
   bool merging = true;
@@ -99,7 +99,7 @@ struct SynthesizedTake {
   std::vector<std::int64_t> marker_blobs_per_camera;  // Blobs made by points, per camera (after drop-out).
 };
 
-// Accumulates a take frame by frame.
+// Accumulates a take frame by frame. The rig must outlive the synthesizer (it is referenced, not copied).
 class ObservationSynthesizer {
  public:
   ObservationSynthesizer(const CameraRig& rig, const ObservationOptions& options, double frame_rate_hz,

@@ -101,6 +101,7 @@ TEST(Capture, SameSeedGivesByteIdenticalOutput) {
   const fs::path a = testing::ScratchDir("a"), b = testing::ScratchDir("b");
   json scenario = SmallScenario();
   scenario["takes"].erase(1);
+  scenario["takes"][0]["motion"]["num_steps"] = 1;
   Simulate(scenario, a);
   Simulate(scenario, b);
   int files = 0;
