@@ -119,3 +119,6 @@ add_test(NAME cli.MissingFileExitsOne COMMAND ${expect_exit} 1 "no_such_file.jso
 add_test(NAME cli.DemoRunsTheChain COMMAND ${expect_exit} 0 "demo: outputs in" $<TARGET_FILE:mocap> demo
          --out ${CMAKE_BINARY_DIR}/test-scratch/demo)
 set_tests_properties(cli.DemoRunsTheChain PROPERTIES LABELS integration)
+add_test(NAME cli.InfoReadsEverySimulatedOutput COMMAND ${CMAKE_SOURCE_DIR}/tools/info_reads_every_output_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/info-every-output)
+set_tests_properties(cli.InfoReadsEverySimulatedOutput PROPERTIES LABELS integration)

@@ -3,13 +3,16 @@
 #include <cctype>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <optional>
+#include <set>
 
 #include "apps/command.h"
 #include "core/error.h"
 #include "core/io/asf_amc.h"
 #include "core/io/bvh.h"
 #include "core/io/c3d.h"
+#include "core/io/csv.h"
 #include "core/io/json_util.h"
 #include "core/io/markers_csv.h"
 #include "core/io/model_json.h"
@@ -17,6 +20,7 @@
 #include "core/io/rig_json.h"
 #include "core/io/take_io.h"
 #include "core/io/trc.h"
+#include "sim/scenario.h"
 
 namespace mocap::apps {
 
@@ -71,7 +75,28 @@ nlohmann::json DescribeJson(const std::string& path) {
             {"markers", model.MarkerNames()}};
   }
   if (format == "mocap-take/1") return DescribeTake(std::filesystem::path(path).parent_path().string());
-  throw Error(path, "format", "unknown JSON document (expected mocap-rig/1, mocap-model/1 or mocap-take/1)");
+  if (format == "mocap-scenario/1") {
+    const sim::Scenario scenario =
+        sim::ScenarioFromJson(json, path, std::filesystem::path(path).parent_path().string());
+    nlohmann::json takes = nlohmann::json::array();
+    for (const sim::TakeSpec& take : scenario.takes)
+      takes.push_back({{"name", take.name}, {"motion", take.motion.type}});
+    return {{"kind", "scenario"},
+            {"name", scenario.name},
+            {"seed", scenario.seed},
+            {"frame_rate_hz", scenario.frame_rate_hz},
+            {"num_cameras", scenario.rig_file.empty() ? nlohmann::json(scenario.rig.num_cameras)
+                                                      : nlohmann::json(scenario.rig_file)},
+            {"takes", takes}};
+  }
+  if (format.empty() && json.is_object()) {
+    std::vector<std::string> keys;
+    for (const auto& item : json.items()) keys.push_back(item.key());
+    return {{"kind", "JSON document (a report)"}, {"keys", keys}};
+  }
+  throw Error(
+      path, "format",
+      "unknown JSON document (expected mocap-rig/1, mocap-model/1, mocap-take/1 or mocap-scenario/1)");
 }
 
 nlohmann::json DescribeMarkersCsv(const std::string& path) {
@@ -84,6 +109,90 @@ nlohmann::json DescribeMarkersCsv(const std::string& path) {
           {"num_frames_with_gaps", markers.NumFramesWithGaps()},
           {"units", "m"},
           {"warnings", {"markers.csv stores no frame rate"}}};
+}
+
+// The project's other CSV tables, recognised by their header (guide, section 4, and sim's truth files).
+struct CsvKind {
+  const char* kind;
+  std::vector<std::string> header;   // Leading columns that identify the kind.
+  std::vector<std::string> numbers;  // Columns that must hold numbers.
+  const char* frame_column;          // Counted for num_frames ("" when none).
+  const char* name_column;           // Distinct values listed ("" when none).
+};
+
+const std::vector<CsvKind>& CsvKinds() {
+  static const std::vector<CsvKind> kinds = {
+      {"joint angles (angles.csv)",
+       {"frame", "joint", "qw", "qx", "qy", "qz"},
+       {"frame", "qw", "qx", "qy", "qz"},
+       "frame",
+       "joint"},
+      {"root positions (root.csv)",
+       {"frame", "x_m", "y_m", "z_m"},
+       {"frame", "x_m", "y_m", "z_m"},
+       "frame",
+       ""},
+      {"time warp truth (warp.csv)", {"b_frame", "a_frame"}, {"b_frame", "a_frame"}, "b_frame", ""},
+      {"DTW path (path.csv)", {"a_frame", "b_frame"}, {"a_frame", "b_frame"}, "", ""},
+      {"blob truth (blobs.csv)",
+       {"frame", "camera", "x_px", "y_px", "kind", "markers"},
+       {"frame", "x_px", "y_px"},
+       "frame",
+       "kind"},
+      {"hidden markers (hidden.csv)", {"frame", "camera", "marker", "reason"}, {"frame"}, "frame", "reason"},
+      {"2-D observations (obs.csv)",
+       {"frame", "camera", "x_px", "y_px"},
+       {"frame", "x_px", "y_px"},
+       "frame",
+       "camera"},
+  };
+  return kinds;
+}
+
+// Counts rows, frames and names of a recognised table; every numeric column must parse (errors name the
+// line).
+nlohmann::json DescribeCsvTable(const std::string& path, CsvReader& csv, const CsvKind& kind) {
+  std::vector<int> numeric;
+  for (const std::string& column : kind.numbers) numeric.push_back(csv.RequireColumn(column));
+  const std::optional<int> frame = *kind.frame_column ? csv.Column(kind.frame_column) : std::nullopt;
+  const std::optional<int> name = *kind.name_column ? csv.Column(kind.name_column) : std::nullopt;
+  std::set<int> frames;
+  std::map<std::string, int> names;
+  long rows = 0;
+  while (csv.Next()) {
+    ++rows;
+    for (int c : numeric) csv.Double(c);
+    if (frame) frames.insert(csv.Int(*frame));
+    if (name) ++names[std::string(csv.Field(*name))];
+  }
+  nlohmann::json info = {{"kind", kind.kind}, {"columns", csv.Header()}, {"num_rows", rows}};
+  if (frame) {
+    info["num_frames"] = frames.size();
+    if (!frames.empty()) info["frames"] = {*frames.begin(), *frames.rbegin()};
+  }
+  if (name) info[std::string(kind.name_column) + "_counts"] = names;
+  if (std::filesystem::path(path).filename() == "obs.csv") {
+    info["warnings"] = {"obs.csv is half of a take: `mocap info` on its folder also reads take.json"};
+  }
+  return info;
+}
+
+nlohmann::json DescribeCsv(const std::string& path) {
+  CsvReader csv(path);
+  const auto& header = csv.Header();
+  if (header.size() >= 5 && header[0] == "frame" && header[1] == "marker") return DescribeMarkersCsv(path);
+  for (const CsvKind& kind : CsvKinds()) {
+    if (header.size() >= kind.header.size() &&
+        std::equal(kind.header.begin(), kind.header.end(), header.begin())) {
+      return DescribeCsvTable(path, csv, kind);
+    }
+  }
+  std::string known = "frame,marker,x_m,y_m,z_m";
+  for (const CsvKind& kind : CsvKinds()) {
+    known += "; ";
+    for (std::size_t i = 0; i < kind.header.size(); ++i) known += (i ? "," : "") + kind.header[i];
+  }
+  throw Error(path, "line 1", "unknown CSV header (known headers begin with: " + known + ")");
 }
 
 struct InfoOptions {
@@ -196,7 +305,7 @@ nlohmann::json Describe(const std::string& path, const InfoOptions& options) {
   for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   MOCAP_CHECK(!options.frame || extension == ".c3d", "--frame applies to C3D files only");
   if (extension == ".json") return DescribeJson(path);
-  if (extension == ".csv") return DescribeMarkersCsv(path);
+  if (extension == ".csv") return DescribeCsv(path);
   if (extension == ".c3d") return DescribeC3d(path, options);
   if (extension == ".trc") return DescribeTrc(path);
   if (extension == ".bvh" || extension == ".amc" || extension == ".asf") {
@@ -206,7 +315,10 @@ nlohmann::json Describe(const std::string& path, const InfoOptions& options) {
 }
 
 void PrintHuman(const nlohmann::json& info, int indent = 0) {
+  if (info.contains("kind"))
+    std::cout << std::string(indent, ' ') << "kind: " << info["kind"].get<std::string>() << "\n";
   for (const auto& [key, value] : info.items()) {
+    if (key == "kind") continue;
     std::cout << std::string(indent, ' ') << key << ": ";
     if (value.is_array() && !value.empty() && value.front().is_object()) {
       std::cout << "\n";
