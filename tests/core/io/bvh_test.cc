@@ -6,6 +6,7 @@
 #include "core/io/file_util.h"
 #include "core/io/motion_file.h"
 #include "tests/core/io/format_test_util.h"
+#include "tests/testing/model_builders.h"
 #include "tests/testing/test_data.h"
 
 namespace mocap {
@@ -124,11 +125,11 @@ TEST(Bvh, WriteReadRoundTripKeepsForwardKinematics) {
 
 TEST(Bvh, WritesNonIdentityRestRotationsKeepingForwardKinematics) {
   std::vector<Joint> joints(3);
-  joints[0] = {.name = "root", .parent = -1, .type = JointType::kFree};
+  joints[0] = testing::MakeJoint("root", -1, JointType::kFree);
   joints[0].rest_rotation = Rot(Eigen::Vector3d(1, 2, 3).normalized(), 40);
-  joints[1] = {.name = "a", .parent = 0, .type = JointType::kBall, .offset_in_parent = {0.1, 0.2, 0.3}};
+  joints[1] = testing::MakeJoint("a", 0, JointType::kBall, {0.1, 0.2, 0.3});
   joints[1].rest_rotation = Rot(Eigen::Vector3d(0, 1, 0), 89.9999);  // Near the ZYX gimbal lock.
-  joints[2] = {.name = "a_end", .parent = 1, .type = JointType::kFixed, .offset_in_parent = {0, -0.4, 0.1}};
+  joints[2] = testing::MakeJoint("a_end", 1, JointType::kFixed, {0, -0.4, 0.1});
   const KinematicModel model("m", joints);
   Motion motion(model.JointNames(), 3, 100);
   for (int f = 0; f < 3; ++f) {
