@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "core/error.h"
 #include "similarity/dtw_kernel.h"
 
 namespace mocap {
-
-using internal::kInfinity;
 
 void DtwStepWeights::Check() const {
   MOCAP_CHECK(std::isfinite(vertical) && std::isfinite(horizontal) && std::isfinite(diagonal) &&
@@ -97,10 +96,22 @@ DtwWindow ItakuraWindow(int rows, int cols, double s) {
   return w;
 }
 
-void CheckCostMatrix(const CostMatrix& cost) {
+constexpr char kNonFinite[] = "the cost matrix has non-finite entries (NaN or infinity in a motion?)";
+
+void CheckNotEmpty(const CostMatrix& cost) {
   MOCAP_CHECK(cost.rows() > 0 && cost.cols() > 0,
               "empty cost matrix (" << cost.rows() << " x " << cost.cols() << ")");
-  MOCAP_CHECK(cost.allFinite(), "the cost matrix has non-finite entries (NaN or infinity in a motion?)");
+}
+
+// The cells outside the window; the kernel checks those inside as it reads them (one pass over the costs
+// instead of two).
+void CheckFiniteOutsideWindow(const CostMatrix& cost, const DtwWindow& window) {
+  for (int i = 0; i < window.rows; ++i) {
+    const double* row = cost.row(i).data();
+    MOCAP_CHECK(internal::AllFinite(row, 0, window.first[i] - 1) &&
+                    internal::AllFinite(row, window.last[i] + 1, window.cols - 1),
+                kNonFinite);
+  }
 }
 
 // The DTW driver over any row source: row_of(i) returns a pointer p with p[j] = cost(i, j) on row i's range.
@@ -109,15 +120,17 @@ DtwResult WindowedDtw(const DtwWindow& window, RowOf row_of, const DtwStepWeight
   w.Check();
   std::vector<std::int64_t> offset(window.rows + 1, 0);
   for (int i = 0; i < window.rows; ++i) offset[i + 1] = offset[i] + (window.last[i] - window.first[i] + 1);
-  std::vector<std::uint8_t> dirs(offset.back());
-  std::vector<double> prev(window.cols + 1, kInfinity), cur(window.cols + 1, kInfinity);
-  internal::DtwFirstRow(row_of(0), cur.data(), 0, window.last[0], w, row_of(0)[0], dirs.data());
-  for (int i = 1; i < window.rows; ++i) {
-    std::swap(prev, cur);
-    const int lo = window.first[i], hi = window.last[i];
-    std::fill(prev.begin() + std::min(window.last[i - 1] + 2, hi + 2), prev.begin() + hi + 2, kInfinity);
-    internal::DtwRow(row_of(i), prev.data(), cur.data(), lo, hi, w, dirs.data() + offset[i]);
-  }
+  // Every byte is written by the kernel before the backtrack reads it: no need to clear them first.
+  const auto dirs = std::make_unique_for_overwrite<std::uint8_t[]>(offset.back());
+  internal::DtwRowRing ring(window.cols);
+  internal::DtwFirstRow(row_of(0), ring.Last(), 0, window.last[0], w, row_of(0)[0], dirs.get());
+  const bool finite =
+      internal::AllFinite(row_of(0), 0, window.last[0]) &
+      internal::DtwRows(
+          1, window.rows, [&](int i) { return window.first[i]; }, [&](int i) { return window.last[i]; },
+          row_of, [&](int i) { return dirs.get() + offset[i] - window.first[i]; }, w, ring);
+  MOCAP_CHECK(finite, kNonFinite);
+  const double* cur = ring.Last();
   DtwResult result;
   result.total_cost = cur[window.cols];
   result.path = internal::Backtrack(window.rows - 1, window.cols - 1,
@@ -152,9 +165,10 @@ DtwWindow MakeDtwWindow(int rows, int cols, const DtwOptions& options) {
 }
 
 DtwResult Dtw(const CostMatrix& cost, const DtwOptions& options) {
-  CheckCostMatrix(cost);
+  CheckNotEmpty(cost);
   const DtwWindow window =
       MakeDtwWindow(static_cast<int>(cost.rows()), static_cast<int>(cost.cols()), options);
+  CheckFiniteOutsideWindow(cost, window);
   return WindowedDtw(
       window, [&](int i) { return cost.row(i).data(); }, options.step_weights);
 }
@@ -173,18 +187,20 @@ DtwResult DtwInWindow(const DtwWindow& window, const std::vector<double>& banded
 }
 
 DtwDistanceResult DtwDistance(const CostMatrix& cost, const DtwOptions& options) {
-  CheckCostMatrix(cost);
+  CheckNotEmpty(cost);
   const DtwWindow window =
       MakeDtwWindow(static_cast<int>(cost.rows()), static_cast<int>(cost.cols()), options);
+  CheckFiniteOutsideWindow(cost, window);
   const DtwStepWeights& w = options.step_weights;
-  std::vector<double> prev(window.cols + 1, kInfinity), cur(window.cols + 1, kInfinity);
-  internal::DtwFirstRow(cost.row(0).data(), cur.data(), 0, window.last[0], w, cost(0, 0), nullptr);
-  for (int i = 1; i < window.rows; ++i) {
-    std::swap(prev, cur);
-    const int hi = window.last[i];
-    std::fill(prev.begin() + std::min(window.last[i - 1] + 2, hi + 2), prev.begin() + hi + 2, kInfinity);
-    internal::DtwRow(cost.row(i).data(), prev.data(), cur.data(), window.first[i], hi, w, nullptr);
-  }
+  internal::DtwRowRing ring(window.cols);
+  internal::DtwFirstRow(cost.row(0).data(), ring.Last(), 0, window.last[0], w, cost(0, 0), nullptr);
+  const bool finite = internal::AllFinite(cost.row(0).data(), 0, window.last[0]) &
+                      internal::DtwRows(
+                          1, window.rows, [&](int i) { return window.first[i]; },
+                          [&](int i) { return window.last[i]; }, [&](int i) { return cost.row(i).data(); },
+                          [](int) { return static_cast<std::uint8_t*>(nullptr); }, w, ring);
+  MOCAP_CHECK(finite, kNonFinite);
+  const double* cur = ring.Last();
   DtwDistanceResult result;
   result.total_cost = cur[window.cols];
   result.cost_per_frame_sum = result.total_cost / (window.rows + window.cols);

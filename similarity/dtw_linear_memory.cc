@@ -21,8 +21,7 @@ class DivideAndConquer {
         w_(w),
         options_(options),
         summary_(summary),
-        prev_(window.cols + 1),
-        cur_(window.cols + 1),
+        ring_(window.cols),
         next_b_(window.cols + 1),
         next_c_(window.cols + 1),
         row_b_(window.cols + 1),
@@ -37,20 +36,22 @@ class DivideAndConquer {
       return;
     }
     const int mid = (i0 + i1) / 2;
-    Forward(i0, j0, mid, j1);       // prev_/cur_: F(mid, .) in cur_.
+    Forward(i0, j0, mid, j1);       // F(mid, .) in ring_.Last().
     Backward(mid + 1, j0, i1, j1);  // row_b_: B(mid + 1, .), row_c_: c(mid + 1, .).
     const int lo = Lo(mid, j0), hi = Hi(mid, j1), lo1 = Lo(mid + 1, j0), hi1 = Hi(mid + 1, j1);
+    const double* forward = ring_.Last();
     double best = kInfinity;
     int best_j = -1, best_j1 = -1;
     // Larger j' first, the diagonal before the vertical step: strict improvement keeps the first on ties.
     for (int jn = hi1; jn >= lo1; --jn) {
       const double finish = row_c_[jn];
       if (jn - 1 >= lo && jn - 1 <= hi) {
-        const double total = cur_[jn] + w_.diagonal * finish + row_b_[jn];  // cur_[jn] = F(mid, jn - 1).
+        const double total =
+            forward[jn] + w_.diagonal * finish + row_b_[jn];  // forward[jn] = F(mid, jn - 1).
         if (total < best) best = total, best_j = jn - 1, best_j1 = jn;
       }
       if (jn >= lo && jn <= hi) {
-        const double total = cur_[jn + 1] + w_.vertical * finish + row_b_[jn];
+        const double total = forward[jn + 1] + w_.vertical * finish + row_b_[jn];
         if (total < best) best = total, best_j = jn, best_j1 = jn;
       }
     }
@@ -79,15 +80,7 @@ class DivideAndConquer {
   const double* Row(int i) const {
     return chunk_.data() + static_cast<std::ptrdiff_t>(i - chunk_r0_) * chunk_width_ - chunk_c0_;
   }
-  // Row pointer for any row, fetching chunks forward (rows ascending) or backward (descending).
-  const double* RowAscending(int i, int i_last, int j0, int j1) {
-    if (chunk_.empty() || i < chunk_r0_ || i >= chunk_r0_ + chunk_rows_) {
-      const int r1 = std::min(i_last + 1, i + options_.chunk_rows);
-      Fetch(i, r1, Lo(i, j0), Hi(r1 - 1, j1));
-      chunk_rows_ = r1 - i;
-    }
-    return Row(i);
-  }
+  // Row pointer for any row, fetching chunks backward (rows descending).
   const double* RowDescending(int i, int i_first, int j0, int j1) {
     if (chunk_.empty() || i < chunk_r0_ || i >= chunk_r0_ + chunk_rows_) {
       const int r0 = std::max(i_first, i - options_.chunk_rows + 1);
@@ -98,16 +91,16 @@ class DivideAndConquer {
   }
   void ResetChunk() { chunk_.clear(); }
 
-  // F over rows i0..i1 from (i0, j0); leaves row i1 in cur_ (shifted layout).
+  // F over rows i0..i1 from (i0, j0); leaves row i1 as ring_.Last() (shifted layout). Costs by chunks of
+  // rows, each swept in strips (dtw_kernel.h).
   void Forward(int i0, int j0, int i1, int j1) {
-    ResetChunk();
-    const double* c = RowAscending(i0, i1, j0, j1);
-    internal::DtwFirstRow(c, cur_.data(), j0, Hi(i0, j1), w_, 0.0, nullptr);
-    for (int i = i0 + 1; i <= i1; ++i) {
-      std::swap(prev_, cur_);
-      const int lo = Lo(i, j0), hi = Hi(i, j1), prev_hi = Hi(i - 1, j1);
-      std::fill(prev_.begin() + std::min(prev_hi + 2, hi + 2), prev_.begin() + hi + 2, kInfinity);
-      internal::DtwRow(RowAscending(i, i1, j0, j1), prev_.data(), cur_.data(), lo, hi, w_, nullptr);
+    for (int r = i0; r <= i1; r += options_.chunk_rows) {
+      const int r1 = std::min(i1 + 1, r + options_.chunk_rows);
+      Fetch(r, r1, Lo(r, j0), Hi(r1 - 1, j1));
+      if (r == i0) internal::DtwFirstRow(Row(i0), ring_.Last(), j0, Hi(i0, j1), w_, 0.0, nullptr);
+      internal::DtwRows(
+          r == i0 ? i0 + 1 : r, r1, [&](int i) { return Lo(i, j0); }, [&](int i) { return Hi(i, j1); },
+          [&](int i) { return Row(i); }, [](int) { return static_cast<std::uint8_t*>(nullptr); }, w_, ring_);
     }
   }
 
@@ -155,13 +148,10 @@ class DivideAndConquer {
     Fetch(i0, i1 + 1, j0, j1);
     std::vector<std::uint8_t> dirs(static_cast<std::size_t>(rows) * width);
     auto dir_row = [&](int i) { return dirs.data() + static_cast<std::size_t>(i - i0) * width - j0; };
-    internal::DtwFirstRow(Row(i0), cur_.data(), j0, Hi(i0, j1), w_, 0.0, dir_row(i0) + j0);
-    for (int i = i0 + 1; i <= i1; ++i) {
-      std::swap(prev_, cur_);
-      const int lo = Lo(i, j0), hi = Hi(i, j1), prev_hi = Hi(i - 1, j1);
-      std::fill(prev_.begin() + std::min(prev_hi + 2, hi + 2), prev_.begin() + hi + 2, kInfinity);
-      internal::DtwRow(Row(i), prev_.data(), cur_.data(), lo, hi, w_, dir_row(i) + lo);
-    }
+    internal::DtwFirstRow(Row(i0), ring_.Last(), j0, Hi(i0, j1), w_, 0.0, dir_row(i0) + j0);
+    internal::DtwRows(
+        i0 + 1, i1 + 1, [&](int i) { return Lo(i, j0); }, [&](int i) { return Hi(i, j1); },
+        [&](int i) { return Row(i); }, dir_row, w_, ring_);
     const DtwPath sub = internal::Backtrack(i1, j1, [&](int i, int j) { return dir_row(i)[j]; });
     MOCAP_CHECK(sub.front() == (PathCell{i0, j0}), "linear-memory DTW: base case did not reach its start");
     for (const PathCell& cell : sub) {
@@ -175,7 +165,8 @@ class DivideAndConquer {
   DtwStepWeights w_;
   LinearMemoryDtwOptions options_;
   LinearMemoryDtwSummary& summary_;
-  std::vector<double> prev_, cur_, next_b_, next_c_, row_b_, row_c_;
+  internal::DtwRowRing ring_;
+  std::vector<double> next_b_, next_c_, row_b_, row_c_;
   std::vector<double> chunk_;
   int chunk_r0_ = 0, chunk_c0_ = 0, chunk_rows_ = 0;
   Eigen::Index chunk_width_ = 0;

@@ -19,18 +19,22 @@ SubsequenceDtwResult SubsequenceDtw(const CostMatrix& cost, const SubsequenceDtw
   options.Check();
   MOCAP_CHECK(cost.rows() > 0 && cost.cols() > 0,
               "empty cost matrix (" << cost.rows() << " x " << cost.cols() << ")");
-  MOCAP_CHECK(cost.allFinite(), "the cost matrix has non-finite entries (NaN or infinity in a motion?)");
   const int rows = static_cast<int>(cost.rows()), cols = static_cast<int>(cost.cols());
   std::vector<std::uint8_t> dirs(static_cast<std::size_t>(rows) * cols, internal::kStart);
-  std::vector<double> prev(cols + 1, kInfinity), cur(cols + 1, kInfinity);
-  for (int n = 0; n < cols; ++n) cur[n + 1] = cost(0, n);  // Free start: every cell of row 0 starts a path.
-  for (int i = 1; i < rows; ++i) {
-    std::swap(prev, cur);
-    internal::DtwRow(cost.row(i).data(), prev.data(), cur.data(), 0, cols - 1, options.step_weights,
-                     dirs.data() + static_cast<std::size_t>(i) * cols);
-  }
+  internal::DtwRowRing ring(cols);
+  double* first = ring.Last();
+  first[0] = kInfinity;
+  for (int n = 0; n < cols; ++n) first[n + 1] = cost(0, n);  // Free start: every cell of row 0 starts a path.
+  const bool finite = internal::AllFinite(first + 1, 0, cols - 1) &
+                      internal::DtwRows(
+                          1, rows, [](int) { return 0; }, [&](int) { return cols - 1; },
+                          [&](int i) { return cost.row(i).data(); },
+                          [&](int i) { return dirs.data() + static_cast<std::size_t>(i) * cols; },
+                          options.step_weights, ring);
+  MOCAP_CHECK(finite, "the cost matrix has non-finite entries (NaN or infinity in a motion?)");
+  const double* cur = ring.Last();
   SubsequenceDtwResult result;
-  result.matching_function = Eigen::Map<const Eigen::VectorXd>(cur.data() + 1, cols);
+  result.matching_function = Eigen::Map<const Eigen::VectorXd>(cur + 1, cols);
   std::vector<int> order(cols);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),
