@@ -1,5 +1,6 @@
 #include "core/camera.h"
 
+#include <iostream>
 #include <random>
 
 #include <ceres/ceres.h>
@@ -48,6 +49,39 @@ TEST(Camera, UndistortThenProjectRoundTripsOverWholeImage) {
   }
   EXPECT_GT(num_pixels, 8000);
   EXPECT_LT(max_error_px, kMaxRoundTripErrorPx);
+  std::cout << "round trip over " << num_pixels << " pixels: max error " << max_error_px << " px\n";
+}
+
+// Why Newton: OpenCV's cv::undistortPoints with its default criterion (5 fixed-point iterations) leaves pixel
+// errors far above ours near the corners of a strongly distorted image.
+TEST(Camera, NewtonUndistortionBeatsOpenCvDefault) {
+  const Camera camera = StrongDistortionCamera();
+  const auto intrinsics = camera.Intrinsics();
+  const cv::Mat k =
+      (cv::Mat_<double>(3, 3) << camera.fx_px, 0, camera.cx_px, 0, camera.fy_px, camera.cy_px, 0, 0, 1);
+  const auto& d = camera.distortion;
+  const cv::Mat dist = (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3);
+  std::vector<cv::Point2d> pixels;
+  for (double v = -0.5; v <= camera.height_px - 0.5; v += 53.9) {
+    for (double u = -0.5; u <= camera.width_px - 0.5; u += 95.9) pixels.emplace_back(u, v);
+  }
+  std::vector<cv::Point2d> undistorted;
+  cv::undistortPoints(pixels, undistorted, k, dist);
+  double ours_px = 0, opencv_px = 0;
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    const Eigen::Vector2d pixel(pixels[i].x, pixels[i].y);
+    const Eigen::Vector2d back_opencv =
+        PixelFromCam(intrinsics.data(), Eigen::Vector3d(undistorted[i].x, undistorted[i].y, 1));
+    opencv_px = std::max(opencv_px, (back_opencv - pixel).norm());
+    const auto xy = camera.UndistortPixel(pixel);
+    ASSERT_TRUE(xy.has_value());
+    ours_px = std::max(
+        ours_px, (PixelFromCam(intrinsics.data(), Eigen::Vector3d(xy->x(), xy->y(), 1)) - pixel).norm());
+  }
+  std::cout << "undistortion round trip over " << pixels.size() << " pixels: ours " << ours_px
+            << " px, OpenCV default " << opencv_px << " px\n";
+  EXPECT_LT(ours_px, kMaxRoundTripErrorPx);
+  EXPECT_GT(opencv_px, 1e3 * kMaxRoundTripErrorPx);
 }
 
 TEST(Camera, ProjectThenUndistortRoundTripsWithK1Only) {
@@ -110,6 +144,8 @@ TEST(Camera, ProjectionMatchesOpenCvProjectPoints) {
         std::max(max_difference_px, (*ours - Eigen::Vector2d(projected[i].x, projected[i].y)).norm());
   }
   EXPECT_LT(max_difference_px, kMaxOpenCvDifferencePx);
+  std::cout << "against cv::projectPoints on " << points.size() << " points: max " << max_difference_px
+            << " px\n";
 }
 
 TEST(Camera, PointBehindCameraHasNoProjection) {
