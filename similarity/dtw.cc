@@ -119,7 +119,8 @@ template <typename RowOf>
 DtwResult WindowedDtw(const DtwWindow& window, RowOf row_of, const DtwStepWeights& w) {
   w.Check();
   std::vector<std::int64_t> offset(window.rows + 1, 0);
-  for (int i = 0; i < window.rows; ++i) offset[i + 1] = offset[i] + (window.last[i] - window.first[i] + 1);
+  for (int i = 0; i < window.rows; ++i)
+    offset[i + 1] = offset[i] + internal::DirBytes(window.last[i] - window.first[i] + 1);
   // Every byte is written by the kernel before the backtrack reads it: no need to clear them first.
   const auto dirs = std::make_unique_for_overwrite<std::uint8_t[]>(offset.back());
   internal::DtwRowRing ring(window.cols);
@@ -128,13 +129,14 @@ DtwResult WindowedDtw(const DtwWindow& window, RowOf row_of, const DtwStepWeight
       internal::AllFinite(row_of(0), 0, window.last[0]) &
       internal::DtwRows(
           1, window.rows, [&](int i) { return window.first[i]; }, [&](int i) { return window.last[i]; },
-          row_of, [&](int i) { return dirs.get() + offset[i] - window.first[i]; }, w, ring);
+          row_of, [&](int i) { return dirs.get() + offset[i]; }, w, ring);
   MOCAP_CHECK(finite, kNonFinite);
   const double* cur = ring.Last();
   DtwResult result;
   result.total_cost = cur[window.cols];
-  result.path = internal::Backtrack(window.rows - 1, window.cols - 1,
-                                    [&](int i, int j) { return dirs[offset[i] + (j - window.first[i])]; });
+  result.path = internal::Backtrack(window.rows - 1, window.cols - 1, [&](int i, int j) {
+    return internal::DirOfCell(dirs.get() + offset[i], window.first[i], j);
+  });
   result.cost_per_path_cell = result.total_cost / static_cast<double>(result.path.size());
   result.cost_per_frame_sum = result.total_cost / (window.rows + window.cols);
   return result;

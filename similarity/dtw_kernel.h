@@ -38,7 +38,13 @@
 namespace mocap::internal {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
-inline constexpr std::uint8_t kFromDiagonal = 0, kFromVertical = 1, kFromHorizontal = 2, kStart = 4;
+// Directions, two bits per cell, four cells per byte: a row of window cells [lo, hi] takes DirBytes(hi - lo +
+// 1) bytes, cell j in byte (j - lo) / 4 at bits 2 ((j - lo) % 4). 3 marks the path's start cell.
+inline constexpr std::uint8_t kFromDiagonal = 0, kFromVertical = 1, kFromHorizontal = 2, kStart = 3;
+inline constexpr std::int64_t DirBytes(std::int64_t cells) { return (cells + 3) / 4; }
+inline std::uint8_t DirOfCell(const std::uint8_t* row, int lo, int j) {
+  return (row[(j - lo) >> 2] >> (2 * ((j - lo) & 3))) & 3;
+}
 
 // pred + w c, rounded once where the target has FMA (the same instruction the compiler emits for the plain
 // expression under -march=x86-64-v3), so the scalar and vector paths below agree bit for bit.
@@ -80,21 +86,24 @@ inline void DtwSegment(const double* __restrict c, const double* __restrict prev
   }
 }
 
-// The direction bytes of row i over [lo, hi] once rows i-1 (prev) and i (cur) are known: dir[j] (absolute
-// column) gets bit 0 when the vertical step beat the diagonal one, bit 1 when the horizontal step beat both
-// (0 = diagonal, 1 = vertical, 2 or 3 = horizontal), from the same rounded sums as the recursion. The cells
-// are independent, so this runs four at a time (AVX2) off the serial chain: recomputing the three sums costs
-// less than carrying the comparisons through the latency-bound recursion.
+// The directions of row i over [lo, hi] once rows i-1 (prev) and i (cur) are known, packed into dir (the
+// row's bytes, layout above): kFromVertical when the vertical step beat the diagonal one, kFromHorizontal
+// when the horizontal step beat both, else kFromDiagonal, from the same rounded sums as the recursion. The
+// cells are independent, so this runs four at a time (AVX2) off the serial chain: recomputing the three sums
+// costs less than carrying the comparisons through the latency-bound recursion.
 inline void DtwDirections(const double* __restrict c, const double* __restrict prev,
                           const double* __restrict cur, int lo, int hi, const DtwStepWeights& w,
                           std::uint8_t* __restrict dir) {
   int j = lo;
 #ifdef __AVX2__
-  // kBytes[vert_mask | horizontal_mask << 4]: the four direction bytes, little-endian.
-  static constexpr auto kBytes = [] {
-    std::array<std::uint32_t, 256> t{};
+  // kPack[vertical_mask | horizontal_mask << 4]: the byte of four cells.
+  static constexpr auto kPack = [] {
+    std::array<std::uint8_t, 256> t{};
     for (unsigned m = 0; m < 256; ++m) {
-      for (unsigned k = 0; k < 4; ++k) t[m] |= (((m >> k) & 1u) | (((m >> (k + 4)) & 1u) << 1)) << (8 * k);
+      for (unsigned k = 0; k < 4; ++k) {
+        const unsigned code = ((m >> (k + 4)) & 1u) ? kFromHorizontal : ((m >> k) & 1u);
+        t[m] = static_cast<std::uint8_t>(t[m] | (code << (2 * k)));
+      }
     }
     return t;
   }();
@@ -112,19 +121,24 @@ inline void DtwDirections(const double* __restrict c, const double* __restrict p
     const __m256d h = _mm256_add_pd(_mm256_loadu_pd(cur + j), _mm256_mul_pd(wh, cj));
 #endif
     const __m256d take_vert = _mm256_cmp_pd(vert, diag, _CMP_LT_OQ);
-    const __m256d t = _mm256_blendv_pd(diag, vert, take_vert);
+    const __m256d t = _mm256_min_pd(vert, diag);  // vert < diag ? vert : diag, lane by lane.
     const __m256d take_h = _mm256_cmp_pd(h, t, _CMP_LT_OQ);
-    const std::uint32_t bytes =
-        kBytes[static_cast<unsigned>(_mm256_movemask_pd(take_vert) | (_mm256_movemask_pd(take_h) << 4))];
-    std::memcpy(dir + j, &bytes, 4);
+    dir[(j - lo) >> 2] =
+        kPack[static_cast<unsigned>(_mm256_movemask_pd(take_vert) | (_mm256_movemask_pd(take_h) << 4))];
   }
 #endif
+  unsigned byte = 0;
   for (; j <= hi; ++j) {
     const double diag = MulAdd(w.diagonal, c[j], prev[j]), vert = MulAdd(w.vertical, c[j], prev[j + 1]),
                  h = MulAdd(w.horizontal, c[j], cur[j]);
     const bool take_vert = vert < diag;  // Diagonal on ties.
     const double t = take_vert ? vert : diag;
-    dir[j] = static_cast<std::uint8_t>(take_vert | ((h < t) << 1));  // Horizontal only when strictly better.
+    const unsigned code = h < t ? kFromHorizontal : take_vert;  // Horizontal only when strictly better.
+    byte |= code << (2 * ((j - lo) & 3));
+    if (((j - lo) & 3) == 3 || j == hi) {
+      dir[(j - lo) >> 2] = static_cast<std::uint8_t>(byte);
+      byte = 0;
+    }
   }
 }
 
@@ -142,8 +156,8 @@ inline bool AllFinite(const double* c, std::int64_t lo, std::int64_t hi) {
   return bad == 0;
 }
 
-// One row of a strip: costs c[j] = cost(i, j), output cur (shifted layout), columns [lo, hi], directions
-// dir[j] (absolute column; null for none).
+// One row of a strip: costs c[j] = cost(i, j), output cur (shifted layout), columns [lo, hi], the row's
+// direction bytes dir (layout above; null for none).
 struct DtwStripRow {
   const double* c = nullptr;
   double* cur = nullptr;
@@ -228,8 +242,8 @@ class DtwRowRing {
 };
 
 // Rows i_begin..i_end-1 below the ring's last row (row i_begin - 1): lo_of(i), hi_of(i) give a row's columns,
-// cost_of(i) a pointer p with p[j] = cost(i, j), dir_of(i) a pointer d with d[j] the direction byte of (i, j)
-// or null for none. Leaves row i_end - 1 as the ring's last row. Returns whether every cost the rows read was
+// cost_of(i) a pointer p with p[j] = cost(i, j), dir_of(i) the row's direction bytes (layout above) or null
+// for none. Leaves row i_end - 1 as the ring's last row. Returns whether every cost the rows read was
 // finite (the results are meaningless otherwise).
 template <typename LoOf, typename HiOf, typename CostOf, typename DirOf>
 bool DtwRows(int i_begin, int i_end, LoOf lo_of, HiOf hi_of, CostOf cost_of, DirOf dir_of,
@@ -261,34 +275,22 @@ bool DtwRows(int i_begin, int i_end, LoOf lo_of, HiOf hi_of, CostOf cost_of, Dir
   return finite;
 }
 
-// Row i over columns [lo, hi] alone. c[j] = cost(i, j) (absolute column index). prev holds row i-1 (shifted),
-// +inf at every index in [lo, hi + 1] outside row i-1's range. Writes cur[lo .. hi + 1] (cur[lo] = +inf) and,
-// when dir is not null, dir[j - lo] (as DtwDirections).
-inline void DtwRow(const double* c, const double* prev, double* cur, int lo, int hi, const DtwStepWeights& w,
-                   std::uint8_t* dir) {
-  cur[lo] = kInfinity;
-  if (HasUnitWeights(w)) {
-    DtwSegment<true>(c, prev, cur, lo, hi, w);
-  } else {
-    DtwSegment<false>(c, prev, cur, lo, hi, w);
-  }
-  if (dir) DtwDirections(c, prev, cur, lo, hi, w, dir - lo);
-}
-
 // The first row of a (sub)problem whose path starts at (i, lo) with accumulated cost `start`: only horizontal
-// steps. Same layout as DtwRow.
+// steps. Same layout as DtwRows; dir (the row's direction bytes) may be null.
 inline void DtwFirstRow(const double* c, double* cur, int lo, int hi, const DtwStepWeights& w, double start,
                         std::uint8_t* dir) {
   cur[lo] = kInfinity;
   cur[lo + 1] = start;
-  if (dir) dir[0] = kStart;
-  for (int j = lo + 1; j <= hi; ++j) {
-    cur[j + 1] = MulAdd(w.horizontal, c[j], cur[j]);
-    if (dir) dir[j - lo] = kFromHorizontal;
+  for (int j = lo + 1; j <= hi; ++j) cur[j + 1] = MulAdd(w.horizontal, c[j], cur[j]);
+  if (dir) {
+    constexpr std::uint8_t kAllHorizontal = 0b10101010;
+    std::fill(dir, dir + DirBytes(hi - lo + 1), kAllHorizontal);
+    dir[0] = static_cast<std::uint8_t>((kAllHorizontal & ~3u) | kStart);
   }
 }
 
-// Walks the directions back from (end_i, end_j) to the start cell; dir_of(i, j) returns the stored byte.
+// Walks the directions back from (end_i, end_j) to the start cell; dir_of(i, j) returns the cell's direction
+// (DirOfCell).
 template <typename DirOf>
 DtwPath Backtrack(int end_i, int end_j, DirOf dir_of) {
   DtwPath path;
@@ -297,9 +299,9 @@ DtwPath Backtrack(int end_i, int end_j, DirOf dir_of) {
     path.push_back({i, j});
     const std::uint8_t d = dir_of(i, j);
     if (d == kStart) break;
-    if (d & kFromHorizontal) {
+    if (d == kFromHorizontal) {
       --j;
-    } else if (d & kFromVertical) {
+    } else if (d == kFromVertical) {
       --i;
     } else {
       --i;

@@ -146,13 +146,16 @@ class DivideAndConquer {
   void BaseCase(int i0, int j0, int i1, int j1) {
     const int rows = i1 - i0 + 1, width = j1 - j0 + 1;
     Fetch(i0, i1 + 1, j0, j1);
-    std::vector<std::uint8_t> dirs(static_cast<std::size_t>(rows) * width);
-    auto dir_row = [&](int i) { return dirs.data() + static_cast<std::size_t>(i - i0) * width - j0; };
-    internal::DtwFirstRow(Row(i0), ring_.Last(), j0, Hi(i0, j1), w_, 0.0, dir_row(i0) + j0);
+    // Two bits per cell (dtw_kernel.h), rows at a fixed stride, row i's first byte holding column Lo(i, j0).
+    const std::size_t stride = internal::DirBytes(width);
+    std::vector<std::uint8_t> dirs(rows * stride);
+    auto dir_row = [&](int i) { return dirs.data() + (i - i0) * stride; };
+    internal::DtwFirstRow(Row(i0), ring_.Last(), j0, Hi(i0, j1), w_, 0.0, dir_row(i0));
     internal::DtwRows(
         i0 + 1, i1 + 1, [&](int i) { return Lo(i, j0); }, [&](int i) { return Hi(i, j1); },
         [&](int i) { return Row(i); }, dir_row, w_, ring_);
-    const DtwPath sub = internal::Backtrack(i1, j1, [&](int i, int j) { return dir_row(i)[j]; });
+    const DtwPath sub = internal::Backtrack(
+        i1, j1, [&](int i, int j) { return internal::DirOfCell(dir_row(i), Lo(i, j0), j); });
     MOCAP_CHECK(sub.front() == (PathCell{i0, j0}), "linear-memory DTW: base case did not reach its start");
     for (const PathCell& cell : sub) {
       path_.push_back(cell);

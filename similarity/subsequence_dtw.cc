@@ -20,7 +20,9 @@ SubsequenceDtwResult SubsequenceDtw(const CostMatrix& cost, const SubsequenceDtw
   MOCAP_CHECK(cost.rows() > 0 && cost.cols() > 0,
               "empty cost matrix (" << cost.rows() << " x " << cost.cols() << ")");
   const int rows = static_cast<int>(cost.rows()), cols = static_cast<int>(cost.cols());
-  std::vector<std::uint8_t> dirs(static_cast<std::size_t>(rows) * cols, internal::kStart);
+  // Two bits per cell (dtw_kernel.h); row 0 is all start cells.
+  const std::size_t row_bytes = internal::DirBytes(cols);
+  std::vector<std::uint8_t> dirs(rows * row_bytes, 0xff);
   internal::DtwRowRing ring(cols);
   double* first = ring.Last();
   first[0] = kInfinity;
@@ -29,8 +31,7 @@ SubsequenceDtwResult SubsequenceDtw(const CostMatrix& cost, const SubsequenceDtw
                       internal::DtwRows(
                           1, rows, [](int) { return 0; }, [&](int) { return cols - 1; },
                           [&](int i) { return cost.row(i).data(); },
-                          [&](int i) { return dirs.data() + static_cast<std::size_t>(i) * cols; },
-                          options.step_weights, ring);
+                          [&](int i) { return dirs.data() + i * row_bytes; }, options.step_weights, ring);
   MOCAP_CHECK(finite, "the cost matrix has non-finite entries (NaN or infinity in a motion?)");
   const double* cur = ring.Last();
   SubsequenceDtwResult result;
@@ -44,7 +45,7 @@ SubsequenceDtwResult SubsequenceDtw(const CostMatrix& cost, const SubsequenceDtw
     if (static_cast<int>(result.matches.size()) >= options.num_matches) break;
     if (taken[end]) continue;
     DtwPath path = internal::Backtrack(
-        rows - 1, end, [&](int i, int j) { return dirs[static_cast<std::size_t>(i) * cols + j]; });
+        rows - 1, end, [&](int i, int j) { return internal::DirOfCell(dirs.data() + i * row_bytes, 0, j); });
     const int start = path.front().b;
     bool overlaps = false;
     for (int n = start; n <= end && !overlaps; ++n) overlaps = taken[n];
