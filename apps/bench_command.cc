@@ -1,8 +1,15 @@
-// mocap bench <stage>|all [--json]: each stage's kernels timed in one process against plain references,
-// printed as a table (or JSON). Stages register in bench/bench_registry.cc.
+// mocap bench <stage>|all [--json] [--quick] [--frames N]: each stage's kernels timed in one process against
+// plain references, printed as a table (or JSON). Stages register in bench/bench_registry.cc.
+//
+// JSON: {"machine": {"load_average": [1, 5, 15 min], "hardware_threads": n}, "<stage>": [figure, ...]}, each
+// figure {"name", "seconds", "work", "unit", "rate_per_s", "note"} plus, when it was timed against a
+// reference,
+// {"reference", "reference_seconds", "ratio"} (ratio = reference_seconds / seconds).
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -38,6 +45,14 @@ nlohmann::json ToJson(const bench::BenchFigure& f) {
   return j;
 }
 
+// The 1, 5 and 15 minute load averages (empty where /proc/loadavg is missing): the figures depend on them.
+std::vector<double> LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::vector<double> load(3);
+  if (!(in >> load[0] >> load[1] >> load[2])) return {};
+  return load;
+}
+
 }  // namespace
 
 Command BenchCommand() {
@@ -45,17 +60,30 @@ Command BenchCommand() {
           [](CLI::App& app) {
             auto stage = std::make_shared<std::string>();
             auto json = std::make_shared<bool>(false);
+            auto options = std::make_shared<bench::BenchOptions>();
             std::string names = "all";
             for (const bench::BenchStage& s : bench::BenchStages()) names += "|" + s.name;
             app.add_option("STAGE", *stage, "Stage to benchmark: " + names)->required();
             app.add_flag("--json", *json, "Machine-readable output");
-            return [stage, json]() {
+            app.add_flag("--quick", options->quick,
+                         "Smoke run: small sizes, one repetition (seconds; figures not meaningful)");
+            app.add_option("--frames", options->frames,
+                           "Motion length for the similarity kernels (default 2000, 200 with --quick)")
+                ->check(CLI::Range(40, 100000));
+            return [stage, json, options]() {
               nlohmann::json out = nlohmann::json::object();
+              const std::vector<double> load = LoadAverage();
+              out["machine"] = {{"load_average", load},
+                                {"hardware_threads", std::thread::hardware_concurrency()}};
+              if (!*json && load.size() == 3) {
+                std::printf("load average %.2f %.2f %.2f on %u hardware threads\n", load[0], load[1], load[2],
+                            std::thread::hardware_concurrency());
+              }
               bool found = false;
               for (const bench::BenchStage& s : bench::BenchStages()) {
                 if (*stage != "all" && *stage != s.name) continue;
                 found = true;
-                const std::vector<bench::BenchFigure> figures = s.run();
+                const std::vector<bench::BenchFigure> figures = s.run(*options);
                 if (*json) {
                   nlohmann::json list = nlohmann::json::array();
                   for (const bench::BenchFigure& f : figures) list.push_back(ToJson(f));

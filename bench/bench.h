@@ -24,10 +24,17 @@ struct BenchFigure {
   double Ratio() const { return seconds > 0 && reference_seconds > 0 ? reference_seconds / seconds : 0; }
 };
 
+// What to run. The defaults are the sizes docs/BENCHMARKS.md reports; `quick` is a smoke run (small sizes,
+// one repetition, well under a second) whose figures only show that every kernel runs.
+struct BenchOptions {
+  int frames = 0;      // Motion length for the similarity kernels; 0 = the stage's default (2000).
+  bool quick = false;  // Small sizes (frames default 200), one timed run per figure.
+};
+
 struct BenchStage {
   std::string name;
   std::string summary;
-  std::function<std::vector<BenchFigure>()> run;
+  std::function<std::vector<BenchFigure>(const BenchOptions&)> run;
 };
 
 // Every stage's benchmark, in the order `mocap bench all` runs them.
@@ -36,6 +43,6 @@ const std::vector<BenchStage>& BenchStages();
 // Best wall time of `run` over repetitions (at least min_runs, until min_seconds have passed), seconds.
 double BestTimeS(const std::function<void()>& run, int min_runs = 5, double min_seconds = 0.5);
 
-std::vector<BenchFigure> RunSimilarityBench();  // bench/similarity_bench.cc
+std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& options);  // bench/similarity_bench.cc
 
 }  // namespace mocap::bench

@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <random>
 
 #include <Eigen/Core>
 
 #include "bench/bench.h"
+#include "core/error.h"
 #include "similarity/cost_matrix.h"
 #include "similarity/dtw.h"
 #include "similarity/dtw_linear_memory.h"
@@ -89,33 +91,108 @@ double PlainDtw(const CostMatrix& c, DtwPath* path) {
   return d(m - 1, n - 1);
 }
 
+// The textbook loop with step weights (full window): the three weighted sums, min, backtrack by the same
+// rule.
+double PlainWeightedDtw(const CostMatrix& c, const DtwStepWeights& w, DtwPath* path) {
+  const Eigen::Index m = c.rows(), n = c.cols();
+  CostMatrix d(m, n);
+  d(0, 0) = c(0, 0);
+  for (Eigen::Index j = 1; j < n; ++j) d(0, j) = d(0, j - 1) + w.horizontal * c(0, j);
+  for (Eigen::Index i = 1; i < m; ++i) {
+    d(i, 0) = d(i - 1, 0) + w.vertical * c(i, 0);
+    for (Eigen::Index j = 1; j < n; ++j) {
+      d(i, j) = std::min({d(i - 1, j - 1) + w.diagonal * c(i, j), d(i - 1, j) + w.vertical * c(i, j),
+                          d(i, j - 1) + w.horizontal * c(i, j)});
+    }
+  }
+  path->clear();
+  Eigen::Index i = m - 1, j = n - 1;
+  path->push_back({static_cast<int>(i), static_cast<int>(j)});
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  while (i > 0 || j > 0) {
+    const double diag = i > 0 && j > 0 ? d(i - 1, j - 1) + w.diagonal * c(i, j) : kInf;
+    const double up = i > 0 ? d(i - 1, j) + w.vertical * c(i, j) : kInf;
+    const double left = j > 0 ? d(i, j - 1) + w.horizontal * c(i, j) : kInf;
+    if (diag <= up && diag <= left) {
+      --i, --j;
+    } else if (up <= left) {
+      --i;
+    } else {
+      --j;
+    }
+    path->push_back({static_cast<int>(i), static_cast<int>(j)});
+  }
+  std::reverse(path->begin(), path->end());
+  return d(m - 1, n - 1);
+}
+
+// The textbook loop over a window's cells only (neighbours outside the window count as +inf), unit weights.
+double PlainWindowDtw(const CostMatrix& c, const DtwWindow& window, DtwPath* path) {
+  const int m = static_cast<int>(c.rows());
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  CostMatrix d(c.rows(), c.cols());
+  auto at = [&](int i, int j) {
+    return i >= 0 && j >= window.first[i] && j <= window.last[i] ? d(i, j) : kInf;
+  };
+  for (int i = 0; i < m; ++i) {
+    for (int j = window.first[i]; j <= window.last[i]; ++j)
+      d(i, j) =
+          i == 0 && j == 0 ? c(0, 0) : c(i, j) + std::min({at(i - 1, j - 1), at(i - 1, j), at(i, j - 1)});
+  }
+  path->clear();
+  int i = m - 1, j = static_cast<int>(c.cols()) - 1;
+  path->push_back({i, j});
+  while (i > 0 || j > 0) {
+    const double diag = at(i - 1, j - 1) + c(i, j), up = at(i - 1, j) + c(i, j),
+                 left = at(i, j - 1) + c(i, j);
+    if (diag <= up && diag <= left) {
+      --i, --j;
+    } else if (up <= left) {
+      --i;
+    } else {
+      --j;
+    }
+    path->push_back({i, j});
+  }
+  std::reverse(path->begin(), path->end());
+  return d(m - 1, c.cols() - 1);
+}
+
 }  // namespace
 
-std::vector<BenchFigure> RunSimilarityBench() {
+std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& bench_options) {
   std::vector<BenchFigure> figures;
+  const bool quick = bench_options.quick;
+  // Best of several runs; a quick run times each kernel once.
+  auto timed = [&](const std::function<void()>& run, int min_runs, double min_seconds) {
+    return quick ? BestTimeS(run, 1, 0) : BestTimeS(run, min_runs, min_seconds);
+  };
   // Limits of this machine: a known GEMM (Eigen, double, one thread) and a streaming triad.
   double gemm_flops_per_s = 0;
   {
-    constexpr int kN = 1000;
+    const int kN = quick ? 200 : 1000;
     const Eigen::MatrixXd a = Eigen::MatrixXd::Random(kN, kN), b = Eigen::MatrixXd::Random(kN, kN);
     Eigen::MatrixXd c(kN, kN);
-    const double s = BestTimeS([&] { c.noalias() = a * b; }, 3, 0.5);
+    const double s = timed([&] { c.noalias() = a * b; }, 3, 0.5);
     gemm_flops_per_s = 2.0 * kN * kN * kN / s;
-    figures.push_back({"peak: Eigen GEMM 1000^3 (1 thread)", s, 2.0 * kN * kN * kN, "flop", "", 0,
-                       "the practical double-precision flop limit of one core"});
+    figures.push_back({"peak: Eigen GEMM " + std::to_string(kN) + "^3 (1 thread)", s, 2.0 * kN * kN * kN,
+                       "flop", "", 0, "the practical double-precision flop limit of one core"});
   }
   double bytes_per_s = 0;
   {
-    constexpr Eigen::Index kN = 1 << 22;  // 3 x 32 MiB, beyond the caches.
+    const Eigen::Index kN = quick ? 1 << 16 : 1 << 22;  // 3 x 32 MiB, beyond the caches (quick: in them).
     Eigen::VectorXd a = Eigen::VectorXd::Zero(kN), b = Eigen::VectorXd::Random(kN),
                     c = Eigen::VectorXd::Random(kN);
-    const double s = BestTimeS([&] { a.noalias() = b + 0.5 * c; }, 5, 0.3);
+    const double s = timed([&] { a.noalias() = b + 0.5 * c; }, 5, 0.3);
     bytes_per_s = 3.0 * 8 * kN / s;
     figures.push_back({"peak: triad a = b + s c (1 thread)", s, 3.0 * 8 * kN, "B", "", 0,
                        "streaming memory bandwidth of one core"});
   }
 
-  constexpr int kFrames = 2000, kJoints = 31, kRho = 5;
+  const int kFrames = bench_options.frames > 0 ? bench_options.frames : quick ? 200 : 2000;
+  MOCAP_CHECK(kFrames >= 40, "bench: --frames must be >= 40, got " << kFrames);
+  constexpr int kJoints = 31, kRho = 5;
+  const std::string size = std::to_string(kFrames) + "x" + std::to_string(kFrames);
   const PoseFeatures fa = RandomFeatures(kFrames, kJoints, 1), fb = RandomFeatures(kFrames, kJoints, 2);
   const double cells = static_cast<double>(kFrames) * kFrames;
 
@@ -126,29 +203,31 @@ std::vector<BenchFigure> RunSimilarityBench() {
     options.points.window_radius = kRho;
     options.parallel = false;
     CostMatrix fast;
-    const double s1 = BestTimeS([&] { fast = ComputeCostMatrix(fa, fb, options); }, 8, 1.0);
-    constexpr int kSubRows = 20, kSubCols = 500;
+    const double s1 = timed([&] { fast = ComputeCostMatrix(fa, fb, options); }, 8, 1.0);
+    const int kSubRows = std::min(20, kFrames / 4), kSubCols = std::min(500, kFrames / 2);
+    const int kRow0 = kFrames / 2, kCol0 = kFrames / 3;
     CostMatrix slow;
-    const double s_sub = BestTimeS(
+    const double s_sub = timed(
         [&] {
-          slow = ComputeCostBlockBruteForce(fa, fb, options, 1000, 1000 + kSubRows, 700, 700 + kSubCols);
+          slow =
+              ComputeCostBlockBruteForce(fa, fb, options, kRow0, kRow0 + kSubRows, kCol0, kCol0 + kSubCols);
         },
         2, 0.3);
     const double s_ref = s_sub * cells / (kSubRows * kSubCols);
-    const double err = ((fast.block(1000, 700, kSubRows, kSubCols) - slow).cwiseAbs().array() /
+    const double err = ((fast.block(kRow0, kCol0, kSubRows, kSubCols) - slow).cwiseAbs().array() /
                         slow.cwiseAbs().array().max(1e-3 * slow.maxCoeff()))
                            .maxCoeff();
     // GEMM work per cell: 3 products of inner size 2J, 2J and J (2 flops per multiply-add).
     const double gemm_flops = cells * (4.0 * kJoints + 4.0 * kJoints + 2.0 * kJoints);
     figures.push_back(
-        {"d^p fast, J=31 rho=5 2000x2000 (1 thread)", s1, cells, "cell", "brute force (definition)", s_ref,
+        {"d^p fast, J=31 rho=5 " + size + " (1 thread)", s1, cells, "cell", "brute force (definition)", s_ref,
          Format("brute force timed on a %.0fx%.0f sub-block and scaled; max relative difference %.1e; ",
                 kSubRows, kSubCols, err) +
              Format("GEMM flops alone %.2f Gflop/s = %.0f%% of the GEMM peak", gemm_flops / s1 / 1e9,
                     100 * gemm_flops / s1 / gemm_flops_per_s)});
     options.parallel = true;
-    const double s2 = BestTimeS([&] { fast = ComputeCostMatrix(fa, fb, options); }, 8, 1.0);
-    figures.push_back({"d^p fast, 2000x2000 (2 threads)", s2, cells, "cell", "d^p fast (1 thread)", s1,
+    const double s2 = timed([&] { fast = ComputeCostMatrix(fa, fb, options); }, 8, 1.0);
+    figures.push_back({"d^p fast, " + size + " (2 threads)", s2, cells, "cell", "d^p fast (1 thread)", s1,
                        "ratio = parallel speed-up over row blocks"});
   }
   // d^q: blocked kernel (1 and 2 threads) against the definition on a sub-block.
@@ -157,61 +236,114 @@ std::vector<BenchFigure> RunSimilarityBench() {
     options.measure = CostMeasure::kQuaternions;
     options.parallel = false;
     CostMatrix fast;
-    const double s1 = BestTimeS([&] { fast = ComputeCostMatrix(fa, fb, options); }, 8, 1.0);
-    constexpr int kSubRows = 100, kSubCols = 2000;
+    const double s1 = timed([&] { fast = ComputeCostMatrix(fa, fb, options); }, 8, 1.0);
+    const int kSubRows = std::min(100, kFrames / 2), kSubCols = kFrames;
     CostMatrix slow;
-    const double s_sub = BestTimeS(
-        [&] { slow = ComputeCostBlockBruteForce(fa, fb, options, 0, kSubRows, 0, kSubCols); }, 2, 0.3);
+    const double s_sub =
+        timed([&] { slow = ComputeCostBlockBruteForce(fa, fb, options, 0, kSubRows, 0, kSubCols); }, 2, 0.3);
     const double s_ref = s_sub * cells / (kSubRows * kSubCols);
     const double err = (fast.topRows(kSubRows) - slow).cwiseAbs().maxCoeff();
     const double flops = cells * (kJoints - 1) * 9.0;  // Root excluded; 9 flops per joint and cell.
-    figures.push_back({"d^q blocked, J=31 2000x2000 (1 thread)", s1, cells, "cell", "plain loop (definition)",
-                       s_ref,
+    figures.push_back({"d^q blocked, J=31 " + size + " (1 thread)", s1, cells, "cell",
+                       "plain loop (definition)", s_ref,
                        Format("%.2f Gflop/s = %.0f%% of the GEMM peak; ", flops / s1 / 1e9,
                               100 * flops / s1 / gemm_flops_per_s) +
                            Format("reference timed on %.0fx%.0f and scaled; max difference %.1e", kSubRows,
                                   kSubCols, err)});
     options.parallel = true;
-    const double s2 = BestTimeS([&] { fast = ComputeCostMatrix(fa, fb, options); }, 8, 1.0);
-    figures.push_back({"d^q blocked, 2000x2000 (2 threads)", s2, cells, "cell", "d^q blocked (1 thread)", s1,
-                       "ratio = parallel speed-up over row blocks"});
+    const double s2 = timed([&] { fast = ComputeCostMatrix(fa, fb, options); }, 8, 1.0);
+    figures.push_back({"d^q blocked, " + size + " (2 threads)", s2, cells, "cell", "d^q blocked (1 thread)",
+                       s1, "ratio = parallel speed-up over row blocks"});
   }
-  // DTW on a 2000 x 2000 matrix.
+  // DTW on the d^q matrix of the two motions. Limits: one cell of the unit-weight recursion is 3 flops (an
+  // add and two mins) and reads 8 bytes of cost (plus 1/4 byte of directions for the full path).
   {
     CostOptions options;
     const CostMatrix c = ComputeCostMatrix(fa, fb, options);
+    auto limits = [&](double seconds, double bytes_per_cell) {
+      return Format("; %.0f%% of the flop limit (3 flop/cell at the GEMM rate: %.2e cells/s), ",
+                    100 * cells / seconds / (gemm_flops_per_s / 3), gemm_flops_per_s / 3) +
+             Format("%.0f%% of the byte limit (%.2f B/cell streamed: %.2e cells/s)",
+                    100 * cells / seconds / (bytes_per_s / bytes_per_cell), bytes_per_cell,
+                    bytes_per_s / bytes_per_cell);
+    };
     DtwPath plain_path;
     double plain_cost = 0;
-    const double s_plain = BestTimeS([&] { plain_cost = PlainDtw(c, &plain_path); }, 8, 0.5);
+    const double s_plain = timed([&] { plain_cost = PlainDtw(c, &plain_path); }, 8, 0.5);
+    figures.push_back({"DTW plain textbook loop " + size, s_plain, cells, "cell", "", 0,
+                       "the reference: d = c + min(3 neighbours) over a full D matrix, then its backtrack"});
     DtwResult full;
-    const double s_full = BestTimeS([&] { full = Dtw(c); }, 8, 0.5);
-    figures.push_back(
-        {"DTW full path 2000x2000", s_full, cells, "cell", "plain loop, full D matrix", s_plain,
-         std::string("same path as the plain loop: ") + (full.path == plain_path ? "yes" : "NO") +
-             Format("; cost difference %.1e; streaming the costs and a direction byte (9 B/cell) "
-                    "would allow %.2e cells/s",
-                    std::abs(full.total_cost - plain_cost), bytes_per_s / 9)});
+    const double s_full = timed([&] { full = Dtw(c); }, 8, 0.5);
+    figures.push_back({"DTW full path " + size, s_full, cells, "cell", "plain loop, full D matrix", s_plain,
+                       std::string("same path as the plain loop: ") +
+                           (full.path == plain_path ? "yes" : "NO") +
+                           Format("; cost difference %.1e", std::abs(full.total_cost - plain_cost)) +
+                           limits(s_full, 8.25)});
     DtwDistanceResult distance;
-    const double s_dist = BestTimeS([&] { distance = DtwDistance(c); }, 8, 0.5);
-    figures.push_back({"DTW distance only (two rows) 2000x2000", s_dist, cells, "cell",
-                       "plain loop, full D matrix", s_plain,
-                       Format("cost difference %.1e; streaming the costs (8 B/cell) would allow %.2e cells/s",
-                              std::abs(distance.total_cost - plain_cost), bytes_per_s / 8)});
+    const double s_dist = timed([&] { distance = DtwDistance(c); }, 8, 0.5);
+    figures.push_back(
+        {"DTW distance only (two rows) " + size, s_dist, cells, "cell", "plain loop, full D matrix", s_plain,
+         Format("cost difference %.1e", std::abs(distance.total_cost - plain_cost)) + limits(s_dist, 8)});
+    // Step weights (the symmetric pattern): a multiply-add per step on the chain.
+    const DtwStepWeights symmetric{1, 1, 2};
+    DtwOptions weighted;
+    weighted.step_weights = symmetric;
+    DtwPath plain_weighted_path;
+    double plain_weighted_cost = 0;
+    const double s_plain_w =
+        timed([&] { plain_weighted_cost = PlainWeightedDtw(c, symmetric, &plain_weighted_path); }, 8, 0.5);
+    DtwResult full_w;
+    const double s_full_w = timed([&] { full_w = Dtw(c, weighted); }, 8, 0.5);
+    figures.push_back(
+        {"DTW full path, step weights 1,1,2 " + size, s_full_w, cells, "cell",
+         "plain weighted loop, full D matrix", s_plain_w,
+         std::string("same path: ") + (full_w.path == plain_weighted_path ? "yes" : "NO") +
+             Format("; cost difference %.1e", std::abs(full_w.total_cost - plain_weighted_cost))});
+    DtwDistanceResult distance_w;
+    const double s_dist_w = timed([&] { distance_w = DtwDistance(c, weighted); }, 8, 0.5);
+    figures.push_back(
+        {"DTW distance only, step weights 1,1,2 " + size, s_dist_w, cells, "cell",
+         "plain weighted loop, full D matrix", s_plain_w,
+         Format("cost difference %.1e", std::abs(distance_w.total_cost - plain_weighted_cost))});
+    // A Sakoe-Chiba band of radius frames / 20: rates per window cell.
+    DtwOptions banded;
+    banded.constraint = DtwConstraint::kSakoeChibaBand;
+    banded.band_radius = kFrames / 20;
+    const DtwWindow window = MakeDtwWindow(kFrames, kFrames, banded);
+    const double band_cells = static_cast<double>(window.NumCells());
+    DtwPath plain_band_path;
+    double plain_band_cost = 0;
+    const double s_plain_b =
+        timed([&] { plain_band_cost = PlainWindowDtw(c, window, &plain_band_path); }, 8, 0.5);
+    DtwResult full_b;
+    const double s_full_b = timed([&] { full_b = Dtw(c, banded); }, 8, 0.5);
+    figures.push_back(
+        {Format("DTW full path, band radius %.0f ", banded.band_radius) + size, s_full_b, band_cells, "cell",
+         "plain loop over the band's cells", s_plain_b,
+         std::string("same path: ") + (full_b.path == plain_band_path ? "yes" : "NO") +
+             Format("; cost difference %.1e; ", std::abs(full_b.total_cost - plain_band_cost)) +
+             Format("%.0f window cells; the time includes the finiteness check of all %.0f cells", band_cells,
+                    cells)});
+    DtwDistanceResult distance_b;
+    const double s_dist_b = timed([&] { distance_b = DtwDistance(c, banded); }, 8, 0.5);
+    figures.push_back({Format("DTW distance only, band radius %.0f ", banded.band_radius) + size, s_dist_b,
+                       band_cells, "cell", "plain loop over the band's cells", s_plain_b,
+                       Format("cost difference %.1e", std::abs(distance_b.total_cost - plain_band_cost))});
     DtwResult linear;
     LinearMemoryDtwSummary summary;
     const auto matrix_cost = MakeMatrixCost(c);
-    const double s_lin = BestTimeS([&] { linear = DtwLinearMemory(*matrix_cost, {}, {}, &summary); }, 2, 0.3);
+    const double s_lin = timed([&] { linear = DtwLinearMemory(*matrix_cost, {}, {}, &summary); }, 2, 0.3);
     figures.push_back(
-        {"DTW linear memory (stored costs) 2000x2000", s_lin, cells, "cell", "DTW full path", s_full,
+        {"DTW linear memory (stored costs) " + size, s_lin, cells, "cell", "DTW full path", s_full,
          std::string("path equal to the full path: ") + (linear.path == full.path ? "yes" : "NO") +
              Format("; %.2f cost evaluations per cell", summary.cost_cells_evaluated / cells)});
     // Linear memory with d^q computed on demand (no matrix at all), against matrix + full DTW.
     const auto on_demand = MakeLocalCost(fa, fb, options);
     CostOptions serial = options;
     serial.parallel = false;
-    const double s_matrix_dtw = BestTimeS([&] { full = Dtw(ComputeCostMatrix(fa, fb, serial)); }, 2, 0.3);
-    const double s_lin_q = BestTimeS([&] { linear = DtwLinearMemory(*on_demand, {}, {}, &summary); }, 2, 0.3);
-    figures.push_back({"DTW linear memory, d^q on demand 2000x2000", s_lin_q, cells, "cell",
+    const double s_matrix_dtw = timed([&] { full = Dtw(ComputeCostMatrix(fa, fb, serial)); }, 2, 0.3);
+    const double s_lin_q = timed([&] { linear = DtwLinearMemory(*on_demand, {}, {}, &summary); }, 2, 0.3);
+    figures.push_back({"DTW linear memory, d^q on demand " + size, s_lin_q, cells, "cell",
                        "d^q matrix + full DTW (1 thread)", s_matrix_dtw,
                        std::string("path equal: ") + (linear.path == full.path ? "yes" : "NO") +
                            Format("; %.2f d^q evaluations per cell", summary.cost_cells_evaluated / cells)});
@@ -232,14 +364,14 @@ std::vector<BenchFigure> RunSimilarityBench() {
     }
     const double pair_cells = static_cast<double>(kFrames) * take.size();
     DtwResult exact;
-    const double s_exact = BestTimeS([&] { exact = Dtw(ComputeCostMatrix(fa, warped, serial)); }, 2, 0.3);
+    const double s_exact = timed([&] { exact = Dtw(ComputeCostMatrix(fa, warped, serial)); }, 2, 0.3);
     MultiscaleDtwSummary ms;
     DtwResult approx;
-    const double s_ms = BestTimeS([&] { approx = MultiscaleDtw(fa, warped, serial, {}, {}, &ms); }, 2, 0.3);
+    const double s_ms = timed([&] { approx = MultiscaleDtw(fa, warped, serial, {}, {}, &ms); }, 2, 0.3);
     const PathDeviation dev = ComparePaths(exact.path, approx.path, kFrames);
     figures.push_back(
-        {"DTW multiscale, d^q 2000x" + std::to_string(take.size()), s_ms, pair_cells, "cell",
-         "d^q matrix + full DTW (1 thread)", s_exact,
+        {"DTW multiscale, d^q " + std::to_string(kFrames) + "x" + std::to_string(take.size()), s_ms,
+         pair_cells, "cell", "d^q matrix + full DTW (1 thread)", s_exact,
          Format("cost excess %.2e relative; path deviation mean %.3f max %.1f frames; ",
                 approx.total_cost / exact.total_cost - 1, dev.mean_abs_frames, dev.max_abs_frames) +
              Format("%.0f levels, %.3f of the cells evaluated", ms.levels, ms.cells_evaluated / pair_cells)});

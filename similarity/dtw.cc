@@ -103,17 +103,6 @@ void CheckNotEmpty(const CostMatrix& cost) {
               "empty cost matrix (" << cost.rows() << " x " << cost.cols() << ")");
 }
 
-// The cells outside the window; the kernel checks those inside as it reads them (one pass over the costs
-// instead of two).
-void CheckFiniteOutsideWindow(const CostMatrix& cost, const DtwWindow& window) {
-  for (int i = 0; i < window.rows; ++i) {
-    const double* row = cost.row(i).data();
-    MOCAP_CHECK(internal::AllFinite(row, 0, window.first[i] - 1) &&
-                    internal::AllFinite(row, window.last[i] + 1, window.cols - 1),
-                kNonFinite);
-  }
-}
-
 // The DTW driver over any row source: row_of(i) returns a pointer p with p[j] = cost(i, j) on row i's range.
 template <typename RowOf>
 DtwResult WindowedDtw(const DtwWindow& window, RowOf row_of, const DtwStepWeights& w) {
@@ -170,7 +159,6 @@ DtwResult Dtw(const CostMatrix& cost, const DtwOptions& options) {
   CheckNotEmpty(cost);
   const DtwWindow window =
       MakeDtwWindow(static_cast<int>(cost.rows()), static_cast<int>(cost.cols()), options);
-  CheckFiniteOutsideWindow(cost, window);
   return WindowedDtw(
       window, [&](int i) { return cost.row(i).data(); }, options.step_weights);
 }
@@ -192,7 +180,6 @@ DtwDistanceResult DtwDistance(const CostMatrix& cost, const DtwOptions& options)
   CheckNotEmpty(cost);
   const DtwWindow window =
       MakeDtwWindow(static_cast<int>(cost.rows()), static_cast<int>(cost.cols()), options);
-  CheckFiniteOutsideWindow(cost, window);
   const DtwStepWeights& w = options.step_weights;
   internal::DtwRowRing ring(window.cols);
   internal::DtwFirstRow(cost.row(0).data(), ring.Last(), 0, window.last[0], w, cost(0, 0), nullptr);

@@ -76,15 +76,21 @@ struct DtwResult {
   DtwPath path;                   // From (0, 0) to (M-1, N-1).
 };
 
-// Full DTW: the accumulated costs in two rows and one byte per window cell for the backtrack (M N bytes
-// without a constraint). Throws std::invalid_argument on an empty or non-finite matrix or bad options.
+// Full DTW: the accumulated costs in a few rows and two bits per window cell for the backtrack (M N / 4 bytes
+// without a constraint). Throws std::invalid_argument on an empty matrix, bad options, or a non-finite cost
+// inside the window (cells outside it are never read, so they are not checked: a band does less work).
+//
+// Speed (docs/BENCHMARKS.md): rows are swept four at a time so that four cells of an anti-diagonal are in
+// flight, and the directions are recomputed afterwards four cells per vector (similarity/dtw_kernel.h); costs
+// and paths are bit-identical to the textbook recursion with the tie-break above.
 DtwResult Dtw(const CostMatrix& cost, const DtwOptions& options = {});
 // DTW on a window with costs stored per window cell: row i's cells at banded_costs[offset_i + (j -
 // first[i])], the rows one after another (offset_0 = 0). For the multiscale refinement.
 DtwResult DtwInWindow(const DtwWindow& window, const std::vector<double>& banded_costs,
                       const DtwStepWeights& step_weights);
 
-// Distance only, two rows of memory: total cost and total / (M + N); path length is not tracked.
+// Distance only, a few rows of memory: total cost and total / (M + N); path length is not tracked. Same
+// checks as Dtw().
 struct DtwDistanceResult {
   double total_cost = 0;
   double cost_per_frame_sum = 0;

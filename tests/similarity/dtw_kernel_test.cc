@@ -212,19 +212,25 @@ TEST(DtwKernel, LinearMemoryCostEqualsTheFullDtwWithTiesAndBands) {
   }
 }
 
-TEST(DtwKernel, NonFiniteCostsAreRejectedInsideAndOutsideTheWindow) {
+TEST(DtwKernel, NonFiniteCostsInsideTheWindowAreRejected) {
   DtwOptions band;
   band.constraint = DtwConstraint::kSakoeChibaBand;
   band.band_radius = 2;
-  for (auto [i, j] : {std::pair{0, 0}, {0, 2}, {5, 5}, {9, 11}, {11, 11}, {3, 10}, {10, 0}}) {
+  for (auto [i, j] : {std::pair{0, 0}, {0, 2}, {5, 5}, {7, 5}, {9, 11}, {11, 11}, {3, 10}, {10, 0}}) {
+    const bool in_band = std::abs(i - j) <= 2;
     for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
       CostMatrix c = CostMatrix::Ones(12, 12);
       c(i, j) = bad;
       EXPECT_THROW(Dtw(c), std::invalid_argument) << i << "," << j;
       EXPECT_THROW(DtwDistance(c), std::invalid_argument) << i << "," << j;
-      EXPECT_THROW(Dtw(c, band), std::invalid_argument) << i << "," << j;  // (3, 10), (10, 0): outside.
-      EXPECT_THROW(DtwDistance(c, band), std::invalid_argument) << i << "," << j;
       EXPECT_THROW(SubsequenceDtw(c), std::invalid_argument) << i << "," << j;
+      if (in_band) {
+        EXPECT_THROW(Dtw(c, band), std::invalid_argument) << i << "," << j;
+        EXPECT_THROW(DtwDistance(c, band), std::invalid_argument) << i << "," << j;
+      } else {  // Never read: the band's result is that of the finite matrix.
+        EXPECT_EQ(Dtw(c, band).total_cost, 12) << i << "," << j;
+        EXPECT_EQ(DtwDistance(c, band).total_cost, 12) << i << "," << j;
+      }
     }
   }
 }
