@@ -18,6 +18,7 @@
 #include "core/io/motion_file.h"
 #include "core/io/rig_json.h"
 #include "core/io/take_io.h"
+#include "tests/testing/model_builders.h"
 #include "tests/testing/test_data.h"
 
 namespace mocap::sim {
@@ -230,8 +231,20 @@ TEST(Capture, EveryOutputReadsBackWithTheProjectsReaders) {
   ASSERT_EQ(c3d.points.NumFrames(), csv.NumFrames());
   ASSERT_EQ(c3d.points.NumMarkers(), csv.NumMarkers());
   EXPECT_NEAR(c3d.points.FrameRateHz(), 120, 1e-9);
-  // C3D stores 32-bit floats in mm: 1e-4 m is far above float rounding at 2 m (~1e-7 m).
-  EXPECT_LT((c3d.points.At(10, 3)->position_in_world - csv.At(10, 3)->position_in_world).norm(), 1e-4);
+  // C3D stores 32-bit floats in mm, markers.csv shortest round-trip doubles. Below 4096 mm a float's ulp is
+  // 2^-12 mm = 2.4e-7 m and rounding costs half of it; one full ulp per coordinate (a factor 2 to spare),
+  // sqrt(3) of that per point.
+  constexpr double kMaxC3dRoundingM = 4.3e-7;
+  for (int f = 0; f < csv.NumFrames(); ++f) {
+    for (int m = 0; m < csv.NumMarkers(); ++m) {
+      ASSERT_EQ(c3d.points.At(f, m).has_value(), csv.At(f, m).has_value()) << f << ", " << m;
+      if (!csv.At(f, m)) continue;
+      ASSERT_LT(csv.At(f, m)->position_in_world.cwiseAbs().maxCoeff(), 4.0);
+      ASSERT_LT((c3d.points.At(f, m)->position_in_world - csv.At(f, m)->position_in_world).norm(),
+                kMaxC3dRoundingM)
+          << f << ", " << m;
+    }
+  }
   // The BVH plays the same motion: its joints are where the truth model's are.
   const KinematicModel model = ReadModelJson((truth / "model.json").string());
   const Motion motion = ReadTruthMotion(truth, model, 120);
@@ -353,7 +366,7 @@ TEST(Capture, CmuMarkerSetSitsOutsideTheCapsules) {
 
 TEST(Capture, MarkerSetErrorsNameTheEntry) {
   const fs::path dir = testing::ScratchDir("out");
-  const KinematicModel skeleton("s", {Joint{"Hips", -1, JointType::kFree}});
+  const KinematicModel skeleton("s", {testing::MakeJoint("Hips", -1, JointType::kFree)});
   WriteJsonFile((dir / "set.json").string(),
                 {{"format", "mocap-markerset/1"},
                  {"markers", {{{"name", "A"}, {"segment", "Hipz"}, {"offset_m", {0, 0, 0}}}}}});

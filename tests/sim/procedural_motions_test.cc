@@ -4,6 +4,7 @@
 
 #include "core/forward_kinematics.h"
 #include "core/io/model_json.h"
+#include "tests/testing/model_builders.h"
 #include "tests/testing/test_data.h"
 
 namespace mocap::sim {
@@ -139,7 +140,7 @@ TEST(ProceduralMotions, SequenceConcatenatesTheGymnasticsParts) {
 }
 
 TEST(ProceduralMotions, AModelWithoutTheJointsIsRejected) {
-  const KinematicModel single("one", {Joint{"root", -1, JointType::kFree}});
+  const KinematicModel single("one", {testing::MakeJoint("root", -1, JointType::kFree)});
   EXPECT_THROW(Walk(single, {}, 120), std::invalid_argument);
   EXPECT_THROW(StaticPose(single, {}, 120), std::invalid_argument);
 }
