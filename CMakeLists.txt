@@ -104,6 +104,10 @@ mocap_tests(ik mocap_ik mocap_sim)
 mocap_tests(similarity mocap_similarity mocap_sim)
 mocap_tests(sim mocap_sim)
 mocap_tests(apps mocap_core)
+# The command tests (tests/apps) run the built binary.
+if(TARGET apps_tests)
+  add_dependencies(apps_tests mocap)
+endif()
 
 # The layering rule of the guide, checked with the tests.
 add_test(NAME layering.StagesMeetOnlyInCore COMMAND ${CMAKE_SOURCE_DIR}/tools/check_layering.sh ${CMAKE_SOURCE_DIR})
@@ -116,6 +120,8 @@ add_test(NAME cli.VersionPrintsVersion COMMAND ${expect_exit} 0 "mocap ${PROJECT
 add_test(NAME cli.WrongOptionExitsTwo COMMAND ${expect_exit} 2 "bogus" $<TARGET_FILE:mocap> info --bogus x)
 add_test(NAME cli.UnknownCommandExitsTwo COMMAND ${expect_exit} 2 "frobnicate" $<TARGET_FILE:mocap> frobnicate)
 add_test(NAME cli.MissingFileExitsOne COMMAND ${expect_exit} 1 "no_such_file.json" $<TARGET_FILE:mocap> info no_such_file.json)
+add_test(NAME cli.CompareMissingFileExitsOne COMMAND ${expect_exit} 1 "no_such_take.bvh" $<TARGET_FILE:mocap> compare no_such_take.bvh no_such_take.bvh --out compare_out)
+add_test(NAME cli.BenchQuickPrintsJson COMMAND ${expect_exit} 0 "\"rate_per_s\"" $<TARGET_FILE:mocap> bench similarity --json --quick)
 add_test(NAME cli.DemoRunsTheChain COMMAND ${expect_exit} 0 "demo: outputs in" $<TARGET_FILE:mocap> demo
          --out ${CMAKE_BINARY_DIR}/test-scratch/demo)
 set_tests_properties(cli.DemoRunsTheChain PROPERTIES LABELS integration)

@@ -1,0 +1,249 @@
+// End-to-end tests of `mocap compare`, `mocap selfsim` and `mocap bench similarity`: the built binary run on
+// small BVH files written into the test's scratch folder (and on one real take when the data is present).
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+#include "tests/testing/test_data.h"
+
+namespace mocap {
+namespace {
+
+namespace fs = std::filesystem;
+
+// d^q of a frame with itself is 1 - sum_j w_j |<q, q>|, d^p a difference of sums of squares: both zero up to
+// the rounding of unit quaternion dot products and sums over a few joints (about 1e-16 per cell), so a
+// self-comparison of a few hundred cells totals far below this.
+constexpr double kMaxSelfCost = 1e-9;
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Runs `mocap ARGS`, returns its exit status; stdout and stderr together in *output.
+int RunMocap(const std::string& args, std::string* output) {
+  const fs::path log = testing::ScratchDir("log") / "output.txt";
+  const std::string command =
+      std::string(MOCAP_BINARY_DIR) + "/bin/mocap " + args + " > '" + log.string() + "' 2>&1";
+  const int status = std::system(command.c_str());
+  *output = ReadFile(log);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// A small BVH: Hips (6 channels) with Spine -> Head and a leg. Frame f's angles grow with f, so every frame's
+// pose differs from every other frame's; `repeat` writes each pose that many times (a slowed-down copy).
+// `head` names the head joint (another name makes another skeleton).
+std::string SmallBvh(int frames, int repeat = 1, const std::string& head = "Head") {
+  std::ostringstream out;
+  out << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n"
+         "  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
+         "  JOINT Spine\n  {\n    OFFSET 0 5 0\n    CHANNELS 3 Zrotation Yrotation Xrotation\n"
+         "    JOINT "
+      << head
+      << "\n    {\n      OFFSET 0 5 0\n      CHANNELS 3 Zrotation Yrotation Xrotation\n"
+         "      End Site\n      {\n        OFFSET 0 2 0\n      }\n    }\n  }\n"
+         "  JOINT LeftLeg\n  {\n    OFFSET 1 -8 0\n    CHANNELS 3 Zrotation Yrotation Xrotation\n"
+         "    End Site\n    {\n      OFFSET 0 -8 0\n    }\n  }\n}\n"
+         "MOTION\nFrames: "
+      << frames * repeat << "\nFrame Time: 0.0333333\n";
+  for (int f = 0; f < frames; ++f) {
+    for (int r = 0; r < repeat; ++r) {
+      out << 0.2 * f << " 17 " << -0.1 * f << " " << 2.0 * f << " " << 5.0 * f << " 0 "  // Hips.
+          << 4.0 * f << " " << 1.5 * f << " " << -3.0 * f << " "                         // Spine.
+          << -2.5 * f << " 0 " << 3.5 * f << " "                                         // Head.
+          << 0 << " " << 2.0 * f << " " << 6.0 * f << "\n";                              // LeftLeg.
+    }
+  }
+  return out.str();
+}
+
+fs::path WriteText(const fs::path& dir, const std::string& name, const std::string& text) {
+  const fs::path path = dir / name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+std::vector<std::pair<int, int>> ReadPath(const fs::path& path_csv) {
+  std::ifstream in(path_csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "a_frame,b_frame");
+  std::vector<std::pair<int, int>> path;
+  while (std::getline(in, line)) {
+    const auto comma = line.find(',');
+    path.emplace_back(std::stoi(line.substr(0, comma)), std::stoi(line.substr(comma + 1)));
+  }
+  return path;
+}
+
+std::string Quote(const fs::path& path) { return "'" + path.string() + "'"; }
+
+TEST(SimilarityCommands, CompareWithItselfCostsNothingAlongTheDiagonal) {
+  const fs::path dir = testing::ScratchDir("in");
+  const fs::path a = WriteText(dir, "a.bvh", SmallBvh(20));
+  for (const std::string measure : {"quat", "points"}) {
+    const fs::path out = testing::ScratchDir("out_" + measure);
+    std::string output;
+    ASSERT_EQ(RunMocap("compare " + Quote(a) + " " + Quote(a) + " --cost " + measure + " --out " + Quote(out),
+                       &output),
+              0)
+        << output;
+    const nlohmann::json report = nlohmann::json::parse(ReadFile(out / "report.json"));
+    EXPECT_EQ(report["mode"], "dtw");
+    EXPECT_EQ(report["a_frames"], 20);
+    EXPECT_EQ(report["path_length"], 20);
+    EXPECT_LE(std::abs(report["total_cost"].get<double>()), kMaxSelfCost) << measure;
+    const auto path = ReadPath(out / "path.csv");
+    ASSERT_EQ(path.size(), 20u);
+    for (int k = 0; k < 20; ++k) EXPECT_EQ(path[k], std::make_pair(k, k)) << measure;
+    EXPECT_EQ(ReadFile(out / "cost.png").substr(1, 3), "PNG");
+  }
+}
+
+TEST(SimilarityCommands, CompareMatchesEachFrameToItsCopiesInASlowedDownTake) {
+  // B shows each of A's poses twice: the path must pair frame a only with B's frames 2a and 2a + 1, at no
+  // cost, and the warped B written with --warp has A's length.
+  const fs::path dir = testing::ScratchDir("in");
+  const fs::path a = WriteText(dir, "a.bvh", SmallBvh(15)), b = WriteText(dir, "b.bvh", SmallBvh(15, 2));
+  const fs::path out = testing::ScratchDir("out");
+  std::string output;
+  ASSERT_EQ(RunMocap("compare " + Quote(a) + " " + Quote(b) + " --warp --out " + Quote(out), &output), 0)
+      << output;
+  const nlohmann::json report = nlohmann::json::parse(ReadFile(out / "report.json"));
+  EXPECT_EQ(report["b_frames"], 30);
+  EXPECT_LE(std::abs(report["total_cost"].get<double>()), kMaxSelfCost);
+  const auto path = ReadPath(out / "path.csv");
+  EXPECT_EQ(path.size(), 30u);
+  for (const auto& [fa, fb] : path) EXPECT_EQ(fb / 2, fa) << fa << "," << fb;
+  EXPECT_NE(ReadFile(out / "warped.bvh").find("Frames: 15"), std::string::npos);
+}
+
+TEST(SimilarityCommands, CompareOfDifferentSkeletonsFailsListingTheMismatch) {
+  const fs::path dir = testing::ScratchDir("in");
+  const fs::path a = WriteText(dir, "a.bvh", SmallBvh(10)),
+                 b = WriteText(dir, "b.bvh", SmallBvh(10, 1, "Neck"));
+  std::string output;
+  EXPECT_EQ(RunMocap("compare " + Quote(a) + " " + Quote(b) + " --out " + Quote(testing::ScratchDir("out")),
+                     &output),
+            1);
+  EXPECT_NE(output.find("different skeletons"), std::string::npos) << output;
+  EXPECT_NE(output.find("only in A: 'Head'"), std::string::npos) << output;
+  EXPECT_NE(output.find("only in B: 'Neck'"), std::string::npos) << output;
+  EXPECT_NE(output.find("--joint-map"), std::string::npos) << output;
+}
+
+TEST(SimilarityCommands, CompareWithABandTooNarrowNamesTheSmallestRadius) {
+  // 10 x 40 frames: the band's centre line climbs 39/9 = 4.3 columns per row, so radius 0 cannot connect
+  // consecutive rows; radius 2 (the rule of dtw.h: rows must touch) can.
+  const fs::path dir = testing::ScratchDir("in");
+  const fs::path a = WriteText(dir, "a.bvh", SmallBvh(10)), b = WriteText(dir, "b.bvh", SmallBvh(10, 4));
+  std::string output;
+  EXPECT_EQ(RunMocap("compare " + Quote(a) + " " + Quote(b) + " --band 0 --out " +
+                         Quote(testing::ScratchDir("out")),
+                     &output),
+            2);
+  EXPECT_NE(output.find("Sakoe-Chiba band of radius 0 cannot connect"), std::string::npos) << output;
+  EXPECT_NE(output.find("the smallest radius that does is 2"), std::string::npos) << output;
+  EXPECT_EQ(RunMocap("compare " + Quote(a) + " " + Quote(b) + " --band 2 --out " +
+                         Quote(testing::ScratchDir("out2")),
+                     &output),
+            0)
+      << output;
+}
+
+TEST(SimilarityCommands, SelfsimWritesItsImageMatrixAndReport) {
+  const fs::path dir = testing::ScratchDir("in");
+  const fs::path a = WriteText(dir, "a.bvh", SmallBvh(12));
+  const fs::path out = testing::ScratchDir("out");
+  std::string output;
+  ASSERT_EQ(RunMocap("selfsim " + Quote(a) + " --out " + Quote(out), &output), 0) << output;
+  EXPECT_EQ(ReadFile(out / "selfsim.png").substr(1, 3), "PNG");
+  const nlohmann::json report = nlohmann::json::parse(ReadFile(out / "report.json"));
+  EXPECT_EQ(report["frames"], 12);
+  EXPECT_EQ(report["binary"], "selfsim.bin");
+  // selfsim.bin: "MOCAPMAT", uint32 version 1, rows, cols, type 1 (float64), then rows*cols doubles.
+  const std::string bin = ReadFile(out / "selfsim.bin");
+  ASSERT_EQ(bin.size(), 8 + 4 * 4 + 8 * 12 * 12u);
+  EXPECT_EQ(bin.substr(0, 8), "MOCAPMAT");
+  auto u32 = [&](int k) {
+    std::uint32_t v;
+    std::memcpy(&v, bin.data() + 8 + 4 * k, 4);
+    return v;
+  };
+  EXPECT_EQ(u32(0), 1u);
+  EXPECT_EQ(u32(1), 12u);
+  EXPECT_EQ(u32(2), 12u);
+  EXPECT_EQ(u32(3), 1u);
+  auto at = [&](int i, int j) {
+    double v;
+    std::memcpy(&v, bin.data() + 24 + 8 * (12 * i + j), 8);
+    return v;
+  };
+  for (int i = 0; i < 12; ++i) {
+    EXPECT_LE(std::abs(at(i, i)), kMaxSelfCost);
+    for (int j = 0; j < 12; ++j) EXPECT_EQ(at(i, j), at(j, i));
+    if (i > 0) {
+      EXPECT_GT(at(i, 0), at(i - 1, 0));  // The poses drift away from frame 0.
+    }
+  }
+  EXPECT_DOUBLE_EQ(report["cost_max"].get<double>(), at(11, 0));
+}
+
+TEST(SimilarityCommands, BenchQuickJsonHasTheDocumentedKeys) {
+  std::string output;
+  ASSERT_EQ(RunMocap("bench similarity --json --quick", &output), 0) << output;
+  const nlohmann::json bench = nlohmann::json::parse(output);
+  ASSERT_TRUE(bench.contains("machine"));
+  EXPECT_GE(bench["machine"]["hardware_threads"].get<int>(), 1);
+  ASSERT_TRUE(bench.contains("similarity"));
+  const nlohmann::json& figures = bench["similarity"];
+  ASSERT_GE(figures.size(), 10u);
+  int with_reference = 0;
+  for (const nlohmann::json& f : figures) {
+    for (const char* key : {"name", "seconds", "work", "unit", "rate_per_s", "note"})
+      EXPECT_TRUE(f.contains(key)) << key << " missing in " << f.dump();
+    EXPECT_GT(f["seconds"].get<double>(), 0) << f.dump();
+    if (f.contains("reference")) {
+      ++with_reference;
+      EXPECT_GT(f["ratio"].get<double>(), 0) << f.dump();
+      EXPECT_GT(f["reference_seconds"].get<double>(), 0) << f.dump();
+    }
+    // The fast DTW kernels are checked against the plain loops in the same run.
+    if (f["name"].get<std::string>().rfind("DTW full path", 0) == 0) {
+      EXPECT_NE(f["note"].get<std::string>().find("ame path"), std::string::npos) << f.dump();
+      EXPECT_EQ(f["note"].get<std::string>().find("NO"), std::string::npos) << f.dump();
+    }
+  }
+  EXPECT_GE(with_reference, 8);
+}
+
+TEST(SimilarityCommands, CompareARealTakeWithItself) {
+  MOCAP_TEST_DATA_PATH(take, "motion/cmu-131-bvh/131_03.bvh");
+  const fs::path out = testing::ScratchDir("out");
+  std::string output;
+  ASSERT_EQ(
+      RunMocap("compare " + Quote(take) + " " + Quote(take) + " --band 20 --out " + Quote(out), &output), 0)
+      << output;
+  const nlohmann::json report = nlohmann::json::parse(ReadFile(out / "report.json"));
+  EXPECT_EQ(report["a_frames"], 1102);
+  // 1102 cells of d^q over 30 joints, each zero up to rounding (see kMaxSelfCost): far below 1e-9.
+  EXPECT_LE(std::abs(report["total_cost"].get<double>()), kMaxSelfCost);
+  const auto path = ReadPath(out / "path.csv");
+  ASSERT_EQ(path.size(), 1102u);
+  for (int k = 0; k < 1102; ++k) ASSERT_EQ(path[k], std::make_pair(k, k));
+}
+
+}  // namespace
+}  // namespace mocap
