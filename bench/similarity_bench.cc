@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -191,6 +192,25 @@ std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& bench_options) {
 
   const int kFrames = bench_options.frames > 0 ? bench_options.frames : quick ? 200 : 2000;
   MOCAP_CHECK(kFrames >= 40, "bench: --frames must be >= 40, got " << kFrames);
+  // The latency limit of a row-at-a-time DTW: one add and one min per cell on a serial dependency chain.
+  double chain_cells_per_s = 0;
+  {
+    const int n = quick ? 1 << 12 : 1 << 16;
+    const std::vector<double> c(n, 1e-9), y(n, 1e300);
+    double x = 0;
+    const double s = timed(
+        [&] {
+          for (int j = 0; j < n; ++j) {
+            const double h = x + c[j];
+            x = y[j] < h ? y[j] : h;
+          }
+        },
+        20, 0.1);
+    chain_cells_per_s = n / s;
+    figures.push_back(
+        {"peak: add+min dependency chain (1 thread)", s, static_cast<double>(n), "cell", "", 0,
+         Format("latency of one DTW cell on a serial chain (%.2f ns; x = %.3g)", 1e9 * s / n, x)});
+  }
   constexpr int kJoints = 31, kRho = 5;
   const std::string size = std::to_string(kFrames) + "x" + std::to_string(kFrames);
   const PoseFeatures fa = RandomFeatures(kFrames, kJoints, 1), fb = RandomFeatures(kFrames, kJoints, 2);
@@ -255,14 +275,15 @@ std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& bench_options) {
     figures.push_back({"d^q blocked, " + size + " (2 threads)", s2, cells, "cell", "d^q blocked (1 thread)",
                        s1, "ratio = parallel speed-up over row blocks"});
   }
-  // DTW on the d^q matrix of the two motions. Limits: one cell of the unit-weight recursion is 3 flops (an
-  // add and two mins) and reads 8 bytes of cost (plus 1/4 byte of directions for the full path).
+  // DTW on the d^q matrix of the two motions. Limits: a row-at-a-time loop waits for one add + min per cell
+  // (the chain above); the strip kernel has four such chains in flight; every cell reads 8 bytes of cost
+  // (plus 1/4 byte of directions for the full path).
   {
     CostOptions options;
     const CostMatrix c = ComputeCostMatrix(fa, fb, options);
     auto limits = [&](double seconds, double bytes_per_cell) {
-      return Format("; %.0f%% of the flop limit (3 flop/cell at the GEMM rate: %.2e cells/s), ",
-                    100 * cells / seconds / (gemm_flops_per_s / 3), gemm_flops_per_s / 3) +
+      return Format("; %.0f%% of the latency limit of 4 chains (%.2e cells/s), ",
+                    100 * cells / seconds / (4 * chain_cells_per_s), 4 * chain_cells_per_s) +
              Format("%.0f%% of the byte limit (%.2f B/cell streamed: %.2e cells/s)",
                     100 * cells / seconds / (bytes_per_s / bytes_per_cell), bytes_per_cell,
                     bytes_per_s / bytes_per_cell);
@@ -270,8 +291,10 @@ std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& bench_options) {
     DtwPath plain_path;
     double plain_cost = 0;
     const double s_plain = timed([&] { plain_cost = PlainDtw(c, &plain_path); }, 8, 0.5);
-    figures.push_back({"DTW plain textbook loop " + size, s_plain, cells, "cell", "", 0,
-                       "the reference: d = c + min(3 neighbours) over a full D matrix, then its backtrack"});
+    figures.push_back(
+        {"DTW plain textbook loop " + size, s_plain, cells, "cell", "", 0,
+         "the reference: d = c + min(3 neighbours) over a full D matrix, then its backtrack" +
+             Format("; %.0f%% of the one-chain latency limit", 100 * cells / s_plain / chain_cells_per_s)});
     DtwResult full;
     const double s_full = timed([&] { full = Dtw(c); }, 8, 0.5);
     figures.push_back({"DTW full path " + size, s_full, cells, "cell", "plain loop, full D matrix", s_plain,
