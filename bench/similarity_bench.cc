@@ -340,13 +340,11 @@ std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& bench_options) {
         timed([&] { plain_band_cost = PlainWindowDtw(c, window, &plain_band_path); }, 8, 0.5);
     DtwResult full_b;
     const double s_full_b = timed([&] { full_b = Dtw(c, banded); }, 8, 0.5);
-    figures.push_back(
-        {Format("DTW full path, band radius %.0f ", banded.band_radius) + size, s_full_b, band_cells, "cell",
-         "plain loop over the band's cells", s_plain_b,
-         std::string("same path: ") + (full_b.path == plain_band_path ? "yes" : "NO") +
-             Format("; cost difference %.1e; ", std::abs(full_b.total_cost - plain_band_cost)) +
-             Format("%.0f window cells; the time includes the finiteness check of all %.0f cells", band_cells,
-                    cells)});
+    figures.push_back({Format("DTW full path, band radius %.0f ", banded.band_radius) + size, s_full_b,
+                       band_cells, "cell", "plain loop over the band's cells", s_plain_b,
+                       std::string("same path: ") + (full_b.path == plain_band_path ? "yes" : "NO") +
+                           Format("; cost difference %.1e; ", std::abs(full_b.total_cost - plain_band_cost)) +
+                           Format("rate per window cell (%.0f of the %.0f cells)", band_cells, cells)});
     DtwDistanceResult distance_b;
     const double s_dist_b = timed([&] { distance_b = DtwDistance(c, banded); }, 8, 0.5);
     figures.push_back({Format("DTW distance only, band radius %.0f ", banded.band_radius) + size, s_dist_b,
