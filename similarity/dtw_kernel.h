@@ -234,6 +234,7 @@ class DtwRowRing {
   }
   double* Last() { return rows_[last_].data(); }  // The most recent row (set by DtwFirstRow or DtwRows).
   double* Next(int k) { return rows_[(last_ + 1 + k) % 5].data(); }
+  double* Previous(int k) { return rows_[(last_ + 5 - k) % 5].data(); }  // k rows before Last(), k <= 4.
   void Advance(int n) { last_ = (last_ + n) % 5; }
 
  private:

@@ -22,6 +22,7 @@ class DivideAndConquer {
         options_(options),
         summary_(summary),
         ring_(window.cols),
+        forward_(window.cols + 1),
         next_b_(window.cols + 1),
         next_c_(window.cols + 1),
         row_b_(window.cols + 1),
@@ -36,10 +37,19 @@ class DivideAndConquer {
       return;
     }
     const int mid = (i0 + i1) / 2;
-    Forward(i0, j0, mid, j1);       // F(mid, .) in ring_.Last().
-    Backward(mid + 1, j0, i1, j1);  // row_b_: B(mid + 1, .), row_c_: c(mid + 1, .).
+    // F(mid, .): left in ring_.Last(), kept in forward_ (the unit-weight backward pass reuses the ring).
+    Forward(i0, j0, mid, j1);
+    {
+      const double* f = ring_.Last();
+      std::copy(f + Lo(mid, j0), f + Hi(mid, j1) + 2, forward_.begin() + Lo(mid, j0));
+    }
+    if (internal::HasUnitWeights(w_)) {  // row_b_: B(mid + 1, .), row_c_: c(mid + 1, .).
+      BackwardUnitWeights(mid + 1, j0, i1, j1);
+    } else {
+      Backward(mid + 1, j0, i1, j1);
+    }
     const int lo = Lo(mid, j0), hi = Hi(mid, j1), lo1 = Lo(mid + 1, j0), hi1 = Hi(mid + 1, j1);
-    const double* forward = ring_.Last();
+    const double* forward = forward_.data();
     double best = kInfinity;
     int best_j = -1, best_j1 = -1;
     // Larger j' first, the diagonal before the vertical step: strict improvement keeps the first on ties.
@@ -101,6 +111,54 @@ class DivideAndConquer {
       internal::DtwRows(
           r == i0 ? i0 + 1 : r, r1, [&](int i) { return Lo(i, j0); }, [&](int i) { return Hi(i, j1); },
           [&](int i) { return Row(i); }, [](int) { return static_cast<std::uint8_t*>(nullptr); }, w_, ring_);
+    }
+  }
+
+  // Backward() for unit step weights, in strips: with G(i, j) = c(i, j) + B(i, j) the cost-to-go recursion
+  // B(i, j) = min(G(i+1, j), G(i+1, j+1), G(i, j+1)) becomes G = c + min(G of the three successors), the
+  // forward recursion on the matrix reversed in both axes, so the forward strip kernel computes it. G is
+  // rounded exactly as Backward() rounds c + B, so row_b_ (the min over G of the successors) is bit-identical
+  // to Backward()'s and so is the split.
+  void BackwardUnitWeights(int i0, int j0, int i1, int j1) {
+    // Reversed coordinates: row r = i1 - i, column k = j1 - j; reversed_[r - chunk start] holds row i's
+    // costs.
+    auto lo_of = [&](int r) { return j1 - Hi(i1 - r, j1); };
+    auto hi_of = [&](int r) { return j1 - Lo(i1 - r, j0); };
+    const int rows = i1 - i0 + 1;
+    for (int r = 0; r < rows; r += options_.chunk_rows) {
+      const int r1 = std::min(rows, r + options_.chunk_rows);
+      // Rows i1 - r down to i1 - r1 + 1, fetched in one block and reversed into reversed_.
+      const int top = i1 - r1 + 1, bottom = i1 - r;
+      Fetch(top, bottom + 1, Lo(top, j0), Hi(bottom, j1));
+      const int width = j1 - j0 + 1;
+      reversed_.resize(static_cast<std::size_t>(r1 - r) * width);
+      for (int rr = r; rr < r1; ++rr) {
+        const double* c = Row(i1 - rr);
+        double* out = reversed_.data() + static_cast<std::size_t>(rr - r) * width;
+        for (int k = lo_of(rr); k <= hi_of(rr); ++k) out[k] = c[j1 - k];
+      }
+      auto cost_of = [&](int rr) { return reversed_.data() + static_cast<std::size_t>(rr - r) * width; };
+      if (r == 0) internal::DtwFirstRow(cost_of(0), ring_.Last(), 0, hi_of(0), w_, cost_of(0)[0], nullptr);
+      internal::DtwRows(
+          r == 0 ? 1 : r, r1, lo_of, hi_of, cost_of, [](int) { return static_cast<std::uint8_t*>(nullptr); },
+          w_, ring_);
+      if (r1 == rows) {  // Row i0's costs, for the split.
+        const double* c = Row(i0);
+        for (int j = Lo(i0, j0); j <= Hi(i0, j1); ++j) row_c_[j] = c[j];
+      }
+    }
+    // B(i0, j) from G of rows i0 (ring's last) and i0 + 1 (the one before), +inf where a successor is
+    // outside.
+    const double* g0 = ring_.Last();
+    const double* g1 = rows > 1 ? ring_.Previous(1) : nullptr;
+    auto g = [&](const double* row, int i, int j) {
+      return j >= Lo(i, j0) && j <= Hi(i, j1) ? row[j1 - j + 1] : kInfinity;
+    };
+    for (int j = Lo(i0, j0); j <= Hi(i0, j1); ++j) {
+      double best = i0 == i1 && j == j1 ? 0 : kInfinity;
+      if (g1) best = std::min({best, g(g1, i0 + 1, j), g(g1, i0 + 1, j + 1)});
+      if (j < Hi(i0, j1)) best = std::min(best, g(g0, i0, j + 1));
+      row_b_[j] = best;
     }
   }
 
@@ -169,8 +227,9 @@ class DivideAndConquer {
   LinearMemoryDtwOptions options_;
   LinearMemoryDtwSummary& summary_;
   internal::DtwRowRing ring_;
+  std::vector<double> forward_;
   std::vector<double> next_b_, next_c_, row_b_, row_c_;
-  std::vector<double> chunk_;
+  std::vector<double> chunk_, reversed_;
   int chunk_r0_ = 0, chunk_c0_ = 0, chunk_rows_ = 0;
   Eigen::Index chunk_width_ = 0;
 };
