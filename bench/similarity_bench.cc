@@ -17,6 +17,7 @@
 #include "similarity/dtw.h"
 #include "similarity/dtw_linear_memory.h"
 #include "similarity/multiscale_dtw.h"
+#include "similarity/subsequence_dtw.h"
 
 namespace mocap::bench {
 
@@ -157,6 +158,20 @@ double PlainWindowDtw(const CostMatrix& c, const DtwWindow& window, DtwPath* pat
   }
   std::reverse(path->begin(), path->end());
   return d(m - 1, c.cols() - 1);
+}
+
+// The textbook subsequence DTW (free start and end along the columns), unit weights: the full D matrix and
+// its last row, the matching function.
+Eigen::VectorXd PlainSubsequenceDtw(const CostMatrix& c) {
+  const Eigen::Index m = c.rows(), n = c.cols();
+  CostMatrix d(m, n);
+  d.row(0) = c.row(0);
+  for (Eigen::Index i = 1; i < m; ++i) {
+    d(i, 0) = d(i - 1, 0) + c(i, 0);
+    for (Eigen::Index j = 1; j < n; ++j)
+      d(i, j) = c(i, j) + std::min({d(i - 1, j - 1), d(i - 1, j), d(i, j - 1)});
+  }
+  return d.row(m - 1).transpose();
 }
 
 }  // namespace
@@ -350,6 +365,20 @@ std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& bench_options) {
     figures.push_back({Format("DTW distance only, band radius %.0f ", banded.band_radius) + size, s_dist_b,
                        band_cells, "cell", "plain loop over the band's cells", s_plain_b,
                        Format("cost difference %.1e", std::abs(distance_b.total_cost - plain_band_cost))});
+    // Subsequence DTW: a tenth of A's frames as the query, searched in all of B (one match).
+    {
+      const CostMatrix query_by_take = c.middleRows(kFrames / 4, kFrames / 10);
+      const double sub_cells = static_cast<double>(query_by_take.size());
+      Eigen::VectorXd plain_delta;
+      const double s_plain_sub = timed([&] { plain_delta = PlainSubsequenceDtw(query_by_take); }, 8, 0.3);
+      SubsequenceDtwResult sub;
+      const double s_sub = timed([&] { sub = SubsequenceDtw(query_by_take); }, 8, 0.3);
+      figures.push_back(
+          {"subsequence DTW " + std::to_string(kFrames / 10) + "x" + std::to_string(kFrames), s_sub,
+           sub_cells, "cell", "plain loop, full D matrix", s_plain_sub,
+           std::string("same matching function: ") + (sub.matching_function == plain_delta ? "yes" : "NO") +
+               "; includes the sort of the matching function and the backtrack of the best match"});
+    }
     DtwResult linear;
     LinearMemoryDtwSummary summary;
     const auto matrix_cost = MakeMatrixCost(c);
