@@ -5,13 +5,13 @@
 // left of a row's first column and is always +inf.
 //
 // Why rows are computed four at a time. Along one row the recursion is a serial chain: D(i, j) needs
-// D(i, j-1) through an add (or, with step weights, a fused multiply-add) and a min, 4-6 cycles of latency per
-// cell whatever the core's width, so a row-at-a-time loop runs at one cell per chain latency (about 2.5e8
-// cells/s measured, docs/BENCHMARKS.md). Cells (i, j) and (i+1, j-1) are independent (they lie on one
-// anti-diagonal), so a strip of four rows swept column by column has four chains in flight: row i+1's cell j
-// uses row i's cell j (just computed, still in a register) as its vertical predecessor, and the out-of-order
-// core overlaps the rows like a wavefront. The strip is throughput-bound instead of latency-bound, and the
-// three inner rows are never reloaded from memory.
+// D(i, j-1) through an add (or, with step weights, a fused multiply-add) and a min, whatever the core's
+// width, so a row-at-a-time loop runs at one cell per chain latency (measured 1.4 ns for add + min, 2.4 ns
+// for fused multiply-add + min: 7e8 and 4e8 cells/s, docs/BENCHMARKS.md). Cells (i, j) and (i+1, j-1) are
+// independent (they lie on one anti-diagonal), so a strip of four rows swept column by column has four chains
+// in flight: row i+1's cell j uses row i's cell j (just computed, still in a register) as its vertical
+// predecessor, and the out-of-order core overlaps the rows like a wavefront. The strip is throughput-bound
+// instead of latency-bound, and the three inner rows are never reloaded from memory.
 //
 // Bit-identity with the textbook loop. Every cell evaluates the same expressions as the plain recursion
 // (pred + w c for each step, strict comparisons with the documented tie-break), so costs and paths are equal

@@ -36,8 +36,9 @@ struct SubsequenceDtwResult {
   Eigen::VectorXd matching_function;      // Delta(n), n = 0..N-1.
 };
 
-// Throws std::invalid_argument on an empty or non-finite matrix or bad options. Memory: M N bytes of
-// directions.
+// Throws std::invalid_argument on an empty or non-finite matrix or bad options. Memory: M N / 4 bytes of
+// directions (two bits per cell). Rows are swept in strips of four (similarity/dtw_kernel.h): same values and
+// paths as the textbook recursion.
 SubsequenceDtwResult SubsequenceDtw(const CostMatrix& query_by_take,
                                     const SubsequenceDtwOptions& options = {});
 
