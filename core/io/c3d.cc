@@ -114,12 +114,11 @@ std::vector<std::string> AllStrings(const C3dParameterTree& tree, const std::str
   return out;
 }
 
-// int16 parameters that hold unsigned counts (POINT:USED, FRAMES, DATA_START).
-std::optional<long long> UnsignedCount(const C3dParameterTree& tree, const std::string& group,
-                                       const std::string& name) {
-  const auto v = tree.Number(group, name);
-  if (!v) return std::nullopt;
-  const long long n = static_cast<long long>(*v);
+// A 16-bit word as unsigned (int16 parameters hold counts up to 65535 as negative numbers); std::nullopt
+// for anything a 16-bit word cannot hold (a float parameter with a fraction, NaN or a huge value).
+std::optional<long long> WordAsUnsigned(double w) {
+  if (!std::isfinite(w) || w != std::floor(w) || w < -32768 || w > 65535) return std::nullopt;
+  const long long n = static_cast<long long>(w);
   return n < 0 ? n + 65536 : n;
 }
 
@@ -127,8 +126,9 @@ std::optional<long long> UnsignedCount(const C3dParameterTree& tree, const std::
 std::optional<long long> TrialField(const C3dParameterTree& tree, const std::string& name) {
   const std::vector<double> words = tree.Numbers("TRIAL", name);
   if (words.size() < 2) return std::nullopt;
-  const auto u = [](double w) { return static_cast<long long>(w < 0 ? w + 65536 : w); };
-  return u(words[0]) + 65536 * u(words[1]);
+  const auto low = WordAsUnsigned(words[0]), high = WordAsUnsigned(words[1]);
+  if (!low || !high) return std::nullopt;
+  return *low + 65536 * *high;
 }
 
 class C3dReader {
@@ -145,6 +145,7 @@ class C3dReader {
     const int parameter_block = data_[0];
     if (parameter_block < 2) Fail(0, "bad parameter block number " + std::to_string(parameter_block));
     const std::size_t parameter_start = (parameter_block - 1) * kBlockBytes;
+    parameter_start_ = parameter_start;
     Need(parameter_start, 4,
          "the parameter section header (header byte 1 points to block " + std::to_string(parameter_block) +
              ")");
@@ -172,6 +173,19 @@ class C3dReader {
     }
   }
   void Warn(const std::string& message) { file_.warnings.push_back(message); }
+  // An unsigned 16-bit count parameter (POINT:USED, FRAMES, DATA_START, ANALOG:USED); std::nullopt when
+  // absent, an error when it holds no such count (the value would drive allocations).
+  std::optional<long long> UnsignedCount(const C3dParameterTree& tree, const std::string& group,
+                                         const std::string& name) const {
+    const auto v = tree.Number(group, name);
+    if (!v) return std::nullopt;
+    const auto n = WordAsUnsigned(*v);
+    if (!n) {
+      Fail(parameter_start_,
+           group + ":" + name + " is " + std::to_string(*v) + " (expected a count of 0 to 65535)");
+    }
+    return n;
+  }
   const unsigned char* At(std::size_t offset) const { return data_ + offset; }
   std::uint16_t HeaderWord(int word) const { return codec_->U16(At(2 * (word - 1))); }
   float HeaderFloat(int word) const { return codec_->F32(At(2 * (word - 1))); }
@@ -476,6 +490,7 @@ class C3dReader {
   const unsigned char* data_;
   std::size_t size_;
   const Codec* codec_ = nullptr;
+  std::size_t parameter_start_ = 0;  // Byte offset of the parameter section (where count errors point).
   C3dFile file_;
 };
 

@@ -285,6 +285,17 @@ TEST(C3d, BadInputNamesFileAndByte) {
       ParseC3d("frames.c3d", patch_parameter("FRAMES", std::string("\x02\x00\xff\xff", 4)));
   EXPECT_LE(frames.points.NumFrames(), 451);  // 65535 claimed; the data blocks hold 450 (+ padding).
   EXPECT_FALSE(frames.warnings.empty());
+  // A count stored as a float that no 16-bit word holds (-1e9, 1e9, NaN; little-endian float bits): an error,
+  // not a label list of a billion names or an out-of-range conversion.
+  for (const char* count : {"\x28\x6b\x6e\xce", "\x28\x6b\x6e\x4e", "\x00\x00\xc0\x7f"}) {
+    for (const char* name : {"USED", "FRAMES"}) {
+      ExpectFileError(
+          [&] {
+            ParseC3d("count.c3d", patch_parameter(name, std::string("\x04\x00", 2) + std::string(count, 4)));
+          },
+          "count.c3d", "expected a count of 0 to 65535");
+    }
+  }
   // A char parameter of 255^7 elements: the record cannot fit in the file.
   ExpectFileError(
       [&] {
