@@ -1,5 +1,7 @@
 #include "core/io/markers_csv.h"
 
+#include <algorithm>
+#include <limits>
 #include <map>
 #include <tuple>
 
@@ -9,6 +11,14 @@
 #include "core/io/number_format.h"
 
 namespace mocap {
+
+namespace {
+
+// Without a given frame count, frames x markers may exceed the rows by this factor (or this floor) only.
+constexpr long long kMaxSamplesPerRow = 64;
+constexpr long long kMaxSamplesWithoutFrameCount = 1 << 20;
+
+}  // namespace
 
 MarkerTrajectories ReadMarkersCsv(const std::string& path, double frame_rate_hz, int num_frames) {
   CsvReader csv(path);
@@ -47,6 +57,21 @@ MarkerTrajectories ReadMarkersCsv(const std::string& path, double frame_rate_hz,
     if (c_residual) row.sample.residual_m = csv.OptionalDouble(*c_residual);
     max_frame = std::max(max_frame, row.frame);
     rows.push_back(row);
+  }
+  if (num_frames < 0) {
+    // The frame count comes from the largest frame number: bound it by the rows, so that one corrupt frame
+    // number cannot allocate frames x markers samples far beyond what the file holds.
+    const long long samples = (static_cast<long long>(max_frame) + 1) * static_cast<long long>(names.size());
+    if (max_frame == std::numeric_limits<int>::max() ||
+        samples >
+            std::max(kMaxSamplesWithoutFrameCount, kMaxSamplesPerRow * static_cast<long long>(rows.size()))) {
+      const auto last = std::max_element(rows.begin(), rows.end(),
+                                         [](const Row& a, const Row& b) { return a.frame < b.frame; });
+      throw Error(path, "line " + std::to_string(last->line),
+                  "frame " + std::to_string(max_frame) + " leaves " + std::to_string(samples) +
+                      " samples for " + std::to_string(rows.size()) +
+                      " rows (give the frame count to read so sparse a file)");
+    }
   }
   MarkerTrajectories markers(names, num_frames >= 0 ? num_frames : max_frame + 1, frame_rate_hz);
   for (const Row& row : rows) {

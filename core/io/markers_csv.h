@@ -1,6 +1,7 @@
 // core/io/markers_csv.h — markers.csv: header frame,marker,x_m,y_m,z_m[,residual_m]; one row per present
 // sample, a missing marker has no row. Metres. The file does not store the frame rate or the frame count: the
-// reader takes them (num_frames = -1: one past the largest frame in the file).
+// reader takes them (num_frames = -1: one past the largest frame in the file; then frames x markers may be at
+// most 64 x the rows or 2^20, whichever is larger, else an error: a corrupt frame number allocates nothing).
 #pragma once
 
 #include <string>

@@ -51,6 +51,16 @@ TEST(MarkersCsv, NegativeFrameAndNanAreRejected) {
   EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,inf,3\n"), HasSubstr("line 2, column 'y_m'"));
 }
 
+TEST(MarkersCsv, FrameNumberFarBeyondTheRowsIsAnErrorWithoutFrameCount) {
+  // One corrupt frame number would otherwise size the trajectories (2e9 frames x 2 markers, or INT_MAX + 1).
+  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,2,3\n0,B,1,2,3\n2000000000,A,1,2,3\n"),
+              HasSubstr("markers.csv:line 4: frame 2000000000 leaves"));
+  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m\n2147483647,A,1,2,3\n"),
+              HasSubstr("line 2: frame 2147483647"));
+  // Sparse but small: kept (1000 frames x 1 marker is under the 2^20-sample floor).
+  EXPECT_EQ(ErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,2,3\n999,A,1,2,3\n"), "no error");
+}
+
 TEST(MarkersCsv, BinaryGarbageIsRejected) {
   EXPECT_THAT(ErrorOf(std::string("\x89PNG\r\n\x1a\n\0\0\0", 11)), HasSubstr("not a text file"));
 }
