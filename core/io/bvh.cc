@@ -16,6 +16,8 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kRadToDeg = 180.0 / M_PI;
+// Deeper hierarchies are errors: the parser recurses per level, and real skeletons are a few dozen deep.
+constexpr int kMaxJointDepth = 1000;
 
 enum class Channel { kXpos, kYpos, kZpos, kXrot, kYrot, kZrot };
 
@@ -36,7 +38,7 @@ class BvhParser {
     if (tokens_.empty()) throw Error(source_, "line 1", "empty file (expected HIERARCHY)");
     Expect("HIERARCHY");
     Expect("ROOT");
-    ParseJoint(-1);
+    ParseJoint(-1, 0);
     if (!AtEnd() && Peek().text != "MOTION")
       Fail("expected MOTION after the root's closing brace, got '" + std::string(Peek().text) + "'");
     Expect("MOTION");
@@ -172,8 +174,11 @@ class BvhParser {
   }
 
   // After ROOT/JOINT: name { OFFSET ... CHANNELS ... children }.
-  void ParseJoint(int parent) {
+  void ParseJoint(int parent, int depth) {
     const TextToken name = Next("a joint name");
+    if (depth > kMaxJointDepth) {
+      FailAt(name, "joints nested more than " + std::to_string(kMaxJointDepth) + " levels deep");
+    }
     if (name.text == "{") FailAt(name, "missing joint name");
     Expect("{");
     Expect("OFFSET");
@@ -227,7 +232,7 @@ class BvhParser {
       const TextToken& t = Next("JOINT, End Site or '}'");
       if (t.text == "}") return;
       if (t.text == "JOINT") {
-        ParseJoint(index);
+        ParseJoint(index, depth + 1);
       } else if (t.text == "End") {
         Expect("Site");
         Expect("{");

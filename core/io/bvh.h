@@ -28,7 +28,8 @@
 // for centimetre files, 1 for metres.
 //
 // Errors: mocap::Error "FILE:line N: ..." for a bad keyword, a missing brace, a bad number, too few or too
-// many frame values, a frame count that the file's size cannot hold, duplicate joint names.
+// many frame values, a frame count that the file's size cannot hold, duplicate joint names, joints nested
+// more than 1000 levels deep.
 #pragma once
 
 #include <string>
