@@ -119,6 +119,8 @@ add_test(NAME cli.HelpListsCommands COMMAND ${expect_exit} 0 "info" $<TARGET_FIL
 add_test(NAME cli.VersionPrintsVersion COMMAND ${expect_exit} 0 "mocap ${PROJECT_VERSION}" $<TARGET_FILE:mocap> --version)
 add_test(NAME cli.WrongOptionExitsTwo COMMAND ${expect_exit} 2 "bogus" $<TARGET_FILE:mocap> info --bogus x)
 add_test(NAME cli.UnknownCommandExitsTwo COMMAND ${expect_exit} 2 "frobnicate" $<TARGET_FILE:mocap> frobnicate)
+add_test(NAME cli.SimulateReportsItsErrorWhenOutIsUnwritable COMMAND ${expect_exit} 2 "unknown scenario 'no-such'"
+         $<TARGET_FILE:mocap> simulate --scenario no-such --out ${CMAKE_SOURCE_DIR}/CMakeLists.txt/out)
 add_test(NAME cli.MissingFileExitsOne COMMAND ${expect_exit} 1 "no_such_file.json" $<TARGET_FILE:mocap> info no_such_file.json)
 add_test(NAME cli.CompareMissingFileExitsOne COMMAND ${expect_exit} 1 "no_such_take.bvh" $<TARGET_FILE:mocap> compare no_such_take.bvh no_such_take.bvh --out compare_out)
 add_test(NAME cli.BenchQuickPrintsJson COMMAND ${expect_exit} 0 "\"rate_per_s\"" $<TARGET_FILE:mocap> bench similarity --json --quick)

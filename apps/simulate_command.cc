@@ -57,12 +57,16 @@ int Run(const SimulateArgs& args) {
     const sim::CaptureSummary summary = sim::RunCapture(scenario, args.out, options);
     std::cout << summary.BriefReport();
   } catch (const std::exception& e) {
-    // Record the failure in DIR/report.json as well, then let main() report it and set the exit code.
-    WriteJsonFile((std::filesystem::path(args.out) / "report.json").string(),
-                  {{"command", "simulate"},
-                   {"scenario", args.scenario},
-                   {"errors", {e.what()}},
-                   {"warnings", nlohmann::json::array()}});
+    // Record the failure in DIR/report.json as well, then let main() report it and set the exit code. When
+    // DIR itself cannot be written, the original error is still the one reported.
+    try {
+      WriteJsonFile((std::filesystem::path(args.out) / "report.json").string(),
+                    {{"command", "simulate"},
+                     {"scenario", args.scenario},
+                     {"errors", {e.what()}},
+                     {"warnings", nlohmann::json::array()}});
+    } catch (const std::exception&) {
+    }
     throw;
   }
   return kExitSuccess;
