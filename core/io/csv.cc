@@ -1,31 +1,18 @@
 #include "core/io/csv.h"
 
-#include <charconv>
-#include <cmath>
+#include <limits>
 
 #include "core/error.h"
 #include "core/io/file_util.h"
+#include "core/io/text_tokens.h"
 
 namespace mocap {
 
 namespace {
 
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
-
 std::vector<std::string_view> Split(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(
-        Trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
+  std::vector<std::string_view> fields = SplitAt(line, ',');
+  for (std::string_view& f : fields) f = TrimWhitespace(f);
   return fields;
 }
 
@@ -64,7 +51,7 @@ bool CsvReader::Next() {
     std::string_view line(text_.data() + position_, end - position_);
     position_ = end + 1;
     ++line_;
-    if (Trim(line).empty()) continue;
+    if (TrimWhitespace(line).empty()) continue;
     fields_ = Split(line);
     if (!header_.empty() && fields_.size() != header_.size()) {
       throw Error(
@@ -88,22 +75,17 @@ void CsvReader::Fail(int column, const std::string& message) const {
 double CsvReader::Double(int column) const {
   const std::string_view f = Field(column);
   double value = 0;
-  const auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), value);
-  if (f.empty() || ec != std::errc() || ptr != f.data() + f.size()) {
-    Fail(column, "expected a number, found '" + std::string(f) + "'");
-  }
-  if (!std::isfinite(value)) Fail(column, "expected a finite number, found '" + std::string(f) + "'");
+  if (!ParseFiniteDouble(f, &value)) Fail(column, "expected a finite number, found '" + std::string(f) + "'");
   return value;
 }
 
 int CsvReader::Int(int column) const {
   const std::string_view f = Field(column);
-  int value = 0;
-  const auto [ptr, ec] = std::from_chars(f.data(), f.data() + f.size(), value);
-  if (f.empty() || ec != std::errc() || ptr != f.data() + f.size()) {
+  long long value = 0;
+  if (!ParseInteger(f, std::numeric_limits<int>::min(), std::numeric_limits<int>::max(), &value)) {
     Fail(column, "expected an integer, found '" + std::string(f) + "'");
   }
-  return value;
+  return static_cast<int>(value);
 }
 
 std::optional<double> CsvReader::OptionalDouble(int column) const {

@@ -67,7 +67,7 @@ TEST(TakeIo, NanPixelIsRejected) {
 
 TEST(TakeIo, GarbageNumberIsRejected) {
   EXPECT_THAT(ReadError("frame,camera,x_px,y_px,label,weight\n0,cam01,12px,2,,1\n"),
-              HasSubstr("expected a number, found '12px'"));
+              HasSubstr("expected a finite number, found '12px'"));
 }
 
 TEST(TakeIo, TruncatedRowIsRejected) {
