@@ -314,6 +314,12 @@ nlohmann::json Describe(const std::string& path, const InfoOptions& options) {
   throw Error(path, "", "unknown file type '" + extension + "'");
 }
 
+// Names read from files (C3D labels, CSV fields) need not be UTF-8: bad bytes print as U+FFFD instead of
+// making nlohmann::json throw.
+std::string Dump(const nlohmann::json& value, int indent = -1) {
+  return value.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 void PrintHuman(const nlohmann::json& info, int indent = 0) {
   if (info.contains("kind"))
     std::cout << std::string(indent, ' ') << "kind: " << info["kind"].get<std::string>() << "\n";
@@ -323,12 +329,12 @@ void PrintHuman(const nlohmann::json& info, int indent = 0) {
     if (value.is_array() && !value.empty() && value.front().is_object()) {
       std::cout << "\n";
       for (const auto& item : value) {
-        std::cout << std::string(indent + 2, ' ') << item.dump() << "\n";
+        std::cout << std::string(indent + 2, ' ') << Dump(item) << "\n";
       }
     } else if (value.is_string()) {
       std::cout << value.get<std::string>() << "\n";
     } else {
-      std::cout << value.dump() << "\n";
+      std::cout << Dump(value) << "\n";
     }
   }
 }
@@ -352,7 +358,7 @@ Command InfoCommand() {
               if (*frame >= 0) options->frame = *frame;
               const nlohmann::json info = Describe(*path, *options);
               if (*json) {
-                std::cout << info.dump(2) << "\n";
+                std::cout << Dump(info, 2) << "\n";
               } else {
                 PrintHuman(info);
               }
