@@ -66,7 +66,7 @@ TEST(ObservationSynthesis, NoiseHasTheConfiguredStandardDeviation) {
   ObservationOptions options;
   options.noise_px = 0.3;
   // 300 points x 40 frames x 2 axes = 24000 samples: the relative standard error of the std estimate is
-  // 1 / sqrt(2 n) = 0.46%, so the 5% acceptance band is more than ten standard errors wide.
+  // 1 / sqrt(2 n) = 0.46%; the band is four standard errors (1.8%), so a sigma off by 2% fails.
   const SynthesizedTake st = Synthesize(rig, options, 40, points);
   double sum = 0, sum2 = 0;
   int n = 0;
@@ -78,8 +78,10 @@ TEST(ObservationSynthesis, NoiseHasTheConfiguredStandardDeviation) {
   ASSERT_EQ(n, 24000);
   const double mean = sum / n;
   const double std = std::sqrt(sum2 / n - mean * mean);
-  EXPECT_NEAR(std, 0.3, 0.05 * 0.3) << "measured " << std;
-  EXPECT_NEAR(mean, 0, 4 * 0.3 / std::sqrt(n));
+  const double max_std_error_px = 4 * 0.3 / std::sqrt(2.0 * n);
+  const double max_mean_error_px = 4 * 0.3 / std::sqrt(n);
+  EXPECT_NEAR(std, 0.3, max_std_error_px) << "measured " << std;
+  EXPECT_NEAR(mean, 0, max_mean_error_px);
 }
 
 TEST(ObservationSynthesis, DropoutHappensAtTheConfiguredRate) {
