@@ -137,11 +137,8 @@ void CheckPeriod(double period_s) {
   MOCAP_CHECK(period_s > 0.05, "period_s must exceed 0.05 s, got " << period_s);
 }
 
-}  // namespace
-
-double LowestRestPointY(const KinematicModel& model) {
-  const Motion rest(model.JointNames(), 1, 1.0);
-  const std::vector<Rigid3d> poses = SegmentPosesInWorld(model, rest, 0);
+// The lowest point of the body in a pose: of its capsules' surfaces, or of its joints when it has none.
+double LowestPointY(const KinematicModel& model, const std::vector<Rigid3d>& poses) {
   double lowest = std::numeric_limits<double>::infinity();
   bool any_capsule = false;
   for (int j = 0; j < model.NumJoints(); ++j) {
@@ -157,6 +154,13 @@ double LowestRestPointY(const KinematicModel& model) {
   return lowest;
 }
 
+}  // namespace
+
+double LowestRestPointY(const KinematicModel& model) {
+  const Motion rest(model.JointNames(), 1, 1.0);
+  return LowestPointY(model, SegmentPosesInWorld(model, rest, 0));
+}
+
 void PlaceOnFloor(const KinematicModel& model, Motion* motion, const std::vector<double>& flight_m,
                   bool plant_feet) {
   CheckMotionMatchesModel(model, *motion);
@@ -169,18 +173,7 @@ void PlaceOnFloor(const KinematicModel& model, Motion* motion, const std::vector
   for (int f = 0; f < motion->NumFrames(); ++f) {
     SegmentPosesInWorld<double>(model, motion->RootPositionInWorld(f), motion->FrameRotations(f),
                                 poses.data());
-    double lowest = std::numeric_limits<double>::infinity();
-    bool any_capsule = false;
-    for (int j = 0; j < model.NumJoints(); ++j) {
-      if (const auto& c = model.joint(j).capsule) {
-        any_capsule = true;
-        lowest = std::min({lowest, (poses[j] * c->from_in_segment).y() - c->radius_m,
-                           (poses[j] * c->to_in_segment).y() - c->radius_m});
-      }
-    }
-    if (!any_capsule) {
-      for (const Rigid3d& p : poses) lowest = std::min(lowest, p.translation.y());
-    }
+    const double lowest = LowestPointY(model, poses);
     Eigen::Vector3d shift(0, -lowest + (flight_m.empty() ? 0.0 : flight_m[f]), 0);
     if (plant_feet) {
       const Eigen::Vector3d& l = poses[*left].translation;
