@@ -426,6 +426,17 @@ MotionFile ParseAmc(const Skeleton& s, KinematicModel model, const std::string& 
   const auto fail = [&](const AcclaimLine& line, const std::string& message) -> void {
     throw Error(amc_name, "line " + std::to_string(line.number), message);
   };
+  // Every frame lists the root and every bone with dof (Acclaim's fully specified form): a missing bone is an
+  // error rather than a silent identity, and the frames a file can claim are bounded by its lines.
+  const auto require_complete_frame = [&](const AcclaimLine& line) {
+    if (!seen[0]) fail(line, "frame " + std::to_string(frame_number) + " has no root line");
+    for (std::size_t b = 0; b < s.bones.size(); ++b) {
+      if (!s.bones[b].dof.empty() && !seen[b + 1]) {
+        fail(line,
+             "frame " + std::to_string(frame_number) + " has no line for bone '" + s.bones[b].name + "'");
+      }
+    }
+  };
   for (const AcclaimLine& line : lines) {
     const std::string& head = line.tokens[0];
     if (head[0] == ':') {
@@ -437,6 +448,7 @@ MotionFile ParseAmc(const Skeleton& s, KinematicModel model, const std::string& 
     }
     long long number = 0;
     if (line.tokens.size() == 1 && ParseInteger(head, -(1LL << 40), 1LL << 40, &number)) {
+      if (!root_positions.empty()) require_complete_frame(line);
       if (!root_positions.empty() && number != frame_number + 1) {
         fail(line, "frame " + head + " follows frame " + std::to_string(frame_number) + " (expected " +
                        std::to_string(frame_number + 1) + ")");
@@ -497,6 +509,7 @@ MotionFile ParseAmc(const Skeleton& s, KinematicModel model, const std::string& 
   }
   if (root_positions.empty())
     throw Error(amc_name, "line " + std::to_string(lines.back().number), "no frames");
+  require_complete_frame(lines.back());
   Motion motion(model.JointNames(), static_cast<int>(root_positions.size()), options.amc_frame_rate_hz);
   for (int f = 0; f < motion.NumFrames(); ++f) {
     motion.RootPositionInWorld(f) = root_positions[f];

@@ -298,6 +298,13 @@ TEST(AsfAmc, BadInputNamesFileAndLine) {
                   "line 5");
   ExpectFileError([&] { ParseAsfAmc("t.asf", asf, "g.amc", amc + "7\r\n"); }, "g.amc", "line 14");
   ExpectFileError([&] { ParseAsfAmc("t.asf", asf, "g.amc", amc + "2147483648\r\n"); }, "g.amc", "line 14");
+  // Every frame must list the root and every bone with dof: a bone left out is an error, not an identity.
+  std::string missing_bone = amc;
+  missing_bone.erase(missing_bone.rfind("hand -1.4\r\n"));
+  ExpectFileError([&] { ParseAsfAmc("t.asf", asf, "g.amc", missing_bone); }, "g.amc",
+                  "frame 2 has no line for bone 'hand'");
+  ExpectFileError([&] { ParseAsfAmc("t.asf", asf, "g.amc", amc_header + "1\r\n2\r\n3\r\n"); }, "g.amc",
+                  "line 5: frame 1 has no root line");
   std::string bad_dof = asf;
   bad_dof.replace(bad_dof.find("dof ry"), 6, "dof tx");
   ExpectFileError([&] { ParseAsf("dof.asf", bad_dof); }, "dof.asf", "line 42");
