@@ -118,10 +118,13 @@ struct CsvKind {
   std::vector<std::string> numbers;  // Columns that must hold numbers.
   const char* frame_column;          // Counted for num_frames ("" when none).
   const char* name_column;           // Distinct values listed ("" when none).
+  // A reader of its own for the kind, when it has one; otherwise the table is counted by DescribeCsvTable.
+  nlohmann::json (*describe)(const std::string& path) = nullptr;
 };
 
 const std::vector<CsvKind>& CsvKinds() {
   static const std::vector<CsvKind> kinds = {
+      {"markers", {"frame", "marker", "x_m", "y_m", "z_m"}, {}, "", "", &DescribeMarkersCsv},
       {"joint angles (angles.csv)",
        {"frame", "joint", "qw", "qx", "qy", "qz"},
        {"frame", "qw", "qx", "qy", "qz"},
@@ -180,16 +183,15 @@ nlohmann::json DescribeCsvTable(const std::string& path, CsvReader& csv, const C
 nlohmann::json DescribeCsv(const std::string& path) {
   CsvReader csv(path);
   const auto& header = csv.Header();
-  if (header.size() >= 5 && header[0] == "frame" && header[1] == "marker") return DescribeMarkersCsv(path);
   for (const CsvKind& kind : CsvKinds()) {
     if (header.size() >= kind.header.size() &&
         std::equal(kind.header.begin(), kind.header.end(), header.begin())) {
-      return DescribeCsvTable(path, csv, kind);
+      return kind.describe ? kind.describe(path) : DescribeCsvTable(path, csv, kind);
     }
   }
-  std::string known = "frame,marker,x_m,y_m,z_m";
+  std::string known;
   for (const CsvKind& kind : CsvKinds()) {
-    known += "; ";
+    if (!known.empty()) known += "; ";
     for (std::size_t i = 0; i < kind.header.size(); ++i) known += (i ? "," : "") + kind.header[i];
   }
   throw Error(path, "line 1", "unknown CSV header (known headers begin with: " + known + ")");
