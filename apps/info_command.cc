@@ -80,7 +80,7 @@ nlohmann::json DescribeJson(const std::string& path) {
         sim::ScenarioFromJson(json, path, std::filesystem::path(path).parent_path().string());
     nlohmann::json takes = nlohmann::json::array();
     for (const sim::TakeSpec& take : scenario.takes)
-      takes.push_back({{"name", take.name}, {"motion", take.motion.type}});
+      takes.push_back({{"name", take.name}, {"motion", take.motion.TypeName()}});
     return {{"kind", "scenario"},
             {"name", scenario.name},
             {"seed", scenario.seed},

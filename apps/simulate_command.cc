@@ -1,7 +1,7 @@
 // mocap simulate --scenario NAME|FILE.json [--seed N] [--cameras N] [--noise-px S] [--ghost-rate R]
 // [--images]
-//                [--list] --out DIR: a synthetic capture with ground truth (sim/capture.h has the output
-//                layout).
+//                [--list] --out DIR: a synthetic capture with ground truth (sim/session_writer.h has the
+//                output layout).
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -12,8 +12,10 @@
 #include "core/error.h"
 #include "core/io/file_util.h"
 #include "core/io/json_util.h"
-#include "sim/capture.h"
+#include "core/io/summary_json.h"
 #include "sim/scenario.h"
+#include "sim/session.h"
+#include "sim/session_writer.h"
 
 namespace mocap::apps {
 
@@ -52,19 +54,22 @@ int Run(const SimulateArgs& args) {
     if (args.noise_px) scenario.observation.noise_px = *args.noise_px;
     if (args.ghost_rate) scenario.observation.ghost_rate = *args.ghost_rate;
     if (args.images) scenario.images.enabled = true;
-    sim::CaptureOptions options;
+    const sim::SimulatedSession session = sim::SimulateSession(scenario);
+    sim::SessionWriteOptions options;
     options.write_image = WritePng;
-    const sim::CaptureSummary summary = sim::RunCapture(scenario, args.out, options);
-    std::cout << summary.BriefReport();
+    sim::WriteSession(session, args.out, options);
+    std::cout << session.summary.BriefReport();
   } catch (const std::exception& e) {
     // Record the failure in DIR/report.json as well, then let main() report it and set the exit code. When
     // DIR itself cannot be written, the original error is still the one reported.
     try {
-      WriteJsonFile((std::filesystem::path(args.out) / "report.json").string(),
-                    {{"command", "simulate"},
-                     {"scenario", args.scenario},
-                     {"errors", {e.what()}},
-                     {"warnings", nlohmann::json::array()}});
+      StageSummary failed;
+      failed.message = e.what();
+      nlohmann::json report = StageSummaryToJson(failed);
+      report["command"] = "simulate";
+      report["scenario"] = args.scenario;
+      report["errors"] = {e.what()};
+      WriteJsonFile((std::filesystem::path(args.out) / "report.json").string(), report);
     } catch (const std::exception&) {
     }
     throw;

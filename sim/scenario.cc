@@ -1,8 +1,11 @@
 #include "sim/scenario.h"
 
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <utility>
+#include <variant>
 
 #include "core/error.h"
 #include "core/io/json_util.h"
@@ -192,89 +195,117 @@ template <typename V>
 void VisitMotion(V& v, MotionSpec& m);
 
 template <typename V>
-void VisitMotionParameters(V& v, MotionSpec& m) {
-  const std::string& t = m.type;
-  if (t == "static") {
-    v("duration_s", m.static_pose.duration_s);
-    v("arm_abduction_deg", m.static_pose.arm_abduction_deg);
-  } else if (t == "walk") {
-    WalkOptions& o = m.walk;
-    v("speed_m_s", o.speed_m_s);
-    v("cadence_steps_per_min", o.cadence_steps_per_min);
-    v("num_steps", o.num_steps);
-    v("arm_swing_deg", o.arm_swing_deg);
-    v("knee_swing_flexion_deg", o.knee_swing_flexion_deg);
-    v("stance_knee_flexion_deg", o.stance_knee_flexion_deg);
-    v("trunk_lean_deg", o.trunk_lean_deg);
-    v("pelvis_rotation_deg", o.pelvis_rotation_deg);
-    v("lateral_sway_m", o.lateral_sway_m);
-    v("heading_deg", o.heading_deg);
-    v("centre_x_m", o.centre_x_m);
-    v("centre_z_m", o.centre_z_m);
-  } else if (t == "hops") {
-    v("num_hops", m.hops.num_hops);
-    v("period_s", m.hops.period_s);
-    v("height_m", m.hops.height_m);
-    v("crouch_knee_flexion_deg", m.hops.crouch_knee_flexion_deg);
-  } else if (t == "jumping_jacks") {
-    v("count", m.jumping_jacks.count);
-    v("period_s", m.jumping_jacks.period_s);
-    v("arm_abduction_deg", m.jumping_jacks.arm_abduction_deg);
-    v("leg_abduction_deg", m.jumping_jacks.leg_abduction_deg);
-    v("hop_height_m", m.jumping_jacks.hop_height_m);
-  } else if (t == "steps_in_place") {
-    v("count", m.steps_in_place.count);
-    v("period_s", m.steps_in_place.period_s);
-    v("hip_flexion_deg", m.steps_in_place.hip_flexion_deg);
-    v("knee_flexion_deg", m.steps_in_place.knee_flexion_deg);
-    v("arm_swing_deg", m.steps_in_place.arm_swing_deg);
-  } else if (t == "squats") {
-    v("count", m.squats.count);
-    v("period_s", m.squats.period_s);
-    v("depth", m.squats.depth);
-    v("arm_flexion_deg", m.squats.arm_flexion_deg);
-  } else if (t == "knee_to_elbow") {
-    v("count", m.knee_to_elbow.count);
-    v("period_s", m.knee_to_elbow.period_s);
-    v("hip_flexion_deg", m.knee_to_elbow.hip_flexion_deg);
-    v("trunk_twist_deg", m.knee_to_elbow.trunk_twist_deg);
-    v("trunk_flexion_deg", m.knee_to_elbow.trunk_flexion_deg);
-  } else if (t == "arm_circles") {
-    v("forward", m.arm_circles.forward);
-    v("backward", m.arm_circles.backward);
-    v("period_s", m.arm_circles.period_s);
-    v("arm_abduction_deg", m.arm_circles.arm_abduction_deg);
-  } else if (t == "rom") {
-    v("joints", m.rom.joints);
-    v("seconds_per_axis", m.rom.seconds_per_axis);
-    v("fraction_of_limits", m.rom.fraction_of_limits);
-    v("default_limit_deg", m.rom.default_limit_deg);
-  } else if (t == "sequence") {
-    v.Array("parts", m.parts, [](V& c, MotionSpec& part) { VisitMotion(c, part); });
-    v("blend_s", m.blend_s);
-  } else if (t == "warp") {
-    v("of", m.warp_of);
-    v("duration_ratio", m.warp.duration_ratio);
-    v("wiggle", m.warp.wiggle);
-    v("cycles", m.warp.cycles);
-  } else if (t == "file") {
-    v("path", m.path);
-    v("skeleton", m.skeleton);
-    v("markerset", m.markerset);
-    v("first_frame", m.first_frame);
-    v("num_frames", m.num_frames);
-  } else {
-    v.Fail("type",
-           "unknown motion type '" + t +
-               "' (expected static, walk, hops, jumping_jacks, steps_in_place, squats, knee_to_elbow, "
-               "arm_circles, rom, sequence, warp or file)");
-  }
+void VisitParameters(V& v, StaticOptions& o) {
+  v("duration_s", o.duration_s);
+  v("arm_abduction_deg", o.arm_abduction_deg);
+}
+template <typename V>
+void VisitParameters(V& v, WalkOptions& o) {
+  v("speed_m_s", o.speed_m_s);
+  v("cadence_steps_per_min", o.cadence_steps_per_min);
+  v("num_steps", o.num_steps);
+  v("arm_swing_deg", o.arm_swing_deg);
+  v("knee_swing_flexion_deg", o.knee_swing_flexion_deg);
+  v("stance_knee_flexion_deg", o.stance_knee_flexion_deg);
+  v("trunk_lean_deg", o.trunk_lean_deg);
+  v("pelvis_rotation_deg", o.pelvis_rotation_deg);
+  v("lateral_sway_m", o.lateral_sway_m);
+  v("heading_deg", o.heading_deg);
+  v("centre_x_m", o.centre_x_m);
+  v("centre_z_m", o.centre_z_m);
+}
+template <typename V>
+void VisitParameters(V& v, HopsOptions& o) {
+  v("num_hops", o.num_hops);
+  v("period_s", o.period_s);
+  v("height_m", o.height_m);
+  v("crouch_knee_flexion_deg", o.crouch_knee_flexion_deg);
+}
+template <typename V>
+void VisitParameters(V& v, JumpingJacksOptions& o) {
+  v("count", o.count);
+  v("period_s", o.period_s);
+  v("arm_abduction_deg", o.arm_abduction_deg);
+  v("leg_abduction_deg", o.leg_abduction_deg);
+  v("hop_height_m", o.hop_height_m);
+}
+template <typename V>
+void VisitParameters(V& v, StepsInPlaceOptions& o) {
+  v("count", o.count);
+  v("period_s", o.period_s);
+  v("hip_flexion_deg", o.hip_flexion_deg);
+  v("knee_flexion_deg", o.knee_flexion_deg);
+  v("arm_swing_deg", o.arm_swing_deg);
+}
+template <typename V>
+void VisitParameters(V& v, SquatsOptions& o) {
+  v("count", o.count);
+  v("period_s", o.period_s);
+  v("depth", o.depth);
+  v("arm_flexion_deg", o.arm_flexion_deg);
+}
+template <typename V>
+void VisitParameters(V& v, KneeToElbowOptions& o) {
+  v("count", o.count);
+  v("period_s", o.period_s);
+  v("hip_flexion_deg", o.hip_flexion_deg);
+  v("trunk_twist_deg", o.trunk_twist_deg);
+  v("trunk_flexion_deg", o.trunk_flexion_deg);
+}
+template <typename V>
+void VisitParameters(V& v, ArmCirclesOptions& o) {
+  v("forward", o.forward);
+  v("backward", o.backward);
+  v("period_s", o.period_s);
+  v("arm_abduction_deg", o.arm_abduction_deg);
+}
+template <typename V>
+void VisitParameters(V& v, RangeOfMotionOptions& o) {
+  v("joints", o.joints);
+  v("seconds_per_axis", o.seconds_per_axis);
+  v("fraction_of_limits", o.fraction_of_limits);
+  v("default_limit_deg", o.default_limit_deg);
+}
+template <typename V>
+void VisitParameters(V& v, SequenceSpec& o) {
+  v.Array("parts", o.parts, [](V& c, MotionSpec& part) {
+    VisitMotion(c, part);
+    if constexpr (V::kReading) {
+      if (!part.IsProcedural()) c.Fail("type", "sequence parts must be procedural motions");
+    }
+  });
+  v("blend_s", o.blend_s);
+}
+template <typename V>
+void VisitParameters(V& v, WarpSpec& o) {
+  v("of", o.of);
+  v("duration_ratio", o.options.duration_ratio);
+  v("wiggle", o.options.wiggle);
+  v("cycles", o.options.cycles);
+}
+template <typename V>
+void VisitParameters(V& v, FileMotionSpec& o) {
+  v("path", o.path);
+  v("skeleton", o.skeleton);
+  v("markerset", o.markerset);
+  v("first_frame", o.first_frame);
+  v("num_frames", o.num_frames);
 }
 
 template <typename V>
 void VisitMotion(V& v, MotionSpec& m) {
-  v("type", m.type);
-  VisitMotionParameters(v, m);
+  std::string type = m.TypeName();
+  v("type", type);
+  if constexpr (V::kReading) {
+    std::optional<MotionParameters> parameters = DefaultMotionParameters(type);
+    if (!parameters) {
+      std::string expected;
+      for (const std::string& name : MotionTypeNames()) expected += (expected.empty() ? "" : ", ") + name;
+      v.Fail("type", "unknown motion type '" + type + "' (expected one of " + expected + ")");
+    }
+    m.parameters = std::move(*parameters);
+  }
+  std::visit([&v](auto& parameters) { VisitParameters(v, parameters); }, m.parameters);
 }
 
 template <typename V>
@@ -455,12 +486,13 @@ Scenario ScenarioFromJson(const json& j, const std::string& source_name, const s
       throw Error(source_name, where + ".name",
                   "take names must be plain folder names, got '" + t.name + "'");
     }
-    if (t.motion.type == "warp" &&
-        (t.motion.warp_of.empty() || !names.count(t.motion.warp_of) || t.motion.warp_of == t.name)) {
-      throw Error(source_name, where + ".motion.of",
-                  "a warp needs 'of' naming an earlier take, got '" + t.motion.warp_of + "'");
+    if (const auto* warp = std::get_if<WarpSpec>(&t.motion.parameters)) {
+      if (warp->of.empty() || !names.count(warp->of) || warp->of == t.name) {
+        throw Error(source_name, where + ".motion.of",
+                    "a warp needs 'of' naming an earlier take, got '" + warp->of + "'");
+      }
     }
-    if (t.motion.type == "file" && t.motion.path.empty()) {
+    if (const auto* file = std::get_if<FileMotionSpec>(&t.motion.parameters); file && file->path.empty()) {
       throw Error(source_name, where + ".motion.path",
                   "a file motion needs a path (.bvh, or .amc with skeleton)");
     }

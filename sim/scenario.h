@@ -33,7 +33,7 @@
 //              (writes pairs/<of>__<this>/warp.csv);
 //   file       {"path": "x.bvh" | "x.amc", "skeleton": "x.asf", "markerset": "data/markersets/cmu.json",
 //              "first_frame": 0, "num_frames": -1}: the file's skeleton and motion, resampled to the
-//              scenario's frame rate, with the markers and capsules of the marker set (sim/capture.h).
+//              scenario's frame rate, with the markers and capsules of the marker set (sim/marker_set.h).
 // Files start from the option structs' defaults (no noise, the template subject); the built-ins add a lab
 // observation model (noise 0.2 px, drop-out 0.2%, 0.02 ghosts and 0.001 new reflections per camera frame)
 // and a varied subject (segment lengths +-10%, marker offsets up to 2 cm).
@@ -55,31 +55,13 @@
 #include "sim/calibration_captures.h"
 #include "sim/image_rendering.h"
 #include "sim/motion_modifiers.h"
+#include "sim/motion_spec.h"
 #include "sim/observation_synthesis.h"
 #include "sim/procedural_motions.h"
 #include "sim/rig_generator.h"
 #include "sim/subject.h"
 
 namespace mocap::sim {
-
-struct MotionSpec {
-  std::string type = "static";
-  StaticOptions static_pose;
-  WalkOptions walk;
-  HopsOptions hops;
-  JumpingJacksOptions jumping_jacks;
-  StepsInPlaceOptions steps_in_place;
-  SquatsOptions squats;
-  KneeToElbowOptions knee_to_elbow;
-  ArmCirclesOptions arm_circles;
-  RangeOfMotionOptions rom;
-  std::vector<MotionSpec> parts;  // sequence
-  double blend_s = 0.25;
-  std::string warp_of;  // warp
-  TimeWarpOptions warp;
-  std::string path, skeleton, markerset = "data/markersets/cmu.json";  // file
-  int first_frame = 0, num_frames = -1;
-};
 
 struct TakeSpec {
   std::string name;

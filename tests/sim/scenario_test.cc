@@ -1,5 +1,7 @@
 #include "sim/scenario.h"
 
+#include <variant>
+
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -30,20 +32,24 @@ TEST(Scenario, EveryBuiltinParsesAndTheDefaultIsTheFiveTakeSession) {
   EXPECT_EQ(s.takes[1].name, "rom");
   EXPECT_EQ(s.takes[2].name, "walk_fast");
   EXPECT_EQ(s.takes[3].name, "walk_slow");
-  EXPECT_EQ(s.takes[2].motion.walk.num_steps, 5);
-  EXPECT_EQ(s.takes[3].motion.walk.num_steps, 5);
-  EXPECT_GT(s.takes[2].motion.walk.speed_m_s, s.takes[3].motion.walk.speed_m_s);
+  const auto& walk_fast = std::get<WalkOptions>(s.takes[2].motion.parameters);
+  const auto& walk_slow = std::get<WalkOptions>(s.takes[3].motion.parameters);
+  EXPECT_EQ(walk_fast.num_steps, 5);
+  EXPECT_EQ(walk_slow.num_steps, 5);
+  EXPECT_GT(walk_fast.speed_m_s, walk_slow.speed_m_s);
+  EXPECT_STREQ(s.takes[1].motion.TypeName(), "rom");
   EXPECT_TRUE(s.wand_enabled && s.lframe_enabled);
   EXPECT_EQ(s.rig.num_cameras, 12);
   EXPECT_EQ(s.frame_rate_hz, 120);
   EXPECT_EQ(s.subject.segment_length_variation, 0.1);
   EXPECT_EQ(s.subject.marker_offset_variation_m, 0.02);
   const Scenario gym = BuiltinScenario("gymnastics");
-  ASSERT_EQ(gym.takes[1].motion.parts.size(), 4u);
-  EXPECT_EQ(gym.takes[1].motion.parts[0].jumping_jacks.count, 2);
-  EXPECT_EQ(gym.takes[1].motion.parts[1].steps_in_place.count, 10);
-  EXPECT_EQ(gym.takes[1].motion.parts[2].squats.count, 2);
-  EXPECT_EQ(gym.takes[1].motion.parts[3].knee_to_elbow.count, 4);
+  const auto& parts = std::get<SequenceSpec>(gym.takes[1].motion.parameters).parts;
+  ASSERT_EQ(parts.size(), 4u);
+  EXPECT_EQ(std::get<JumpingJacksOptions>(parts[0].parameters).count, 2);
+  EXPECT_EQ(std::get<StepsInPlaceOptions>(parts[1].parameters).count, 10);
+  EXPECT_EQ(std::get<SquatsOptions>(parts[2].parameters).count, 2);
+  EXPECT_EQ(std::get<KneeToElbowOptions>(parts[3].parameters).count, 4);
 }
 
 TEST(Scenario, ResolvedDocumentReadsBackToTheSameScenario) {
@@ -67,6 +73,17 @@ TEST(Scenario, BadDocumentsNameThePlace) {
   using nlohmann::json;
   EXPECT_NE(
       ErrorOf({{"takes", {{{"name", "a"}, {"motion", {{"type", "wlak"}}}}}}}).find("takes[0].motion.type"),
+      std::string::npos);
+  // A parameter of another motion type is an unknown key of this one.
+  EXPECT_NE(ErrorOf({{"takes", {{{"name", "a"}, {"motion", {{"type", "hops"}, {"num_steps", 2}}}}}}})
+                .find("takes[0].motion.num_steps: unknown key"),
+            std::string::npos);
+  // Sequences hold procedural motions only.
+  EXPECT_NE(
+      ErrorOf({{"takes",
+                {{{"name", "a"},
+                  {"motion", {{"type", "sequence"}, {"parts", {{{"type", "file"}, {"path", "x.bvh"}}}}}}}}}})
+          .find("takes[0].motion.parts[0].type: sequence parts must be procedural"),
       std::string::npos);
   EXPECT_NE(ErrorOf({{"observation", {{"noise_pix", 1}}}}).find("observation.noise_pix: unknown key"),
             std::string::npos);

@@ -1,4 +1,4 @@
-#include "sim/capture.h"
+#include "sim/session.h"
 
 #include <filesystem>
 #include <map>
@@ -18,6 +18,8 @@
 #include "core/io/motion_file.h"
 #include "core/io/rig_json.h"
 #include "core/io/take_io.h"
+#include "sim/marker_set.h"
+#include "sim/session_writer.h"
 #include "tests/testing/model_builders.h"
 #include "tests/testing/test_data.h"
 
@@ -44,14 +46,17 @@ json SmallScenario() {
              {"translation_m", {0.3, 0, -0.2}}}}}};
 }
 
-CaptureOptions Quiet() {
-  CaptureOptions options;
+SimulationOptions Quiet() {
+  SimulationOptions options;
   options.show_progress = false;
   return options;
 }
 
-CaptureSummary Simulate(const json& scenario, const fs::path& dir) {
-  return RunCapture(ScenarioFromJson(scenario, "test", ""), dir.string(), Quiet());
+// Simulates in memory and writes the session to dir.
+SimulationSummary Simulate(const json& scenario, const fs::path& dir) {
+  const SimulatedSession session = SimulateSession(ScenarioFromJson(scenario, "test", ""), Quiet());
+  WriteSession(session, dir.string());
+  return session.summary;
 }
 
 // angles.csv + root.csv as a Motion on the model.
@@ -71,7 +76,7 @@ Motion ReadTruthMotion(const fs::path& truth, const KinematicModel& model, doubl
   return motion;
 }
 
-TEST(Capture, TruthMarkersAreForwardKinematicsOfTheTruthAngles) {
+TEST(Session, TruthMarkersAreForwardKinematicsOfTheTruthAngles) {
   const fs::path dir = testing::ScratchDir("out");
   Simulate(SmallScenario(), dir);
   constexpr double kMaxErrorM = 1e-9;
@@ -98,7 +103,7 @@ TEST(Capture, TruthMarkersAreForwardKinematicsOfTheTruthAngles) {
             templ.joint(*templ.JointIndex("l_knee")).offset_in_parent);
 }
 
-TEST(Capture, SameSeedGivesByteIdenticalOutput) {
+TEST(Session, SameSeedGivesByteIdenticalOutput) {
   const fs::path a = testing::ScratchDir("a"), b = testing::ScratchDir("b");
   json scenario = SmallScenario();
   scenario["takes"].erase(1);
@@ -127,7 +132,7 @@ TEST(Capture, SameSeedGivesByteIdenticalOutput) {
   EXPECT_NE(ReadFileToString(a / "takes/walk_a/obs.csv"), ReadFileToString(c / "takes/walk_a/obs.csv"));
 }
 
-TEST(Capture, WarpCsvIsMonotoneAndMatchesTakeB) {
+TEST(Session, WarpCsvIsMonotoneAndMatchesTakeB) {
   const fs::path dir = testing::ScratchDir("out");
   Simulate(SmallScenario(), dir);
   CsvReader warp((dir / "pairs/walk_a__walk_b/warp.csv").string());
@@ -155,7 +160,7 @@ TEST(Capture, WarpCsvIsMonotoneAndMatchesTakeB) {
   }
 }
 
-TEST(Capture, NoiseFreeBlobsAreTheTruthMarkersProjectedThroughTheTruthRig) {
+TEST(Session, NoiseFreeBlobsAreTheTruthMarkersProjectedThroughTheTruthRig) {
   const fs::path dir = testing::ScratchDir("out");
   json scenario = SmallScenario();
   scenario["observation"] = {{"noise_px", 0.0}};
@@ -177,11 +182,11 @@ TEST(Capture, NoiseFreeBlobsAreTheTruthMarkersProjectedThroughTheTruthRig) {
   EXPECT_GT(checked, 1000);
 }
 
-TEST(Capture, TruthAccountsForEveryMarkerInEveryCameraFrame) {
+TEST(Session, TruthAccountsForEveryMarkerInEveryCameraFrame) {
   const fs::path dir = testing::ScratchDir("out");
   json scenario = SmallScenario();
   scenario["takes"].erase(1);
-  const CaptureSummary summary = Simulate(scenario, dir);
+  const SimulationSummary summary = Simulate(scenario, dir);
   const fs::path truth = dir / "takes/walk_a/truth";
   std::map<std::tuple<int, std::string, std::string>, int> count;
   std::map<std::string, int> kinds, reasons;
@@ -204,7 +209,9 @@ TEST(Capture, TruthAccountsForEveryMarkerInEveryCameraFrame) {
   EXPECT_EQ(count.size(), static_cast<std::size_t>(take.num_frames) * 4 * 40);
   for (const auto& [key, n] : count) ASSERT_EQ(n, 1);
   // Every effect happened and the report's counts are the truth's.
-  const json& counts = summary.report["takes"]["walk_a"]["counts"];
+  const json counts = ReadJsonFile((dir / "report.json").string())["takes"]["walk_a"]["counts"];
+  ASSERT_EQ(summary.takes.size(), 1u);
+  EXPECT_EQ(summary.takes[0].second.counts.occluded, counts["occluded"].get<int>());
   EXPECT_GT(reasons["occluded"], 0);
   EXPECT_GT(reasons["dropped"], 0);
   EXPECT_GT(kinds["ghost"], 0);
@@ -215,7 +222,35 @@ TEST(Capture, TruthAccountsForEveryMarkerInEveryCameraFrame) {
   EXPECT_EQ(kinds["reflection"], counts["reflection_blobs"].get<int>());
 }
 
-TEST(Capture, EveryOutputReadsBackWithTheProjectsReaders) {
+TEST(Session, InMemorySessionIsWhatTheFilesHold) {
+  json scenario = SmallScenario();
+  scenario["takes"].erase(1);
+  const SimulatedSession session = SimulateSession(ScenarioFromJson(scenario, "test", ""), Quiet());
+  EXPECT_EQ(session.summary.termination, Termination::kConverged);
+  EXPECT_TRUE(session.summary.IsUsable());
+  ASSERT_TRUE(session.wand && session.lframe);
+  ASSERT_EQ(session.takes.size(), 1u);
+  const SimulatedTake& walk = session.takes[0];
+  EXPECT_EQ(walk.name, "walk_a");
+  EXPECT_EQ(walk.capture.markers.NumFrames(), walk.motion.NumFrames());
+  EXPECT_EQ(walk.capture.observed.blobs.size(), walk.capture.observed.take.observations.size());
+  const fs::path dir = testing::ScratchDir("out");
+  WriteSession(session, dir.string());
+  const Take take = ReadTake((dir / "takes/walk_a").string());
+  const Take& in_memory = walk.capture.observed.take;
+  ASSERT_EQ(take.observations.size(), in_memory.observations.size());
+  for (std::size_t i = 0; i < take.observations.size(); ++i) {
+    ASSERT_EQ(take.observations[i].frame, in_memory.observations[i].frame);
+    ASSERT_EQ(take.observations[i].pixel_px, in_memory.observations[i].pixel_px);  // Shortest round trip.
+  }
+  const json report = ReadJsonFile((dir / "report.json").string());
+  EXPECT_EQ(report["termination"], "converged");
+  EXPECT_EQ(report["takes"]["walk_a"]["motion"], "walk");
+  EXPECT_EQ(report["calibration"]["wand"]["num_observations"].get<std::int64_t>(),
+            static_cast<std::int64_t>(session.wand->observed.take.observations.size()));
+}
+
+TEST(Session, EveryOutputReadsBackWithTheProjectsReaders) {
   const fs::path dir = testing::ScratchDir("out");
   Simulate(SmallScenario(), dir);
   EXPECT_EQ(ReadRigJson((dir / "truth/rig.json").string()).NumCameras(), 4);
@@ -276,7 +311,7 @@ TEST(Capture, EveryOutputReadsBackWithTheProjectsReaders) {
   EXPECT_EQ(row, t.observations.size());
 }
 
-TEST(Capture, ProblemsAreWarningsOrErrors) {
+TEST(Session, ProblemsAreWarningsOrErrors) {
   const fs::path dir = testing::ScratchDir("out");
   // A rig whose second camera sits inside the volume looking away: warnings, the capture still runs.
   CameraRig rig = GenerateRig(RigOptions{.num_cameras = 3}, 1);
@@ -286,12 +321,12 @@ TEST(Capture, ProblemsAreWarningsOrErrors) {
   json scenario = SmallScenario();
   scenario["rig"] = {{"file", (dir / "bad_rig.json").string()}};
   scenario["takes"].erase(1);
-  const CaptureSummary summary = Simulate(scenario, dir / "capture");
-  const std::string warnings = summary.report["warnings"].dump();
+  const SimulationSummary summary = Simulate(scenario, dir / "capture");
+  const std::string warnings = json(summary.warnings).dump();
   EXPECT_NE(warnings.find("cam02 is inside the capture volume"), std::string::npos) << warnings;
   EXPECT_NE(warnings.find("cam03 sees no part of the capture volume"), std::string::npos) << warnings;
   EXPECT_NE(warnings.find("camera cam03 sees no marker"), std::string::npos) << warnings;
-  EXPECT_EQ(ReadJsonFile((dir / "capture/report.json").string())["warnings"], summary.report["warnings"]);
+  EXPECT_EQ(ReadJsonFile((dir / "capture/report.json").string())["warnings"], json(summary.warnings));
   // An unknown joint stops the run with its name.
   scenario = SmallScenario();
   scenario["takes"] = {{{"name", "rom"}, {"motion", {{"type", "rom"}, {"joints", {"l_knee", "l_elbw"}}}}}};
@@ -306,7 +341,7 @@ TEST(Capture, ProblemsAreWarningsOrErrors) {
   EXPECT_THROW(Simulate(scenario, dir / "file"), Error);
 }
 
-TEST(Capture, FromFileMarkersFollowTheJointsOfCmu131) {
+TEST(Session, FromFileMarkersFollowTheJointsOfCmu131) {
   MOCAP_TEST_DATA_PATH(bvh_path, "motion/cmu-131-bvh/131_01.bvh");
   const fs::path dir = testing::ScratchDir("out");
   json scenario = {
@@ -339,7 +374,7 @@ TEST(Capture, FromFileMarkersFollowTheJointsOfCmu131) {
   EXPECT_GT((markers.At(39, lasi)->position_in_world - markers.At(0, lasi)->position_in_world).norm(), 0.1);
 }
 
-TEST(Capture, CmuMarkerSetSitsOutsideTheCapsules) {
+TEST(Session, CmuMarkerSetSitsOutsideTheCapsules) {
   MOCAP_TEST_DATA_PATH(bvh_path, "motion/cmu-131-bvh/131_01.bvh");
   const KinematicModel model = ApplyMarkerSet(ReadMotionFile(bvh_path).model,
                                               (testing::SourceRoot() / "data/markersets/cmu.json").string());
@@ -364,7 +399,7 @@ TEST(Capture, CmuMarkerSetSitsOutsideTheCapsules) {
   }
 }
 
-TEST(Capture, MarkerSetErrorsNameTheEntry) {
+TEST(Session, MarkerSetErrorsNameTheEntry) {
   const fs::path dir = testing::ScratchDir("out");
   const KinematicModel skeleton("s", {testing::MakeJoint("Hips", -1, JointType::kFree)});
   WriteJsonFile((dir / "set.json").string(),
@@ -385,7 +420,7 @@ TEST(Capture, MarkerSetErrorsNameTheEntry) {
 namespace mocap::sim {
 namespace {
 
-TEST(Capture, ImagesShowTheBlobsOfEachCameraFrame) {
+TEST(Session, ImagesShowTheBlobsOfEachCameraFrame) {
   const fs::path dir = testing::ScratchDir("out");
   json scenario = {{"rig", {{"num_cameras", 2}, {"image_size_px", {320, 240}}, {"fx_px", {240, 260}}}},
                    {"wand", {{"enabled", false}}},
@@ -393,9 +428,10 @@ TEST(Capture, ImagesShowTheBlobsOfEachCameraFrame) {
                    {"images", {{"enabled", true}, {"every_n_frames", 3}}},
                    {"takes", {{{"name", "still"}, {"motion", {{"type", "static"}, {"duration_s", 0.05}}}}}}};
   std::map<std::string, Image8> images;
-  CaptureOptions options = Quiet();
+  const SimulatedSession session = SimulateSession(ScenarioFromJson(scenario, "test", ""), Quiet());
+  SessionWriteOptions options;
   options.write_image = [&](const std::string& path, const Image8& image) { images[path] = image; };
-  RunCapture(ScenarioFromJson(scenario, "test", ""), dir.string(), options);
+  WriteSession(session, dir.string(), options);
   // 7 frames, every third: frames 0, 3 and 6 of both cameras.
   ASSERT_EQ(images.size(), 6u);
   const std::string first = (dir / "takes/still/images/cam01/000000.png").string();
@@ -417,8 +453,7 @@ TEST(Capture, ImagesShowTheBlobsOfEachCameraFrame) {
   EXPECT_GT(blobs, 10);
   EXPECT_LT(image.At(0, 0), 30);
   // Without a writer, images cannot be produced.
-  EXPECT_THROW(RunCapture(ScenarioFromJson(scenario, "test", ""), dir.string(), Quiet()),
-               std::invalid_argument);
+  EXPECT_THROW(WriteSession(session, dir.string()), std::invalid_argument);
 }
 
 }  // namespace
