@@ -1,0 +1,494 @@
+#include "calib/wand_calibration.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include <ceres/ceres.h>
+#include <ceres/product_manifold.h>
+#include <ceres/sphere_manifold.h>
+#include <opencv2/calib3d.hpp>
+
+#include "core/error.h"
+#include "core/triangulation.h"
+
+namespace mocap {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// For 2-D Gaussian errors of standard deviation sigma per axis, the median of the error's norm is
+// sqrt(2 ln 2) sigma.
+constexpr double kRayleighMedianPerSigma = 1.1774100225154747;
+
+// One wand marker seen by one camera.
+struct Observation {
+  int camera = 0;  // Internal camera index.
+  int frame = 0;   // Internal wand-frame index.
+  int marker = 0;
+  Eigen::Vector2d pixel_px;
+  bool inlier = true;
+};
+
+struct CameraBlock {
+  std::array<double, kNumIntrinsics> intrinsics{};
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // cam_from_world, Eigen order x,y,z,w.
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Camera ToCamera(const Camera& like) const {
+    Camera c = like;
+    c.SetIntrinsics(intrinsics);
+    c.cam_from_world = Rigid3d(rotation.normalized(), translation);
+    return c;
+  }
+};
+
+// One Ceres block, so that the wand's frame is one independent set for Schur elimination: marker 0's
+// position in the world (3), then the unit direction from marker 0 towards marker 2 (3, on the sphere).
+struct WandBlock {
+  std::array<double, 6> pose{0, 0, 0, 1, 0, 0};
+  Eigen::Map<Eigen::Vector3d> origin() { return Eigen::Map<Eigen::Vector3d>(pose.data()); }
+  Eigen::Map<Eigen::Vector3d> direction() { return Eigen::Map<Eigen::Vector3d>(pose.data() + 3); }
+};
+
+struct WandReprojection {
+  Eigen::Vector2d observed_px;
+  double position_m;
+  template <typename T>
+  bool operator()(const T* intrinsics, const T* rotation, const T* translation, const T* wand,
+                  T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(rotation);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(translation), o(wand), d(wand + 3);
+    const Eigen::Matrix<T, 3, 1> point_in_cam = q * (o + d * T(position_m)) + t;
+    if (!(point_in_cam.z() > T(1e-6))) return false;
+    const Eigen::Matrix<T, 2, 1> pixel = PixelFromCam(intrinsics, point_in_cam);
+    residual[0] = pixel[0] - T(observed_px.x());
+    residual[1] = pixel[1] - T(observed_px.y());
+    return true;
+  }
+};
+
+// The residual of one observation at the current parameters; std::nullopt when the point is behind the
+// camera.
+std::optional<Eigen::Vector2d> Residual(const Observation& o, const std::vector<CameraBlock>& cameras,
+                                        const std::vector<WandBlock>& wands, const WandGeometry& geometry) {
+  Eigen::Vector2d r;
+  const CameraBlock& c = cameras[o.camera];
+  const WandBlock& w = wands[o.frame];
+  const WandReprojection f{o.pixel_px,
+                           geometry.marker_positions_m[o.marker] - geometry.marker_positions_m[0]};
+  if (!f(c.intrinsics.data(), c.rotation.coeffs().data(), c.translation.data(), w.pose.data(), r.data()))
+    return std::nullopt;
+  return r;
+}
+
+struct PairPose {
+  Rigid3d b_from_a;
+  int weight = 0;  // Inlier wand frames.
+};
+
+// Relative pose of cameras a and b from their shared wand frames, metric by the wand's length.
+std::optional<PairPose> RelativePose(const std::vector<std::array<Eigen::Vector2d, 3>>& xy_a,
+                                     const std::vector<std::array<Eigen::Vector2d, 3>>& xy_b,
+                                     double threshold, const WandGeometry& geometry) {
+  std::vector<cv::Point2d> pa, pb;
+  for (std::size_t i = 0; i < xy_a.size(); ++i) {
+    for (int m = 0; m < 3; ++m) {
+      pa.emplace_back(xy_a[i][m].x(), xy_a[i][m].y());
+      pb.emplace_back(xy_b[i][m].x(), xy_b[i][m].y());
+    }
+  }
+  cv::Mat mask;
+  const cv::Mat e = cv::findEssentialMat(pa, pb, 1.0, cv::Point2d(0, 0), cv::RANSAC, 0.999, threshold, mask);
+  if (e.rows != 3 || e.cols != 3) return std::nullopt;
+  cv::Mat r, t;
+  const int inliers = cv::recoverPose(e, pa, pb, r, t, 1.0, cv::Point2d(0, 0), mask);
+  if (inliers < 8) return std::nullopt;
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d translation;
+  for (int i = 0; i < 3; ++i) {
+    translation[i] = t.at<double>(i);
+    for (int j = 0; j < 3; ++j) rotation(i, j) = r.at<double>(i, j);
+  }
+  const Rigid3d b_from_a = Rigid3d::FromMatrix(rotation, translation);
+  // Scale: the median end-to-end wand length at unit baseline.
+  std::vector<double> lengths;
+  int weight = 0;
+  for (std::size_t i = 0; i < xy_a.size(); ++i) {
+    bool frame_inlier = true;
+    for (int m = 0; m < 3; ++m) frame_inlier = frame_inlier && mask.at<unsigned char>(3 * i + m) != 0;
+    if (!frame_inlier) continue;
+    ++weight;
+    const TriangulationView v0[] = {{Rigid3d(), xy_a[i][0]}, {b_from_a, xy_b[i][0]}};
+    const TriangulationView v2[] = {{Rigid3d(), xy_a[i][2]}, {b_from_a, xy_b[i][2]}};
+    const auto x0 = TriangulateDlt(v0), x2 = TriangulateDlt(v2);
+    if (x0 && x2) lengths.push_back((*x2 - *x0).norm());
+  }
+  if (lengths.size() < 5) return std::nullopt;
+  std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+  const double median = lengths[lengths.size() / 2];
+  if (!(median > 0)) return std::nullopt;
+  return PairPose{Rigid3d(b_from_a.rotation, b_from_a.translation * (geometry.LengthM() / median)), weight};
+}
+
+std::optional<Eigen::Vector3d> TriangulateMarker(const std::vector<CameraBlock>& cameras,
+                                                 const std::vector<Camera>& models,
+                                                 const std::vector<const Observation*>& views) {
+  std::vector<TriangulationView> tv;
+  for (const Observation* o : views) {
+    const Camera cam = cameras[o->camera].ToCamera(models[o->camera]);
+    const auto xy = cam.UndistortPixel(o->pixel_px);
+    if (xy) tv.push_back({cam.cam_from_world, *xy});
+  }
+  return TriangulateDlt(tv);
+}
+
+}  // namespace
+
+void WandCalibrationOptions::Check() const {
+  wand.Check();
+  detection.Check();
+  MOCAP_CHECK(nominal_horizontal_fov_deg > 5 && nominal_horizontal_fov_deg < 170,
+              "nominal_horizontal_fov_deg must be in (5, 170)");
+  MOCAP_CHECK(min_shared_frames >= 5, "min_shared_frames must be >= 5");
+  MOCAP_CHECK(ransac_threshold_px > 0, "ransac_threshold_px must be positive");
+  for (double t : outlier_thresholds_px) MOCAP_CHECK(t > 0, "outlier_thresholds_px must be positive");
+  MOCAP_CHECK(final_threshold_sigmas >= 2, "final_threshold_sigmas must be >= 2");
+  MOCAP_CHECK(huber_px > 0, "huber_px must be positive");
+  MOCAP_CHECK(max_iterations >= 1, "max_iterations must be >= 1");
+  MOCAP_CHECK(num_threads >= 1, "num_threads must be >= 1");
+}
+
+Camera NominalCamera(const std::string& name, int width_px, int height_px, double horizontal_fov_deg) {
+  Camera c;
+  c.name = name;
+  c.width_px = width_px;
+  c.height_px = height_px;
+  c.fx_px = c.fy_px = 0.5 * width_px / std::tan(0.5 * horizontal_fov_deg * M_PI / 180);
+  c.cx_px = 0.5 * (width_px - 1);
+  c.cy_px = 0.5 * (height_px - 1);
+  return c;
+}
+
+std::string WandCalibrationSummary::BriefReport() const {
+  std::ostringstream out;
+  out.precision(4);
+  out << StageSummary::BriefReport("wand calibration") << "\n  " << num_wand_frames << " of " << num_frames
+      << " frames with the wand in two or more cameras; RMS reprojection " << rms_reprojection_px
+      << " px; wand length " << wand_length_mean_m * 1000 << " +- " << wand_length_sd_m * 1000 << " mm\n";
+  for (const CameraCalibrationFigures& c : cameras) {
+    out << "  " << c.name << ": " << c.num_points << " points, RMS " << c.rms_reprojection_px << " px, "
+        << c.num_outliers << " outliers, coverage " << c.coverage << "\n";
+  }
+  for (const std::string& w : warnings) out << "  warning: " << w << "\n";
+  return out.str();
+}
+
+WandCalibration CalibrateWithWand(const Take& take, const CameraRig& initial_rig,
+                                  const WandCalibrationOptions& options) {
+  options.Check();
+  const auto start = Clock::now();
+  WandCalibration result;
+  WandCalibrationSummary& summary = result.summary;
+  summary.num_frames = take.num_frames;
+  const WandGeometry& geometry = options.wand;
+
+  // Cameras: the take's, in the rig's order.
+  std::vector<int> take_to_internal(take.cameras.size(), -1);
+  std::vector<Camera> models;
+  for (std::size_t c = 0; c < take.cameras.size(); ++c) {
+    if (!initial_rig.IndexOf(take.cameras[c])) {
+      throw Error("take camera '" + take.cameras[c] + "' is not in the initial rig (" +
+                  std::to_string(initial_rig.NumCameras()) + " cameras)");
+    }
+  }
+  for (const Camera& cam : initial_rig.cameras) {
+    const auto it = std::find(take.cameras.begin(), take.cameras.end(), cam.name);
+    if (it == take.cameras.end()) {
+      summary.warnings.push_back("camera " + cam.name + " is not in the wand take: left out");
+      continue;
+    }
+    take_to_internal[it - take.cameras.begin()] = static_cast<int>(models.size());
+    models.push_back(cam);
+  }
+  const int num_cameras = static_cast<int>(models.size());
+
+  // 1. Detection.
+  const WandSightings detected = DetectWand(take, geometry, options.detection);
+  summary.detection_seconds = SecondsSince(start);
+  std::map<int, std::vector<const WandSighting*>> by_frame;
+  for (const WandSighting& s : detected.sightings) by_frame[s.frame].push_back(&s);
+  std::vector<Observation> observations;
+  std::vector<int> frame_of_wand;  // Take frame of each internal wand frame.
+  std::vector<std::map<int, std::array<Eigen::Vector2d, 3>>> xy_by_frame;  // Undistorted, initial intrinsics.
+  for (const auto& [frame, sightings] : by_frame) {
+    if (sightings.size() < 2) continue;
+    const int w = static_cast<int>(frame_of_wand.size());
+    frame_of_wand.push_back(frame);
+    xy_by_frame.emplace_back();
+    for (const WandSighting* s : sightings) {
+      const int k = take_to_internal[s->camera];
+      std::array<Eigen::Vector2d, 3> xy;
+      bool ok = true;
+      for (int m = 0; m < 3; ++m) {
+        const auto u = models[k].UndistortPixel(s->pixels_px[m]);
+        ok = ok && u.has_value();
+        if (u) xy[m] = *u;
+        observations.push_back({k, w, m, s->pixels_px[m], true});
+      }
+      if (ok) xy_by_frame.back()[k] = xy;
+    }
+  }
+  summary.num_wand_frames = static_cast<int>(frame_of_wand.size());
+  summary.cameras.resize(num_cameras);
+  for (std::size_t c = 0; c < take.cameras.size(); ++c) {
+    const int k = take_to_internal[c];
+    if (k < 0) continue;
+    summary.cameras[k].name = models[k].name;
+    summary.cameras[k].wand_found = detected.found[c];
+    summary.cameras[k].wand_not_found = detected.not_found[c];
+    summary.cameras[k].wand_ambiguous = detected.ambiguous[c];
+  }
+  auto fail = [&](const std::string& message) {
+    summary.termination = Termination::kFailed;
+    summary.message = message;
+    summary.elapsed_s = SecondsSince(start);
+    return result;
+  };
+  if (num_cameras < 2) return fail("a wand calibration needs two or more cameras");
+  if (summary.num_wand_frames < options.min_shared_frames) {
+    return fail("the wand was seen by two or more cameras in " + std::to_string(summary.num_wand_frames) +
+                " frames; at least " + std::to_string(options.min_shared_frames) + " are needed");
+  }
+
+  // 2-4. Pairwise poses, maximum spanning tree from the first camera, chained poses.
+  const auto init_start = Clock::now();
+  std::vector<std::vector<std::optional<PairPose>>> pairs(num_cameras,
+                                                          std::vector<std::optional<PairPose>>(num_cameras));
+  for (int a = 0; a < num_cameras; ++a) {
+    for (int b = a + 1; b < num_cameras; ++b) {
+      std::vector<std::array<Eigen::Vector2d, 3>> xa, xb;
+      for (const auto& frame : xy_by_frame) {
+        const auto ia = frame.find(a), ib = frame.find(b);
+        if (ia != frame.end() && ib != frame.end()) xa.push_back(ia->second), xb.push_back(ib->second);
+      }
+      if (static_cast<int>(xa.size()) < options.min_shared_frames) continue;
+      const double threshold = options.ransac_threshold_px / models[a].fx_px;
+      pairs[a][b] = RelativePose(xa, xb, threshold, geometry);
+      if (pairs[a][b]) {
+        pairs[b][a] = PairPose{pairs[a][b]->b_from_a.Inverse(), pairs[a][b]->weight};
+      }
+    }
+  }
+  std::vector<CameraBlock> cameras(num_cameras);
+  std::vector<bool> placed(num_cameras, false);
+  placed[0] = true;
+  for (int added = 1; added < num_cameras; ++added) {
+    int best_from = -1, best_to = -1, best_weight = 0;
+    for (int a = 0; a < num_cameras; ++a) {
+      if (!placed[a]) continue;
+      for (int b = 0; b < num_cameras; ++b) {
+        if (placed[b] || !pairs[a][b] || pairs[a][b]->weight <= best_weight) continue;
+        best_from = a, best_to = b, best_weight = pairs[a][b]->weight;
+      }
+    }
+    if (best_to < 0) {
+      std::string missing;
+      for (int k = 0; k < num_cameras; ++k)
+        if (!placed[k]) missing += (missing.empty() ? "" : ", ") + models[k].name;
+      return fail("the camera graph is not connected: " + missing + " share fewer than " +
+                  std::to_string(options.min_shared_frames) + " wand frames (or no consistent pose) with " +
+                  models[0].name + "'s group");
+    }
+    const Rigid3d a_from_world(cameras[best_from].rotation, cameras[best_from].translation);
+    const Rigid3d b_from_world = pairs[best_from][best_to]->b_from_a * a_from_world;
+    cameras[best_to].rotation = b_from_world.rotation;
+    cameras[best_to].translation = b_from_world.translation;
+    placed[best_to] = true;
+  }
+  for (int k = 0; k < num_cameras; ++k) cameras[k].intrinsics = models[k].Intrinsics();
+
+  // Initial wand poses: its ends triangulated with the chained poses.
+  std::vector<std::vector<const Observation*>> by_wand_marker(3 * summary.num_wand_frames);
+  for (const Observation& o : observations) by_wand_marker[3 * o.frame + o.marker].push_back(&o);
+  std::vector<WandBlock> wands(summary.num_wand_frames);
+  std::vector<bool> wand_ok(summary.num_wand_frames, false);
+  for (int w = 0; w < summary.num_wand_frames; ++w) {
+    const auto x0 = TriangulateMarker(cameras, models, by_wand_marker[3 * w]);
+    const auto x2 = TriangulateMarker(cameras, models, by_wand_marker[3 * w + 2]);
+    if (!x0 || !x2 || (*x2 - *x0).norm() < 1e-6) continue;
+    wands[w].origin() = *x0;
+    wands[w].direction() = (*x2 - *x0).normalized();
+    wand_ok[w] = true;
+  }
+  for (Observation& o : observations) o.inlier = wand_ok[o.frame];
+  summary.initialisation_seconds = SecondsSince(init_start);
+
+  // 5. Bundle adjustment rounds.
+  std::vector<int> fixed_intrinsics;
+  if (options.fix_focal) fixed_intrinsics.insert(fixed_intrinsics.end(), {0, 1});
+  if (options.fix_principal_point) fixed_intrinsics.insert(fixed_intrinsics.end(), {2, 3});
+  if (options.fix_radial) fixed_intrinsics.insert(fixed_intrinsics.end(), {4, 5});
+  if (options.fix_tangential) fixed_intrinsics.insert(fixed_intrinsics.end(), {6, 7});
+  if (options.fix_radial || !options.refine_k3) fixed_intrinsics.push_back(8);
+  std::vector<double> thresholds = options.outlier_thresholds_px;
+  thresholds.push_back(0);  // The final round's, from the robust sigma.
+  for (std::size_t round = 0; round < thresholds.size(); ++round) {
+    const auto round_start = Clock::now();
+    if (round + 1 == thresholds.size()) {
+      std::vector<double> norms;
+      for (const Observation& o : observations) {
+        if (!o.inlier) continue;
+        if (const auto r = Residual(o, cameras, wands, geometry)) norms.push_back(r->norm());
+      }
+      if (norms.empty()) return fail("no wand observation is left after outlier rejection");
+      std::nth_element(norms.begin(), norms.begin() + norms.size() / 2, norms.end());
+      thresholds[round] = options.final_threshold_sigmas * norms[norms.size() / 2] / kRayleighMedianPerSigma;
+    }
+    // The loss and manifolds outlive the problem, which does not own them.
+    ceres::HuberLoss loss(options.huber_px);
+    ceres::EigenQuaternionManifold quaternion;
+    ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::SphereManifold<3>> wand_manifold;
+    std::optional<ceres::SubsetManifold> subset;
+    if (!fixed_intrinsics.empty() && fixed_intrinsics.size() < kNumIntrinsics)
+      subset.emplace(kNumIntrinsics, fixed_intrinsics);
+    ceres::Problem::Options problem_options;
+    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(problem_options);
+    std::vector<bool> camera_used(num_cameras, false), wand_used(summary.num_wand_frames, false);
+    int residuals = 0;
+    for (const Observation& o : observations) {
+      if (!o.inlier) continue;
+      if (!Residual(o, cameras, wands, geometry))
+        continue;  // Behind the camera at the start: not this round.
+      CameraBlock& c = cameras[o.camera];
+      WandBlock& w = wands[o.frame];
+      auto* cost =
+          new ceres::AutoDiffCostFunction<WandReprojection, 2, kNumIntrinsics, 4, 3, 6>(new WandReprojection{
+              o.pixel_px, geometry.marker_positions_m[o.marker] - geometry.marker_positions_m[0]});
+      problem.AddResidualBlock(cost, &loss, c.intrinsics.data(), c.rotation.coeffs().data(),
+                               c.translation.data(), w.pose.data());
+      camera_used[o.camera] = true;
+      wand_used[o.frame] = true;
+      ++residuals;
+    }
+    ceres::ParameterBlockOrdering* ordering = new ceres::ParameterBlockOrdering;
+    for (int k = 0; k < num_cameras; ++k) {
+      if (!camera_used[k]) continue;
+      CameraBlock& c = cameras[k];
+      problem.SetManifold(c.rotation.coeffs().data(), &quaternion);
+      if (fixed_intrinsics.size() >= kNumIntrinsics) {
+        problem.SetParameterBlockConstant(c.intrinsics.data());
+      } else if (subset) {
+        problem.SetManifold(c.intrinsics.data(), &*subset);
+      }
+      if (k == 0) {
+        problem.SetParameterBlockConstant(c.rotation.coeffs().data());
+        problem.SetParameterBlockConstant(c.translation.data());
+      }
+      for (double* block : {c.intrinsics.data(), c.rotation.coeffs().data(), c.translation.data()})
+        ordering->AddElementToGroup(block, 1);
+    }
+    for (int w = 0; w < summary.num_wand_frames; ++w) {
+      if (!wand_used[w]) continue;
+      problem.SetManifold(wands[w].pose.data(), &wand_manifold);
+      ordering->AddElementToGroup(wands[w].pose.data(), 0);
+    }
+    ceres::Solver::Options solver_options;
+    solver_options.linear_solver_type = ceres::DENSE_SCHUR;
+    solver_options.linear_solver_ordering.reset(ordering);
+    solver_options.max_num_iterations = options.max_iterations;
+    solver_options.num_threads = options.num_threads;
+    solver_options.function_tolerance = 1e-10;
+    solver_options.parameter_tolerance = 1e-10;
+    ceres::Solver::Summary ceres_summary;
+    ceres::Solve(solver_options, &problem, &ceres_summary);
+    summary.num_iterations += static_cast<int>(ceres_summary.iterations.size());
+    ++summary.num_rounds;
+    summary.round_seconds.push_back(SecondsSince(round_start));
+    if (!ceres_summary.IsSolutionUsable()) return fail("bundle adjustment failed: " + ceres_summary.message);
+    summary.num_observations = residuals;
+    summary.num_parameters = ceres_summary.num_effective_parameters;
+    if (round + 1 == thresholds.size()) {
+      summary.termination = ceres_summary.termination_type == ceres::CONVERGENCE
+                                ? Termination::kConverged
+                                : Termination::kNoConvergence;
+      if (summary.termination == Termination::kNoConvergence) summary.message = ceres_summary.message;
+      break;
+    }
+    // Rejection for the next round: every observation against this round's threshold.
+    for (Observation& o : observations) {
+      if (!wand_ok[o.frame]) continue;
+      const auto r = Residual(o, cameras, wands, geometry);
+      o.inlier = r && r->norm() < thresholds[round];
+    }
+  }
+
+  // Figures of the final round.
+  double total_sq = 0;
+  int total_points = 0;
+  std::vector<double> sq(num_cameras, 0);
+  std::vector<std::array<bool, 16>> cells(num_cameras);
+  for (auto& c : cells) c.fill(false);
+  for (const Observation& o : observations) {
+    const auto r = o.inlier ? Residual(o, cameras, wands, geometry) : std::nullopt;
+    CameraCalibrationFigures& f = summary.cameras[o.camera];
+    if (!r) {
+      ++f.num_outliers;
+      continue;
+    }
+    ++f.num_points;
+    sq[o.camera] += r->squaredNorm();
+    total_sq += r->squaredNorm();
+    ++total_points;
+    const Camera& m = models[o.camera];
+    const int cx = std::clamp(static_cast<int>(4 * (o.pixel_px.x() + 0.5) / m.width_px), 0, 3);
+    const int cy = std::clamp(static_cast<int>(4 * (o.pixel_px.y() + 0.5) / m.height_px), 0, 3);
+    cells[o.camera][4 * cy + cx] = true;
+  }
+  summary.rms_reprojection_px = total_points > 0 ? std::sqrt(total_sq / total_points) : 0;
+  const int dof = 2 * total_points - summary.num_parameters;
+  summary.residual_sigma_px = dof > 0 ? std::sqrt(total_sq / dof) : 0;
+  for (int k = 0; k < num_cameras; ++k) {
+    CameraCalibrationFigures& f = summary.cameras[k];
+    f.rms_reprojection_px = f.num_points > 0 ? std::sqrt(sq[k] / f.num_points) : 0;
+    f.coverage = std::count(cells[k].begin(), cells[k].end(), true) / 16.0;
+    if (f.num_points < 300)
+      summary.warnings.push_back(f.name + ": only " + std::to_string(f.num_points) + " wand points");
+    if (f.coverage < 0.5)
+      summary.warnings.push_back(f.name + ": the wand covered " +
+                                 std::to_string(static_cast<int>(16 * f.coverage)) + " of 16 image cells");
+  }
+  for (int k = 0; k < num_cameras; ++k) result.rig.cameras.push_back(cameras[k].ToCamera(models[k]));
+  // Wand length, end to end, triangulated from the inlier views with the final rig.
+  std::vector<double> lengths;
+  for (int w = 0; w < summary.num_wand_frames; ++w) {
+    std::array<std::vector<const Observation*>, 3> views;
+    for (const Observation* o : by_wand_marker[3 * w])
+      if (o->inlier) views[0].push_back(o);
+    for (const Observation* o : by_wand_marker[3 * w + 2])
+      if (o->inlier) views[2].push_back(o);
+    if (views[0].size() < 2 || views[2].size() < 2) continue;
+    const auto x0 = TriangulateMarker(cameras, models, views[0]),
+               x2 = TriangulateMarker(cameras, models, views[2]);
+    if (x0 && x2) lengths.push_back((*x2 - *x0).norm());
+  }
+  if (!lengths.empty()) {
+    const double mean = std::accumulate(lengths.begin(), lengths.end(), 0.0) / lengths.size();
+    double var = 0;
+    for (double l : lengths) var += (l - mean) * (l - mean);
+    summary.wand_length_mean_m = mean;
+    summary.wand_length_sd_m = lengths.size() > 1 ? std::sqrt(var / (lengths.size() - 1)) : 0;
+  }
+  summary.elapsed_s = SecondsSince(start);
+  return result;
+}
+
+}  // namespace mocap

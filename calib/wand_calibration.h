@@ -1,0 +1,93 @@
+// calib/wand_calibration.h — every camera of a rig from one wave of a calibration wand through the volume,
+// the way optical labs calibrate (Vicon, Qualisys, OptiTrack).
+//
+// Method:
+//  1. Wand detection in every camera frame (calib/wand_detection.h).
+//  2. Initial intrinsics: the given ones, or from the image size and a nominal field of view (no distortion).
+//  3. Relative pose of every camera pair that shares enough wand frames: essential matrix by RANSAC on
+//     undistorted points (OpenCV findEssentialMat / recoverPose), metric scale from the wand's length.
+//  4. A camera graph weighted by shared frames; its maximum spanning tree from the first camera; poses
+//  chained
+//     along the tree. The first camera's frame is the world until a world frame is set (calib/world_frame.h).
+//  5. Bundle adjustment with Ceres of all cameras at once: intrinsics (fx, fy, cx, cy, k1, k2, p1, p2, k3;
+//     each group can be fixed), extrinsics (the first camera fixed: the gauge), and per frame the wand as a
+//     rigid body of known geometry (first marker's position and a unit direction, on Ceres' sphere manifold),
+//     Huber loss, Schur elimination of the wand poses. Rounds of outlier rejection with shrinking thresholds
+//     in pixels, then a last one at 5 robust standard deviations (for 2-D Gaussian errors the norm's median
+//     is 1.1774 sigma, and 5 sigma keeps all but 4e-6 of the inliers).
+// Frames where the wand is seen by fewer than two cameras are not used.
+//
+// Failure is an outcome, not an exception: a disconnected camera graph (cameras that share too few wand
+// frames with the rest), too few wand frames, or a diverged adjustment give a summary with kFailed and a
+// message naming the cameras; the summary's figures say how good a usable rig is.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "calib/wand_detection.h"
+#include "core/camera_rig.h"
+#include "core/observation.h"
+#include "core/summary.h"
+
+namespace mocap {
+
+struct WandCalibrationOptions {
+  WandGeometry wand;
+  WandDetectionOptions detection;
+  double nominal_horizontal_fov_deg = 60;  // Initial focal length when no intrinsics are given.
+  bool intrinsics_given = false;           // The initial rig's intrinsics are measured, not nominal.
+  bool fix_focal = false, fix_principal_point = false, fix_radial = false, fix_tangential = false;
+  bool refine_k3 = false;          // k3 is fixed (at its initial value) unless this is set.
+  int min_shared_frames = 15;      // A camera pair that shares fewer wand frames gives no initial pose.
+  double ransac_threshold_px = 3;  // Of the essential-matrix RANSAC, in pixels at the nominal focal length.
+  std::vector<double> outlier_thresholds_px = {20, 8, 4};  // Rejection rounds before the final one.
+  double final_threshold_sigmas = 5;
+  double huber_px = 2;
+  int max_iterations = 100;  // Per round.
+  int num_threads = 1;
+  void Check() const;  // Throws std::invalid_argument naming the bad field.
+};
+
+struct CameraCalibrationFigures {
+  std::string name;
+  int num_points = 0;    // Wand marker observations used (inliers) in the final adjustment.
+  int num_outliers = 0;  // Rejected observations.
+  double rms_reprojection_px = 0;
+  double coverage = 0;  // Share of the 4x4 image cells holding at least one used point.
+  int wand_found = 0, wand_not_found = 0, wand_ambiguous = 0;  // Camera frames, from detection.
+};
+
+struct WandCalibrationSummary : StageSummary {
+  int num_frames = 0;                            // Of the take.
+  int num_wand_frames = 0;                       // Frames with the wand seen by two or more cameras (used).
+  int num_rounds = 0;                            // Bundle-adjustment rounds.
+  int num_iterations = 0;                        // Ceres iterations, all rounds.
+  // All cameras, inliers of the final round: the RMS of the error's norm (OpenCV's convention), and the
+  // per-axis noise it implies, sqrt(sum |r|^2 / (2 n - p)) for n points and p free parameters.
+  double rms_reprojection_px = 0;
+  double residual_sigma_px = 0;
+  int num_observations = 0, num_parameters = 0;  // Residual pairs and free parameters of the final round.
+  double wand_length_mean_m = 0, wand_length_sd_m = 0;  // End to end, triangulated with the final rig.
+  std::vector<CameraCalibrationFigures> cameras;        // In the rig's order.
+  std::vector<double> round_seconds;                    // Wall time of each adjustment round.
+  double detection_seconds = 0, initialisation_seconds = 0;
+
+  std::string BriefReport() const;  // A few lines: overall, then one per camera.
+};
+
+struct WandCalibration {
+  CameraRig rig;  // In the first camera's frame; usable only when summary.IsUsable().
+  WandCalibrationSummary summary;
+};
+
+// initial_rig names the cameras (a take camera missing from it is an error naming it), their image sizes and
+// initial intrinsics (nominal unless options.intrinsics_given); its poses are ignored.
+WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initial_rig,
+                                  const WandCalibrationOptions& options);
+
+// A camera with nominal intrinsics for an image size: principal point at the centre, fx = fy from the
+// horizontal field of view, no distortion, identity pose.
+Camera NominalCamera(const std::string& name, int width_px, int height_px, double horizontal_fov_deg);
+
+}  // namespace mocap

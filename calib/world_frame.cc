@@ -1,0 +1,209 @@
+#include "calib/world_frame.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Geometry>
+
+#include "core/error.h"
+#include "core/triangulation.h"
+
+namespace mocap {
+
+namespace {
+
+struct Blob {
+  Eigen::Vector2d pixel_px;
+  Eigen::Vector2d xy;  // Undistorted, normalised.
+};
+
+struct Cluster {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int count = 0;
+  int last_frame = -1;
+  int frames = 0;
+  Eigen::Vector3d Mean() const { return sum / count; }
+};
+
+// Points seen by min_cameras or more cameras in one frame; blobs[c] are camera c's blobs (rig order).
+std::vector<Eigen::Vector3d> FramePoints(const CameraRig& rig, const std::vector<std::vector<Blob>>& blobs,
+                                         const WorldFrameOptions& options) {
+  std::vector<Eigen::Vector3d> points;
+  const int n = rig.NumCameras();
+  auto nearest = [&](int c, const Eigen::Vector3d& x) -> int {
+    const auto pixel = rig.cameras[c].Project(x);
+    if (!pixel) return -1;
+    int best = -1;
+    double best_d = options.max_reprojection_px;
+    for (std::size_t i = 0; i < blobs[c].size(); ++i) {
+      const double d = (blobs[c][i].pixel_px - *pixel).norm();
+      if (d < best_d) best = static_cast<int>(i), best_d = d;
+    }
+    return best;
+  };
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      for (const Blob& ba : blobs[a]) {
+        for (const Blob& bb : blobs[b]) {
+          const TriangulationView pair[] = {{rig.cameras[a].cam_from_world, ba.xy},
+                                            {rig.cameras[b].cam_from_world, bb.xy}};
+          const auto x = TriangulateDlt(pair);
+          if (!x || nearest(a, *x) < 0 || nearest(b, *x) < 0) continue;
+          std::vector<TriangulationView> views;
+          for (int c = 0; c < n; ++c) {
+            const int i = nearest(c, *x);
+            if (i >= 0) views.push_back({rig.cameras[c].cam_from_world, blobs[c][i].xy});
+          }
+          if (static_cast<int>(views.size()) < options.min_cameras) continue;
+          const auto refined = TriangulateDlt(views);
+          if (!refined) continue;
+          const bool known = std::any_of(points.begin(), points.end(), [&](const Eigen::Vector3d& p) {
+            return (p - *refined).norm() < options.cluster_radius_m;
+          });
+          if (!known) points.push_back(*refined);
+        }
+      }
+    }
+  }
+  return points;
+}
+
+}  // namespace
+
+void LFrameGeometry::Check() const {
+  MOCAP_CHECK(points_m.size() >= 3, "an L-frame needs three or more points, got " << points_m.size());
+  for (const Eigen::Vector3d& p : points_m) MOCAP_CHECK(p.allFinite(), "L-frame points must be finite");
+  bool spread = false;
+  for (std::size_t i = 2; i < points_m.size(); ++i)
+    spread = spread || (points_m[1] - points_m[0]).cross(points_m[i] - points_m[0]).norm() > 1e-4;
+  MOCAP_CHECK(spread, "the L-frame's points must not be collinear");
+  MOCAP_CHECK(std::isfinite(marker_height_m), "L-frame marker_height_m must be finite");
+}
+
+void WorldFrameOptions::Check() const {
+  lframe.Check();
+  MOCAP_CHECK(max_reprojection_px > 0, "max_reprojection_px must be positive");
+  MOCAP_CHECK(min_cameras >= 2, "min_cameras must be >= 2");
+  MOCAP_CHECK(cluster_radius_m > 0, "cluster_radius_m must be positive");
+  MOCAP_CHECK(min_frame_fraction > 0 && min_frame_fraction <= 1, "min_frame_fraction must be in (0, 1]");
+  MOCAP_CHECK(max_fit_rms_m > 0, "max_fit_rms_m must be positive");
+}
+
+CameraRig TransformRig(const CameraRig& rig, const Rigid3d& new_from_old) {
+  CameraRig out = rig;
+  const Rigid3d old_from_new = new_from_old.Inverse();
+  for (Camera& c : out.cameras) c.cam_from_world = c.cam_from_world * old_from_new;
+  return out;
+}
+
+WorldFrame WorldFrameFromLFrame(const CameraRig& rig, const Take& take, const WorldFrameOptions& options) {
+  options.Check();
+  WorldFrame out;
+  WorldFrameSummary& summary = out.summary;
+  summary.num_frames = take.num_frames;
+  std::vector<int> take_to_rig(take.cameras.size());
+  for (std::size_t c = 0; c < take.cameras.size(); ++c) {
+    const auto k = rig.IndexOf(take.cameras[c]);
+    if (!k) throw Error("L-frame take camera '" + take.cameras[c] + "' is not in the rig");
+    take_to_rig[c] = *k;
+  }
+  // Static points of every frame, clustered over the take.
+  std::vector<Cluster> clusters;
+  const std::vector<Observation2d>& obs = take.observations;
+  for (std::size_t begin = 0; begin < obs.size();) {
+    std::size_t end = begin;
+    while (end < obs.size() && obs[end].frame == obs[begin].frame) ++end;
+    std::vector<std::vector<Blob>> blobs(rig.NumCameras());
+    for (std::size_t i = begin; i < end; ++i) {
+      const int k = take_to_rig[obs[i].camera];
+      if (const auto xy = rig.cameras[k].UndistortPixel(obs[i].pixel_px))
+        blobs[k].push_back({obs[i].pixel_px, *xy});
+    }
+    const int frame = obs[begin].frame;
+    for (const Eigen::Vector3d& p : FramePoints(rig, blobs, options)) {
+      auto it = std::find_if(clusters.begin(), clusters.end(), [&](const Cluster& c) {
+        return (c.Mean() - p).norm() < options.cluster_radius_m;
+      });
+      if (it == clusters.end()) it = clusters.insert(clusters.end(), Cluster{});
+      it->sum += p;
+      ++it->count;
+      if (it->last_frame != frame) ++it->frames, it->last_frame = frame;
+    }
+    begin = end;
+  }
+  int frames_with_blobs = 0;
+  for (std::size_t i = 0; i < obs.size(); ++i) {
+    if (i == 0 || obs[i].frame != obs[i - 1].frame) ++frames_with_blobs;
+  }
+  std::vector<Eigen::Vector3d> candidates;
+  for (const Cluster& c : clusters) {
+    if (c.frames >= options.min_frame_fraction * std::max(frames_with_blobs, 1))
+      candidates.push_back(c.Mean());
+  }
+  summary.num_clusters = static_cast<int>(candidates.size());
+  const std::vector<Eigen::Vector3d>& known = options.lframe.points_m;
+  const int m = static_cast<int>(known.size());
+  if (static_cast<int>(candidates.size()) < m) {
+    summary.termination = Termination::kFailed;
+    summary.message = "found " + std::to_string(candidates.size()) + " static points seen by " +
+                      std::to_string(options.min_cameras) + "+ cameras; the L-frame has " + std::to_string(m);
+    return out;
+  }
+  if (candidates.size() > 12) {
+    summary.termination = Termination::kFailed;
+    summary.message =
+        "found " + std::to_string(candidates.size()) + " static points: too many to tell the L-frame";
+    return out;
+  }
+  Eigen::MatrixXd world(3, m);
+  for (int i = 0; i < m; ++i) {
+    world.col(i) = known[i];
+    world(1, i) += options.lframe.marker_height_m;
+  }
+  // Every ordered choice of m candidates; the best rigid fit.
+  double best_rms = std::numeric_limits<double>::infinity();
+  Eigen::Matrix4d best_rig_from_world = Eigen::Matrix4d::Identity();
+  std::vector<int> choice(m, 0), best_choice;
+  std::vector<bool> used(candidates.size(), false);
+  Eigen::MatrixXd measured(3, m);
+  const auto search = [&](auto&& self, int depth) -> void {
+    if (depth == m) {
+      for (int i = 0; i < m; ++i) measured.col(i) = candidates[choice[i]];
+      const Eigen::MatrixXd t = Eigen::umeyama(world, measured, false);
+      const Eigen::MatrixXd fitted = (t.topLeftCorner(3, 3) * world).colwise() + t.topRightCorner(3, 1).col(0);
+      const double rms = std::sqrt((fitted - measured).colwise().squaredNorm().mean());
+      if (rms < best_rms) best_rms = rms, best_rig_from_world = t, best_choice = choice;
+      return;
+    }
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+      if (used[c]) continue;
+      used[c] = true;
+      choice[depth] = static_cast<int>(c);
+      self(self, depth + 1);
+      used[c] = false;
+    }
+  };
+  search(search, 0);
+  summary.fit_rms_m = best_rms;
+  for (int i = 0; i < m; ++i) {
+    summary.markers_in_rig.push_back(candidates[best_choice[i]]);
+    const Eigen::Vector3d fitted =
+        best_rig_from_world.topLeftCorner<3, 3>() * world.col(i) + best_rig_from_world.topRightCorner<3, 1>();
+    summary.fit_max_m = std::max(summary.fit_max_m, (fitted - candidates[best_choice[i]]).norm());
+  }
+  if (!(best_rms <= options.max_fit_rms_m)) {
+    summary.termination = Termination::kFailed;
+    summary.message = "no choice of static points fits the L-frame within " +
+                      std::to_string(options.max_fit_rms_m * 1000) + " mm RMS (best " +
+                      std::to_string(best_rms * 1000) + " mm)";
+    return out;
+  }
+  const Rigid3d rig_from_world = Rigid3d::FromMatrix(best_rig_from_world.topLeftCorner<3, 3>(),
+                                                     best_rig_from_world.topRightCorner<3, 1>());
+  out.world_from_rig = rig_from_world.Inverse();
+  summary.termination = Termination::kConverged;
+  return out;
+}
+
+}  // namespace mocap

@@ -1,0 +1,48 @@
+// tests/calib/calibration_session.h — simulated calibration captures for the calibration tests.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "calib/wand_calibration.h"
+#include "sim/scenario.h"
+#include "sim/session.h"
+
+namespace mocap::testing {
+
+struct WandSessionOptions {
+  int num_cameras = 6;
+  int wand_frames = 300;
+  double noise_px = 0.2;
+  double ghost_rate = 0;
+  int lframe_frames = 30;
+  int seed = 11;
+};
+
+// The rig generator's lab cameras (1920 x 1080, fx in [1300, 1500], k1 in [-0.08, 0.02], k2 in [-0.01,
+// 0.01]), a wand wave and an L-frame, no takes.
+inline sim::SimulatedSession WandSession(const WandSessionOptions& o) {
+  const nlohmann::json scenario = {
+      {"seed", o.seed},
+      {"rig", {{"num_cameras", o.num_cameras}, {"k1", {-0.08, 0.02}}, {"k2", {-0.01, 0.01}}}},
+      {"observation", {{"noise_px", o.noise_px}, {"ghost_rate", o.ghost_rate}}},
+      {"wand", {{"num_frames", o.wand_frames}}},
+      {"lframe", {{"num_frames", o.lframe_frames}}},
+      {"takes", nlohmann::json::array()}};
+  sim::SimulationOptions quiet;
+  quiet.show_progress = false;
+  return sim::SimulateSession(sim::ScenarioFromJson(scenario, "test", ""), quiet);
+}
+
+// Nominal cameras of the true image sizes: 60 degrees (focal lengths 11-28% above the truth), no distortion.
+inline CameraRig NominalRig(const CameraRig& truth) {
+  CameraRig rig;
+  for (const Camera& c : truth.cameras)
+    rig.cameras.push_back(NominalCamera(c.name, c.width_px, c.height_px, 60));
+  return rig;
+}
+
+inline double AngleDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return Eigen::AngleAxisd(a.conjugate() * b).angle() * 180 / M_PI;
+}
+
+}  // namespace mocap::testing
