@@ -147,6 +147,9 @@ set_tests_properties(cli.DemoRunsTheChain PROPERTIES LABELS integration)
 add_test(NAME cli.InfoReadsEverySimulatedOutput COMMAND ${CMAKE_SOURCE_DIR}/tools/info_reads_every_output_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/info-every-output)
 set_tests_properties(cli.InfoReadsEverySimulatedOutput PROPERTIES LABELS integration)
+add_test(NAME cli.CalibrateRunsOnASimulatedCapture COMMAND ${CMAKE_SOURCE_DIR}/tools/calibrate_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/calibrate)
+set_tests_properties(cli.CalibrateRunsOnASimulatedCapture PROPERTIES LABELS integration)
 add_test(NAME cli.ConvertKeepsCountsOnRealFiles COMMAND ${CMAKE_SOURCE_DIR}/tools/convert_test.sh $<TARGET_FILE:mocap>
          ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/convert)
 set_tests_properties(cli.ConvertKeepsCountsOnRealFiles PROPERTIES SKIP_RETURN_CODE 77)

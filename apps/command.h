@@ -29,6 +29,7 @@ const std::vector<Command>& Commands();
 Command InfoCommand();
 Command ConvertCommand();
 Command SimulateCommand();
+Command CalibrateCommand();
 Command CompareCommand();
 Command SelfsimCommand();
 Command BenchCommand();

@@ -7,6 +7,7 @@ const std::vector<Command>& Commands() {
       InfoCommand(),
       ConvertCommand(),
       SimulateCommand(),
+      CalibrateCommand(),
       CompareCommand(),
       SelfsimCommand(),
       BenchCommand(),
