@@ -23,6 +23,14 @@ std::vector<Rigid3d> SegmentPosesInWorld(const KinematicModel& model, const Moti
   return poses;
 }
 
+std::vector<Rigid3d> SegmentPosesInWorld(const KinematicModel& model, const Eigen::VectorXd& q) {
+  MOCAP_CHECK(q.size() == model.nq(), "configuration of size " << q.size() << ", model '" << model.Name()
+                                                               << "' has nq = " << model.nq());
+  std::vector<Rigid3d> poses(model.NumJoints());
+  ForwardKinematics(model, q.data(), poses.data());
+  return poses;
+}
+
 std::vector<Eigen::Vector3d> JointPositionsInWorld(const KinematicModel& model, const Motion& motion,
                                                    int frame) {
   std::vector<Eigen::Vector3d> positions;

@@ -3,17 +3,27 @@
 // Joints form a tree listed parents-first (joint 0 is the root). Each joint's frame is also its segment's
 // frame: the segment that the joint moves. At the rest pose (every local rotation the identity) a joint's
 // frame is its parent's frame rotated by rest_rotation and moved to offset_in_parent:
-//   parent_from_joint(q) = Rigid3(rest_rotation * q, offset_in_parent),
-// where q is the joint's local rotation (child relative to parent, in the model's rest frame). The root's
-// pose is world_from_root = Rigid3(rest_rotation * q_root, root_position_in_world); its offset_in_parent is
-// not used.
+//   parent_from_joint = Rigid3(rest_rotation * R, offset_in_parent),
+// where R is the joint's local rotation (child relative to parent, in the model's rest frame).
+// ParentFromJoint below is the one place that turns a joint's configuration into this transform.
 //
-// Degrees of freedom (configuration size nq, tangent size nv, as Pinocchio keeps them apart):
-//   kFree      root only: position (3) + unit quaternion (4)        nq = 7, nv = 6
-//   kBall      unit quaternion                                       nq = 4, nv = 3
-//   kHinge     angle about axes[0]                                    nq = 1, nv = 1
-//   kUniversal angle about axes[0], then about axes[1] (R = R0 * R1)  nq = 2, nv = 2
-//   kFixed     none                                                  nq = 0, nv = 0
+// The root: a free root's pose is world_from_root = Rigid3(rest_rotation * R, root_position_in_world), where
+// the position comes from the configuration (or the Motion) and the root's offset_in_parent is not used. A
+// root of another type is a fixed base: its frame sits at offset_in_parent in the world.
+//
+// Configuration q (size nq) and tangent v (size nv) per joint, kept apart as Pinocchio keeps them; a model's
+// q and v are the joints' blocks in joint order (KinematicModel::ConfigurationOffset, TangentOffset):
+//   kFree      root only: position (3, metres, in the world) then unit quaternion x, y, z, w     nq = 7, nv =
+//   6 kBall      unit quaternion x, y, z, w                                                         nq = 4,
+//   nv = 3 kHinge     angle about axes[0]                                                                 nq
+//   = 1, nv = 1 kUniversal angle about axes[0], then about axes[1] (R = R0 * R1) nq = 2, nv = 2 kFixed none
+//   nq = 0, nv = 0
+// Quaternions in q are stored x, y, z, w: Eigen's memory order (Eigen::Map<Eigen::Quaternion<T>> reads them
+// in place) and Pinocchio's. A Ceres solver must give a ball block ceres::EigenQuaternionManifold and a free
+// block ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::EigenQuaternionManifold>;
+// ceres::QuaternionManifold and ceres/rotation.h expect w, x, y, z and would silently read another rotation.
+// Angles are radians; the tangent and the Lie-group operations on q are in core/configuration.h.
+//
 // Axes are unit vectors in the joint frame. Limits are per angle in radians: hinge and universal per axis;
 // ball limits, when present, bound the three components of the rotation vector (axis * angle) in the joint
 // frame.
@@ -103,15 +113,16 @@ class KinematicModel {
   int nq_ = 0, nv_ = 0;
 };
 
-// The local rotation of a non-root joint from its configuration (ConfigurationSize(type) numbers): a ball's
-// unit quaternion is stored w, x, y, z; hinge and universal angles in radians; fixed gives the identity.
+// The local rotation R of a joint from its configuration block (ConfigurationSize(type) numbers, see above):
+// a free joint's or a ball's quaternion (x, y, z, w), hinge and universal angles in radians; fixed gives the
+// identity.
 template <typename T>
 Eigen::Quaternion<T> LocalRotationFromConfiguration(const Joint& joint, const T* q) {
   switch (joint.type) {
     case JointType::kFree:
-      return Eigen::Quaternion<T>(q[3], q[4], q[5], q[6]);
+      return Eigen::Quaternion<T>(q[6], q[3], q[4], q[5]);
     case JointType::kBall:
-      return Eigen::Quaternion<T>(q[0], q[1], q[2], q[3]);
+      return Eigen::Quaternion<T>(q[3], q[0], q[1], q[2]);
     case JointType::kHinge:
       return QuaternionFromAxisAngle<T>(joint.axes[0].cast<T>(), q[0]);
     case JointType::kUniversal:
@@ -121,6 +132,22 @@ Eigen::Quaternion<T> LocalRotationFromConfiguration(const Joint& joint, const T*
       break;
   }
   return Eigen::Quaternion<T>::Identity();
+}
+
+// parent_from_joint of one joint from its configuration block q, with offset_in_parent given separately so
+// that a solver can differentiate with respect to it (subject calibration; pass joint.offset_in_parent
+// otherwise):
+//   free:   Rigid3(rest_rotation * R, q[0..2])           (offset_in_parent not used, see above)
+//   others: Rigid3(rest_rotation * R, offset_in_parent)
+// Forward kinematics calls nothing else per joint: a new joint type (a coordinate-driven joint whose
+// rotations and translations are functions of its coordinates) is one more case here and in
+// core/configuration.h.
+template <typename T>
+Rigid3<T> ParentFromJoint(const Joint& joint, const Eigen::Matrix<T, 3, 1>& offset_in_parent, const T* q) {
+  const Eigen::Quaternion<T> rotation =
+      joint.rest_rotation.cast<T>() * LocalRotationFromConfiguration(joint, q);
+  if (joint.type == JointType::kFree) return Rigid3<T>(rotation, Eigen::Matrix<T, 3, 1>(q[0], q[1], q[2]));
+  return Rigid3<T>(rotation, offset_in_parent);
 }
 
 }  // namespace mocap

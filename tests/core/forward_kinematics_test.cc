@@ -1,9 +1,14 @@
 #include "core/forward_kinematics.h"
 
+#include <functional>
 #include <numbers>
+#include <random>
 
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include "core/configuration.h"
+#include "tests/core/test_chains.h"
 #include "tests/testing/model_builders.h"
 
 namespace mocap {
@@ -64,6 +69,15 @@ TEST(ForwardKinematics, HandComputedThreeJointChain) {
   const Eigen::Vector3d elb_in_root =
       elbow_in_root + 0.02 * Eigen::Vector3d(std::cos(2 * pi / 3 + pi / 2), std::sin(2 * pi / 3 + pi / 2), 0);
   EXPECT_LT((markers[0] - to_world(elb_in_root)).norm(), kTolM);
+
+  // The same pose as a configuration: [root position, root quaternion x y z w, shoulder x y z w, elbow
+  // angle].
+  Eigen::VectorXd q(model.nq());
+  q << 1, 0.5, -2, motion.LocalRotation(0, 0).coeffs(), motion.LocalRotation(0, 1).coeffs(), elbow_angle;
+  const std::vector<Rigid3d> from_q = SegmentPosesInWorld(model, q);
+  EXPECT_LT((from_q[2].translation - to_world(elbow_in_root)).norm(), kTolM);
+  EXPECT_LT((from_q[3].translation - to_world(hand_in_root)).norm(), kTolM);
+  EXPECT_LT((MarkerPositionsInWorld(model, from_q)[0] - to_world(elb_in_root)).norm(), kTolM);
 }
 
 TEST(ForwardKinematics, ConfigurationSizesFollowJointTypes) {
@@ -107,6 +121,139 @@ TEST(ForwardKinematics, MotionWithOtherJointsIsRejected) {
   const KinematicModel model = Arm();
   const Motion motion({"root", "shoulder", "knee", "hand"}, 1, 100);
   EXPECT_THROW(JointPositionsInWorld(model, motion, 0), std::invalid_argument);
+}
+
+// Jacobians of forward kinematics by ceres::Jet against central differences with step h. The error of a
+// central difference is the truncation (h^2 / 6) |F'''| plus the rounding c eps |F| / h. Along one coordinate
+// the marker positions are quadratic in a quaternion component (Eigen rotates by v + 2w (u x v) + 2u x (u x
+// v) and composes bilinearly), linear in an offset, and trigonometric in an angle with |F'''| at most the
+// lever arm (<= 1 m here): truncation <= 1.7e-11 m at h = 1e-5. Rounding: |F| <= 3 m, c ~ 10 operations along
+// the chain, 10 * 2.2e-16 * 3 / 1e-5 = 7e-10 m. Their sum is below 1e-9 m per unit; the bound keeps a factor
+// of 10 and is still far below the Jacobian's entries (0.01 to 1 m per unit), so a wrong derivative cannot
+// pass.
+constexpr double kStep = 1e-5;                // Radians, metres or quaternion units.
+constexpr double kMaxDerivativeError = 1e-8;  // Metres per unit of the coordinate.
+
+// The Jacobian of f at x by central differences.
+Eigen::MatrixXd CentralDifferences(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
+                                   const Eigen::VectorXd& x) {
+  const int m = static_cast<int>(f(x).size());
+  Eigen::MatrixXd jacobian(m, x.size());
+  for (int i = 0; i < x.size(); ++i) {
+    Eigen::VectorXd plus = x, minus = x;
+    plus[i] += kStep;
+    minus[i] -= kStep;
+    jacobian.col(i) = (f(plus) - f(minus)) / (2 * kStep);
+  }
+  return jacobian;
+}
+
+// All marker positions stacked, from q and parameters, in the scalar T.
+template <typename T>
+Eigen::Matrix<T, Eigen::Dynamic, 1> StackedMarkers(const KinematicModel& model,
+                                                   const ModelParameters<T>& parameters, const T* q) {
+  std::vector<Rigid3<T>> poses(model.NumJoints());
+  ForwardKinematics(model, parameters, q, poses.data());
+  Eigen::Matrix<T, Eigen::Dynamic, 1> out(3 * model.NumMarkers());
+  for (int i = 0; i < model.NumMarkers(); ++i) {
+    out.template segment<3>(3 * i) = MarkerPositionInWorld(model, parameters, i, poses.data());
+  }
+  return out;
+}
+
+template <int N>
+Eigen::MatrixXd JetJacobian(const Eigen::Matrix<ceres::Jet<double, N>, Eigen::Dynamic, 1>& values) {
+  Eigen::MatrixXd jacobian(values.size(), N);
+  for (int r = 0; r < values.size(); ++r) jacobian.row(r) = values[r].v.transpose();
+  return jacobian;
+}
+
+TEST(ForwardKinematicsJet, DerivativesWithRespectToConfigurationMatchCentralDifferences) {
+  const KinematicModel model = testing::EveryJointTypeChain();
+  constexpr int kNq = 18;
+  ASSERT_EQ(model.nq(), kNq);
+  using Jet = ceres::Jet<double, kNq>;
+  std::mt19937 rng(11);
+  const Eigen::VectorXd q = testing::RandomConfiguration(model, rng);
+  std::vector<Jet> q_jet(kNq);
+  for (int i = 0; i < kNq; ++i) q_jet[i] = Jet(q[i], i);
+  const Eigen::MatrixXd jet =
+      JetJacobian<kNq>(StackedMarkers(model, ModelParameters<Jet>::FromModel(model), q_jet.data()));
+  const auto parameters = ModelParameters<double>::FromModel(model);
+  const Eigen::MatrixXd numeric = CentralDifferences(
+      [&](const Eigen::VectorXd& x) { return StackedMarkers(model, parameters, x.data()); }, q);
+  EXPECT_LT((jet - numeric).lpNorm<Eigen::Infinity>(), kMaxDerivativeError);
+  EXPECT_GT(jet.lpNorm<Eigen::Infinity>(), 0.1);
+}
+
+TEST(ForwardKinematicsJet, DerivativesWithRespectToTangentMatchCentralDifferences) {
+  // What a solver linearises: v -> markers(Integrate(q, v)) at v = 0, through the Jet-safe exp.
+  const KinematicModel model = testing::EveryJointTypeChain();
+  constexpr int kNv = 15;
+  ASSERT_EQ(model.nv(), kNv);
+  using Jet = ceres::Jet<double, kNv>;
+  std::mt19937 rng(12);
+  const Eigen::VectorXd q = testing::RandomConfiguration(model, rng);
+  std::vector<Jet> q_jet(model.nq()), v_jet(kNv), moved(model.nq());
+  for (int i = 0; i < model.nq(); ++i) q_jet[i] = Jet(q[i]);
+  for (int i = 0; i < kNv; ++i) v_jet[i] = Jet(0, i);
+  Integrate(model, q_jet.data(), v_jet.data(), moved.data());
+  const Eigen::MatrixXd jet =
+      JetJacobian<kNv>(StackedMarkers(model, ModelParameters<Jet>::FromModel(model), moved.data()));
+  const auto parameters = ModelParameters<double>::FromModel(model);
+  const Eigen::MatrixXd numeric = CentralDifferences(
+      [&](const Eigen::VectorXd& v) {
+        const Eigen::VectorXd qv = Integrate(model, q, v);
+        return StackedMarkers(model, parameters, qv.data());
+      },
+      Eigen::VectorXd::Zero(kNv));
+  EXPECT_LT((jet - numeric).lpNorm<Eigen::Infinity>(), kMaxDerivativeError);
+  EXPECT_GT(jet.lpNorm<Eigen::Infinity>(), 0.1);
+}
+
+// Offsets as one vector: the joints' offset_in_parent, then the markers' offset_in_segment.
+template <typename T>
+ModelParameters<T> UnpackOffsets(const KinematicModel& model, const Eigen::Matrix<T, Eigen::Dynamic, 1>& x) {
+  ModelParameters<T> parameters;
+  for (int j = 0; j < model.NumJoints(); ++j)
+    parameters.offset_in_parent.push_back(x.template segment<3>(3 * j));
+  for (int i = 0; i < model.NumMarkers(); ++i) {
+    parameters.offset_in_segment.push_back(x.template segment<3>(3 * (model.NumJoints() + i)));
+  }
+  return parameters;
+}
+
+TEST(ForwardKinematicsJet, DerivativesWithRespectToOffsetsMatchCentralDifferences) {
+  // Subject calibration: every segment offset and every marker offset as parameters.
+  const KinematicModel model = testing::EveryJointTypeChain();
+  constexpr int kNumOffsets = 3 * (6 + 12);
+  ASSERT_EQ(3 * (model.NumJoints() + model.NumMarkers()), kNumOffsets);
+  using Jet = ceres::Jet<double, kNumOffsets>;
+  std::mt19937 rng(13);
+  const Eigen::VectorXd q = testing::RandomConfiguration(model, rng);
+  Eigen::VectorXd offsets(kNumOffsets);
+  for (int j = 0; j < model.NumJoints(); ++j) offsets.segment<3>(3 * j) = model.joint(j).offset_in_parent;
+  for (int i = 0; i < model.NumMarkers(); ++i) {
+    offsets.segment<3>(3 * (model.NumJoints() + i)) = model.marker(i).offset_in_segment;
+  }
+  Eigen::Matrix<Jet, Eigen::Dynamic, 1> offsets_jet(kNumOffsets);
+  for (int i = 0; i < kNumOffsets; ++i) offsets_jet[i] = Jet(offsets[i], i);
+  std::vector<Jet> q_jet(model.nq());
+  for (int i = 0; i < model.nq(); ++i) q_jet[i] = Jet(q[i]);
+  const ModelParameters<Jet> parameters = UnpackOffsets(model, offsets_jet);
+  ASSERT_TRUE(parameters.Fits(model));
+  const Eigen::MatrixXd jet = JetJacobian<kNumOffsets>(StackedMarkers(model, parameters, q_jet.data()));
+  const Eigen::MatrixXd numeric = CentralDifferences(
+      [&](const Eigen::VectorXd& x) { return StackedMarkers(model, UnpackOffsets(model, x), q.data()); },
+      offsets);
+  EXPECT_LT((jet - numeric).lpNorm<Eigen::Infinity>(), kMaxDerivativeError);
+  // A marker moves one for one with its own offset (turned by its segment's rotation: determinant 1), and the
+  // free root's unused offset moves nothing.
+  constexpr double kDeterminantTol = 1e-12;  // Of a product of unit quaternions' matrices: a few eps.
+  const Eigen::Matrix3d own_offset = jet.block<3, 3>(0, 3 * model.NumJoints());
+  EXPECT_NEAR(own_offset.determinant(), 1, kDeterminantTol);
+  EXPECT_LT((own_offset.transpose() * own_offset - Eigen::Matrix3d::Identity()).norm(), kDeterminantTol);
+  EXPECT_EQ(jet.leftCols<3>().lpNorm<Eigen::Infinity>(), 0);
 }
 
 }  // namespace
