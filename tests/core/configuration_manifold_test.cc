@@ -1,0 +1,155 @@
+// The Ceres manifolds that kinematic_model.h names for configuration blocks: they read the blocks as this
+// project stores them, and an inverse-kinematics solve over them converges to the true pose.
+#include <random>
+#include <vector>
+
+#include <ceres/ceres.h>
+#include <ceres/manifold.h>
+#include <ceres/product_manifold.h>
+#include <gtest/gtest.h>
+
+#include "core/configuration.h"
+#include "core/forward_kinematics.h"
+#include "tests/core/test_chains.h"
+
+namespace mocap {
+namespace {
+
+using testing::EveryJointTypeChain;
+using testing::RandomConfiguration;
+using testing::RandomRotation;
+using testing::RandomTangent;
+
+using FreeJointManifold = ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::EigenQuaternionManifold>;
+
+// One manifold step on unit quaternions: a few products, rounding by a few eps.
+constexpr double kManifoldTol = 1e-14;  // Radians.
+
+TEST(ConfigurationManifold, EigenQuaternionManifoldReadsABallBlockAsStored) {
+  // Ceres' Plus(x, d) = exp(2 d) * x and Minus(y, x) = 0.5 R(x) Difference(x, y) (configuration.h). Both hold
+  // only when the manifold reads the block in our order, x, y, z, w.
+  std::mt19937 rng(21);
+  const ceres::EigenQuaternionManifold manifold;
+  const KinematicModel model = testing::SingleJoint(JointType::kBall);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Quaterniond x = RandomRotation(rng);
+    const Eigen::Vector3d d = RandomTangent(model, rng, 0.3);
+    Eigen::Quaterniond plus;
+    ASSERT_TRUE(manifold.Plus(x.coeffs().data(), d.data(), plus.coeffs().data()));
+    EXPECT_LT(plus.angularDistance(QuaternionFromRotationVector<double>(2 * d) * x), kManifoldTol);
+
+    const Eigen::Quaterniond y = x * QuaternionFromRotationVector<double>(RandomTangent(model, rng, 0.5));
+    Eigen::Vector3d minus;
+    ASSERT_TRUE(manifold.Minus(y.coeffs().data(), x.coeffs().data(), minus.data()));
+    const Eigen::VectorXd difference =
+        Difference(model, Eigen::VectorXd(x.coeffs()), Eigen::VectorXd(y.coeffs()));
+    EXPECT_LT((minus - 0.5 * (x * Eigen::Vector3d(difference))).norm(), kManifoldTol);
+  }
+}
+
+TEST(ConfigurationManifold, ProductManifoldReadsAFreeBlockAsStored) {
+  std::mt19937 rng(22);
+  const FreeJointManifold manifold;
+  ASSERT_EQ(manifold.AmbientSize(), ConfigurationSize(JointType::kFree));
+  ASSERT_EQ(manifold.TangentSize(), TangentSize(JointType::kFree));
+  const KinematicModel model = testing::SingleJoint(JointType::kFree);
+  const Eigen::VectorXd x = RandomConfiguration(model, rng);
+  const Eigen::VectorXd d = RandomTangent(model, rng, 0.3);
+  Eigen::VectorXd plus(7);
+  ASSERT_TRUE(manifold.Plus(x.data(), d.data(), plus.data()));
+  EXPECT_LT((plus.head<3>() - (x.head<3>() + d.head<3>())).norm(), kManifoldTol);
+  const Eigen::Quaterniond rotation = Eigen::Map<const Eigen::Quaterniond>(x.data() + 3);
+  const Eigen::Vector3d angular = d.tail<3>();
+  EXPECT_LT(Eigen::Map<const Eigen::Quaterniond>(plus.data() + 3)
+                .angularDistance(QuaternionFromRotationVector<double>(2 * angular) * rotation),
+            kManifoldTol);
+}
+
+// Residuals: every model marker's position from the configuration blocks minus its target.
+class MarkerResiduals {
+ public:
+  MarkerResiduals(const KinematicModel& model, std::vector<Eigen::Vector3d> targets)
+      : model_(model), targets_(std::move(targets)) {
+    for (int j = 0; j < model.NumJoints(); ++j) {
+      if (ConfigurationSize(model.joint(j).type) > 0) blocks_.push_back(j);
+    }
+  }
+
+  const std::vector<int>& blocks() const { return blocks_; }  // Joints with a parameter block, in order.
+
+  template <typename T>
+  bool operator()(T const* const* parameters, T* residuals) const {
+    std::vector<T> q(model_.nq());
+    for (size_t b = 0; b < blocks_.size(); ++b) {
+      const int joint = blocks_[b];
+      for (int i = 0; i < ConfigurationSize(model_.joint(joint).type); ++i) {
+        q[model_.ConfigurationOffset(joint) + i] = parameters[b][i];
+      }
+    }
+    std::vector<Rigid3<T>> poses(model_.NumJoints());
+    ForwardKinematics(model_, q.data(), poses.data());
+    for (int m = 0; m < model_.NumMarkers(); ++m) {
+      const Eigen::Matrix<T, 3, 1> error =
+          MarkerPositionInWorld(model_, m, poses.data()) - targets_[m].cast<T>();
+      for (int k = 0; k < 3; ++k) residuals[3 * m + k] = error[k];
+    }
+    return true;
+  }
+
+ private:
+  const KinematicModel& model_;
+  std::vector<Eigen::Vector3d> targets_;
+  std::vector<int> blocks_;
+};
+
+TEST(ConfigurationManifold, InverseKinematicsOverTheNamedManifoldsFindsTheTruePose) {
+  const KinematicModel model = EveryJointTypeChain();
+  std::mt19937 rng(23);
+  const Eigen::VectorXd truth = RandomConfiguration(model, rng, 1.5);
+  const std::vector<Eigen::Vector3d> targets =
+      MarkerPositionsInWorld(model, SegmentPosesInWorld(model, truth));
+  // Start 0.3 rad (and 0.3 m) per tangent component away: up to 0.5 rad per joint.
+  Eigen::VectorXd q = Integrate(model, truth, RandomTangent(model, rng, 0.3));
+
+  auto* functor = new MarkerResiduals(model, targets);
+  auto* cost = new ceres::DynamicAutoDiffCostFunction<MarkerResiduals, 4>(functor);
+  std::vector<double*> blocks;
+  for (int joint : functor->blocks()) {
+    cost->AddParameterBlock(ConfigurationSize(model.joint(joint).type));
+    blocks.push_back(q.data() + model.ConfigurationOffset(joint));
+  }
+  cost->SetNumResiduals(3 * model.NumMarkers());
+  ceres::Problem problem;
+  problem.AddResidualBlock(cost, nullptr, blocks);
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    const JointType type = model.joint(functor->blocks()[b]).type;
+    if (type == JointType::kFree) problem.SetManifold(blocks[b], new FreeJointManifold);
+    if (type == JointType::kBall) problem.SetManifold(blocks[b], new ceres::EigenQuaternionManifold);
+  }
+  ceres::Solver::Options options;
+  options.function_tolerance = 1e-16;
+  options.gradient_tolerance = 1e-16;
+  options.parameter_tolerance = 1e-14;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  ASSERT_TRUE(summary.IsSolutionUsable()) << summary.BriefReport();
+
+  // Noise-free targets: Gauss-Newton converges quadratically to the truth; the stopping tolerances (a last
+  // step below 1e-14 relative) leave errors far below 1e-10, and markers 2 cm or more from each joint turn an
+  // angle error e into a marker error of at least 0.02 e, so the 1e-12 m marker bound also holds the joints
+  // to 5e-11 rad.
+  constexpr double kMaxJointErrorRad = 1e-9;
+  constexpr double kMaxMarkerErrorM = 1e-12;
+  EXPECT_LT(Difference(model, truth, q).lpNorm<Eigen::Infinity>(), kMaxJointErrorRad)
+      << summary.BriefReport();
+  const std::vector<Eigen::Vector3d> solved = MarkerPositionsInWorld(model, SegmentPosesInWorld(model, q));
+  for (int m = 0; m < model.NumMarkers(); ++m)
+    EXPECT_LT((solved[m] - targets[m]).norm(), kMaxMarkerErrorM) << m;
+  // The manifolds kept the quaternions on the unit sphere.
+  EXPECT_NEAR(q.segment<4>(3).norm(), 1, kManifoldTol);
+  EXPECT_NEAR(q.segment<4>(7).norm(), 1, kManifoldTol);
+  EXPECT_NEAR(q.segment<4>(14).norm(), 1, kManifoldTol);
+}
+
+}  // namespace
+}  // namespace mocap
