@@ -43,4 +43,8 @@ struct ModelParameters {
   }
 };
 
+// A copy of model with the offsets of parameters (which must fit it: std::invalid_argument otherwise, as for
+// a non-finite offset): what subject calibration writes back once solved.
+KinematicModel ModelWithParameters(const KinematicModel& model, const ModelParameters<double>& parameters);
+
 }  // namespace mocap

@@ -10,17 +10,19 @@
 
 #include "core/configuration.h"
 #include "core/forward_kinematics.h"
+#include "tests/core/marker_residuals.h"
 #include "tests/core/test_chains.h"
 
 namespace mocap {
 namespace {
 
 using testing::EveryJointTypeChain;
+using testing::MarkerResiduals;
 using testing::RandomConfiguration;
 using testing::RandomRotation;
 using testing::RandomTangent;
 
-using FreeJointManifold = ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::EigenQuaternionManifold>;
+using testing::FreeJointManifold;
 
 // One manifold step on unit quaternions: a few products, rounding by a few eps.
 constexpr double kManifoldTol = 1e-14;  // Radians.
@@ -65,43 +67,6 @@ TEST(ConfigurationManifold, ProductManifoldReadsAFreeBlockAsStored) {
             kManifoldTol);
 }
 
-// Residuals: every model marker's position from the configuration blocks minus its target.
-class MarkerResiduals {
- public:
-  MarkerResiduals(const KinematicModel& model, std::vector<Eigen::Vector3d> targets)
-      : model_(model), targets_(std::move(targets)) {
-    for (int j = 0; j < model.NumJoints(); ++j) {
-      if (ConfigurationSize(model.joint(j).type) > 0) blocks_.push_back(j);
-    }
-  }
-
-  const std::vector<int>& blocks() const { return blocks_; }  // Joints with a parameter block, in order.
-
-  template <typename T>
-  bool operator()(T const* const* parameters, T* residuals) const {
-    std::vector<T> q(model_.nq());
-    for (size_t b = 0; b < blocks_.size(); ++b) {
-      const int joint = blocks_[b];
-      for (int i = 0; i < ConfigurationSize(model_.joint(joint).type); ++i) {
-        q[model_.ConfigurationOffset(joint) + i] = parameters[b][i];
-      }
-    }
-    std::vector<Rigid3<T>> poses(model_.NumJoints());
-    ForwardKinematics(model_, q.data(), poses.data());
-    for (int m = 0; m < model_.NumMarkers(); ++m) {
-      const Eigen::Matrix<T, 3, 1> error =
-          MarkerPositionInWorld(model_, m, poses.data()) - targets_[m].cast<T>();
-      for (int k = 0; k < 3; ++k) residuals[3 * m + k] = error[k];
-    }
-    return true;
-  }
-
- private:
-  const KinematicModel& model_;
-  std::vector<Eigen::Vector3d> targets_;
-  std::vector<int> blocks_;
-};
-
 TEST(ConfigurationManifold, InverseKinematicsOverTheNamedManifoldsFindsTheTruePose) {
   const KinematicModel model = EveryJointTypeChain();
   std::mt19937 rng(23);
@@ -111,21 +76,13 @@ TEST(ConfigurationManifold, InverseKinematicsOverTheNamedManifoldsFindsTheTruePo
   // Start 0.3 rad (and 0.3 m) per tangent component away: up to 0.5 rad per joint.
   Eigen::VectorXd q = Integrate(model, truth, RandomTangent(model, rng, 0.3));
 
-  auto* functor = new MarkerResiduals(model, targets);
-  auto* cost = new ceres::DynamicAutoDiffCostFunction<MarkerResiduals, 4>(functor);
-  std::vector<double*> blocks;
-  for (int joint : functor->blocks()) {
-    cost->AddParameterBlock(ConfigurationSize(model.joint(joint).type));
-    blocks.push_back(q.data() + model.ConfigurationOffset(joint));
-  }
-  cost->SetNumResiduals(3 * model.NumMarkers());
+  auto* cost =
+      new ceres::DynamicAutoDiffCostFunction<MarkerResiduals, 4>(new MarkerResiduals(model, targets));
   ceres::Problem problem;
+  const std::vector<double*> blocks = testing::AddConfigurationBlocks(model, q.data(), cost);
+  cost->SetNumResiduals(3 * model.NumMarkers());
   problem.AddResidualBlock(cost, nullptr, blocks);
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    const JointType type = model.joint(functor->blocks()[b]).type;
-    if (type == JointType::kFree) problem.SetManifold(blocks[b], new FreeJointManifold);
-    if (type == JointType::kBall) problem.SetManifold(blocks[b], new ceres::EigenQuaternionManifold);
-  }
+  testing::SetConfigurationManifolds(model, q.data(), &problem);
   ceres::Solver::Options options;
   options.function_tolerance = 1e-16;
   options.gradient_tolerance = 1e-16;
