@@ -83,12 +83,7 @@ TEST(ConfigurationManifold, InverseKinematicsOverTheNamedManifoldsFindsTheTruePo
   cost->SetNumResiduals(3 * model.NumMarkers());
   problem.AddResidualBlock(cost, nullptr, blocks);
   testing::SetConfigurationManifolds(model, q.data(), &problem);
-  ceres::Solver::Options options;
-  options.function_tolerance = 1e-16;
-  options.gradient_tolerance = 1e-16;
-  options.parameter_tolerance = 1e-14;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  const ceres::Solver::Summary summary = testing::SolveNoiseFree(&problem);
   ASSERT_TRUE(summary.IsSolutionUsable()) << summary.BriefReport();
 
   // Noise-free targets: Gauss-Newton converges quadratically to the truth; the stopping tolerances (a last

@@ -168,6 +168,17 @@ Eigen::MatrixXd JetJacobian(const Eigen::Matrix<ceres::Jet<double, N>, Eigen::Dy
   return jacobian;
 }
 
+// x as Jets: variables (derivative i seeded in entry i) or constants.
+enum class Seed { kVariables, kConstants };
+template <int N>
+std::vector<ceres::Jet<double, N>> ToJets(const Eigen::VectorXd& x, Seed seed) {
+  std::vector<ceres::Jet<double, N>> jets;
+  for (int i = 0; i < x.size(); ++i) {
+    jets.push_back(seed == Seed::kVariables ? ceres::Jet<double, N>(x[i], i) : ceres::Jet<double, N>(x[i]));
+  }
+  return jets;
+}
+
 TEST(ForwardKinematicsJet, DerivativesWithRespectToConfigurationMatchCentralDifferences) {
   const KinematicModel model = testing::EveryJointTypeChain();
   constexpr int kNq = 18;
@@ -175,8 +186,7 @@ TEST(ForwardKinematicsJet, DerivativesWithRespectToConfigurationMatchCentralDiff
   using Jet = ceres::Jet<double, kNq>;
   std::mt19937 rng(11);
   const Eigen::VectorXd q = testing::RandomConfiguration(model, rng);
-  std::vector<Jet> q_jet(kNq);
-  for (int i = 0; i < kNq; ++i) q_jet[i] = Jet(q[i], i);
+  const std::vector<Jet> q_jet = ToJets<kNq>(q, Seed::kVariables);
   const Eigen::MatrixXd jet =
       JetJacobian<kNq>(StackedMarkers(model, ModelParameters<Jet>::FromModel(model), q_jet.data()));
   const auto parameters = ModelParameters<double>::FromModel(model);
@@ -194,9 +204,9 @@ TEST(ForwardKinematicsJet, DerivativesWithRespectToTangentMatchCentralDifference
   using Jet = ceres::Jet<double, kNv>;
   std::mt19937 rng(12);
   const Eigen::VectorXd q = testing::RandomConfiguration(model, rng);
-  std::vector<Jet> q_jet(model.nq()), v_jet(kNv), moved(model.nq());
-  for (int i = 0; i < model.nq(); ++i) q_jet[i] = Jet(q[i]);
-  for (int i = 0; i < kNv; ++i) v_jet[i] = Jet(0, i);
+  const std::vector<Jet> q_jet = ToJets<kNv>(q, Seed::kConstants);
+  const std::vector<Jet> v_jet = ToJets<kNv>(Eigen::VectorXd::Zero(kNv), Seed::kVariables);
+  std::vector<Jet> moved(model.nq());
   Integrate(model, q_jet.data(), v_jet.data(), moved.data());
   const Eigen::MatrixXd jet =
       JetJacobian<kNv>(StackedMarkers(model, ModelParameters<Jet>::FromModel(model), moved.data()));
@@ -236,11 +246,10 @@ TEST(ForwardKinematicsJet, DerivativesWithRespectToOffsetsMatchCentralDifference
   for (int i = 0; i < model.NumMarkers(); ++i) {
     offsets.segment<3>(3 * (model.NumJoints() + i)) = model.marker(i).offset_in_segment;
   }
-  Eigen::Matrix<Jet, Eigen::Dynamic, 1> offsets_jet(kNumOffsets);
-  for (int i = 0; i < kNumOffsets; ++i) offsets_jet[i] = Jet(offsets[i], i);
-  std::vector<Jet> q_jet(model.nq());
-  for (int i = 0; i < model.nq(); ++i) q_jet[i] = Jet(q[i]);
-  const ModelParameters<Jet> parameters = UnpackOffsets(model, offsets_jet);
+  const std::vector<Jet> offsets_jet = ToJets<kNumOffsets>(offsets, Seed::kVariables);
+  const std::vector<Jet> q_jet = ToJets<kNumOffsets>(q, Seed::kConstants);
+  const ModelParameters<Jet> parameters = UnpackOffsets(
+      model, Eigen::Matrix<Jet, Eigen::Dynamic, 1>::Map(offsets_jet.data(), kNumOffsets).eval());
   ASSERT_TRUE(parameters.Fits(model));
   const Eigen::MatrixXd jet = JetJacobian<kNumOffsets>(StackedMarkers(model, parameters, q_jet.data()));
   const Eigen::MatrixXd numeric = CentralDifferences(

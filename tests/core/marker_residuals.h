@@ -96,4 +96,16 @@ inline void SetConfigurationManifolds(const KinematicModel& model, double* q, ce
   }
 }
 
+// Solves a noise-free problem with stopping tolerances tight enough to end at machine precision (a last step
+// below 1e-14 relative), not Ceres' defaults (1e-6 relative cost change).
+inline ceres::Solver::Summary SolveNoiseFree(ceres::Problem* problem) {
+  ceres::Solver::Options options;
+  options.function_tolerance = 1e-16;
+  options.gradient_tolerance = 1e-16;
+  options.parameter_tolerance = 1e-14;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, problem, &summary);
+  return summary;
+}
+
 }  // namespace mocap::testing

@@ -84,12 +84,7 @@ TEST(ModelParameters, SubjectCalibrationRecoversSegmentAndMarkerOffsets) {
     problem.AddResidualBlock(cost, nullptr, blocks);
     testing::SetConfigurationManifolds(nominal, q[f].data(), &problem);
   }
-  ceres::Solver::Options options;
-  options.function_tolerance = 1e-16;
-  options.gradient_tolerance = 1e-16;
-  options.parameter_tolerance = 1e-14;
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
+  const ceres::Solver::Summary summary = testing::SolveNoiseFree(&problem);
   ASSERT_TRUE(summary.IsSolutionUsable()) << summary.BriefReport();
 
   // Noise-free: the solve ends at the truth up to the stopping tolerances (relative steps of 1e-14) and the
