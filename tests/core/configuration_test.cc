@@ -1,6 +1,7 @@
 #include "core/configuration.h"
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
 #include <random>
 
@@ -8,7 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "core/forward_kinematics.h"
+#include "core/io/asf_amc.h"
 #include "tests/core/test_chains.h"
+#include "tests/testing/test_data.h"
 
 namespace mocap {
 namespace {
@@ -301,6 +304,39 @@ TEST(ConfigurationMotion, MotionWithOtherJointsIsRejected) {
   Motion motion({"a", "b"}, 1, 100);
   EXPECT_THROW(ConfigurationFromMotionFrame(model, motion, 0), std::invalid_argument);
   EXPECT_THROW(MotionFrameFromConfiguration(model, Neutral(model), 0, &motion), std::invalid_argument);
+}
+
+// Real data: the CMU importer turns 1- and 2-dof bones into hinge and universal joints and their AMC angles
+// into rotations about the joints' axes, so every frame must be a configuration of its skeleton: projections
+// with no residual, and forward kinematics of the configurations equal to that of the motion. A mismatch of
+// axes, of the universal joints' order or of the quaternion order shows here as residuals of whole degrees.
+TEST(ConfigurationMotion, CmuAsfAmcFramesAreConfigurationsOfTheirSkeleton) {
+  MOCAP_TEST_DATA_PATH(asf, "motion/cmu-35-asfamc/35.asf");
+  MOCAP_TEST_DATA_PATH(amc, "motion/cmu-35-asfamc/35_01.amc");
+  const MotionFile file = ReadAsfAmc(asf, amc);
+  const KinematicModel& model = file.model;
+  int num_hinges = 0, num_universals = 0;
+  for (const Joint& joint : model.joints()) {
+    num_hinges += joint.type == JointType::kHinge;
+    num_universals += joint.type == JointType::kUniversal;
+  }
+  ASSERT_GT(num_hinges, 0);
+  ASSERT_GT(num_universals, 0);
+  double max_residual_rad = 0, max_position_gap_m = 0;
+  for (int f = 0; f < file.motion.NumFrames(); ++f) {
+    const ConfigurationFromMotion projection = ConfigurationFromMotionFrame(model, file.motion, f);
+    max_residual_rad = std::max(max_residual_rad, projection.MaxResidualAngleRad());
+    const std::vector<Rigid3d> from_q = SegmentPosesInWorld(model, projection.q);
+    const std::vector<Rigid3d> from_motion = SegmentPosesInWorld(model, file.motion, f);
+    for (int j = 0; j < model.NumJoints(); ++j) {
+      max_position_gap_m =
+          std::max(max_position_gap_m, (from_q[j].translation - from_motion[j].translation).norm());
+    }
+  }
+  EXPECT_LT(max_residual_rad, kRoundTripTol);
+  EXPECT_LT(max_position_gap_m, kRoundTripTol);
+  std::cout << "CMU 35_01, " << file.motion.NumFrames() << " frames: max projection residual "
+            << max_residual_rad << " rad, max joint position gap " << max_position_gap_m << " m\n";
 }
 
 }  // namespace
