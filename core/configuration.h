@@ -9,17 +9,18 @@
 //   kHinge      the angle's increment (1)
 //   kUniversal  the two angles' increments (2)
 //   kFixed      none
-// Integrate(q, v) = q ⊕ v per joint:
-//   free:       position + linear, quaternion * exp(angular)      (R^3 x SO(3), not SE(3): the position moves
-//                                                                  in the world, whatever the root's
-//                                                                  rotation)
-//   ball:       quaternion * exp(angular)                         (right, local perturbation, as Pinocchio's
-//   SO(3)) hinge, universal: angles + increments                         (angles are coordinates in R, never
-//   wrapped)
-// where exp is core/rotation_vector.h's. Difference(q0, q1) is its inverse, q1 ⊖ q0: Integrate(q0,
-// Difference(q0, q1)) is q1 (as rotations: a quaternion and its negative are the same rotation), and
-// Difference(q0, Integrate(q0, v)) is v while every rotation in v is shorter than pi (Difference takes the
-// shorter way round).
+// Integrate(q, v) = q ⊕ v per joint, with exp from core/rotation_vector.h:
+//   free       position + linear, quaternion * exp(angular): R^3 x SO(3), not SE(3), so the position moves
+//              in the world whatever the root's rotation
+//   ball       quaternion * exp(angular): a right (local) perturbation, as Pinocchio's SO(3)
+//   hinge, universal  angles + increments: angles are coordinates in R, never wrapped
+// Difference(q0, q1) = q1 ⊖ q0 is its inverse: Integrate(q0, Difference(q0, q1)) is q1 (as rotations: a
+// quaternion and its negative are the same rotation), and Difference(q0, Integrate(q0, v)) is v while every
+// rotation in v is shorter than pi (Difference takes the shorter way round).
+//
+// A coordinate-driven joint (ordered rotations and translations, each a function of a coordinate) adds a case
+// to ParentFromJoint (kinematic_model.h) and is a hinge here: its coordinates are in R, its tangent their
+// increments.
 //
 // In Ceres: the manifolds named in kinematic_model.h parametrise the same set of configurations but with
 // their own tangent: ceres::EigenQuaternionManifold's Plus(x, d) is exp(2 d) * x (a left, parent-frame

@@ -7,17 +7,19 @@
 // where R is the joint's local rotation (child relative to parent, in the model's rest frame).
 // ParentFromJoint below is the one place that turns a joint's configuration into this transform.
 //
-// The root: a free root's pose is world_from_root = Rigid3(rest_rotation * R, root_position_in_world), where
-// the position comes from the configuration (or the Motion) and the root's offset_in_parent is not used. A
-// root of another type is a fixed base: its frame sits at offset_in_parent in the world.
+// The root: world_from_root = Rigid3(rest_rotation * R, root position). From a configuration, a free root's
+// position is in q and its offset_in_parent is not used; a root of another type is a fixed base whose
+// position is its offset_in_parent. From a Motion frame, the position is the motion's root position, whatever
+// the type.
 //
 // Configuration q (size nq) and tangent v (size nv) per joint, kept apart as Pinocchio keeps them; a model's
 // q and v are the joints' blocks in joint order (KinematicModel::ConfigurationOffset, TangentOffset):
-//   kFree      root only: position (3, metres, in the world) then unit quaternion x, y, z, w     nq = 7, nv =
-//   6 kBall      unit quaternion x, y, z, w                                                         nq = 4,
-//   nv = 3 kHinge     angle about axes[0]                                                                 nq
-//   = 1, nv = 1 kUniversal angle about axes[0], then about axes[1] (R = R0 * R1) nq = 2, nv = 2 kFixed none
-//   nq = 0, nv = 0
+//   type        q                                                              nq  nv
+//   kFree       position (3, metres, world), unit quaternion x, y, z, w (4)    7   6   (root only)
+//   kBall       unit quaternion x, y, z, w                                     4   3
+//   kHinge      angle about axes[0]                                            1   1
+//   kUniversal  angle about axes[0], then about axes[1] (R = R0 * R1)          2   2
+//   kFixed      none                                                           0   0
 // Quaternions in q are stored x, y, z, w: Eigen's memory order (Eigen::Map<Eigen::Quaternion<T>> reads them
 // in place) and Pinocchio's. A Ceres solver must give a ball block ceres::EigenQuaternionManifold and a free
 // block ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::EigenQuaternionManifold>;
@@ -59,7 +61,9 @@ struct Joint {
   std::string name;
   int parent = -1;  // Index of the parent joint; -1 for the root.
   JointType type = JointType::kBall;
-  Eigen::Vector3d offset_in_parent{0, 0, 0};                          // Metres, in the parent's frame.
+  // Metres, in the parent's frame. A root's: unused when free; a fixed base's position in the world
+  // otherwise.
+  Eigen::Vector3d offset_in_parent{0, 0, 0};
   Eigen::Quaterniond rest_rotation = Eigen::Quaterniond::Identity();  // parent_from_joint rotation at rest.
   std::vector<Eigen::Vector3d> axes;                  // Hinge: 1, universal: 2; unit, in the joint frame.
   std::vector<std::pair<double, double>> limits_rad;  // Empty, or one (lower, upper) per angle (see above).
