@@ -140,7 +140,7 @@ void MotionFrameFromConfiguration(const KinematicModel& model, const Eigen::Vect
 
 // The configuration closest to a Motion frame, and how far it is from it.
 struct ConfigurationFromMotion {
-  Eigen::VectorXd q;  // Size nq; quaternions normalised, angles in (-pi, pi].
+  Eigen::VectorXd q;  // Size nq; quaternions normalised, angles in [-pi, pi] (std::remainder).
   // Per joint, the angle (radians, in [0, pi]) of the rotation from the projected local rotation to the
   // motion's: 0 for free and ball joints (they take any rotation); for a hinge or universal joint the part of
   // the rotation about other axes, which q cannot hold; for a fixed joint the whole rotation's angle.

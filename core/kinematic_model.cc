@@ -33,34 +33,6 @@ std::optional<JointType> JointTypeFromName(const std::string& name) {
 
 namespace {
 
-struct JointTypeSizes {
-  int nq, nv;
-};
-
-JointTypeSizes Sizes(JointType type) {
-  switch (type) {
-    case JointType::kFree:
-      return {7, 6};
-    case JointType::kBall:
-      return {4, 3};
-    case JointType::kHinge:
-      return {1, 1};
-    case JointType::kUniversal:
-      return {2, 2};
-    case JointType::kFixed:
-      return {0, 0};
-  }
-  return {0, 0};
-}
-
-}  // namespace
-
-int ConfigurationSize(JointType type) { return Sizes(type).nq; }
-
-int TangentSize(JointType type) { return Sizes(type).nv; }
-
-namespace {
-
 int NumAxes(JointType type) { return type == JointType::kHinge ? 1 : type == JointType::kUniversal ? 2 : 0; }
 
 int NumLimitedAngles(JointType type) { return type == JointType::kBall ? 3 : NumAxes(type); }

@@ -47,8 +47,25 @@ enum class JointType { kFree, kBall, kHinge, kUniversal, kFixed };
 
 const char* JointTypeName(JointType type);  // "free", "ball", "hinge", "universal", "fixed".
 std::optional<JointType> JointTypeFromName(const std::string& name);
-int ConfigurationSize(JointType type);  // nq.
-int TangentSize(JointType type);        // nv.
+// nq and nv of one joint (the table above); constexpr so that fixed-size solver blocks can name them.
+constexpr int ConfigurationSize(JointType type) {
+  switch (type) {
+    case JointType::kFree:
+      return 7;
+    case JointType::kBall:
+      return 4;
+    case JointType::kHinge:
+      return 1;
+    case JointType::kUniversal:
+      return 2;
+    case JointType::kFixed:
+      break;
+  }
+  return 0;
+}
+constexpr int TangentSize(JointType type) {
+  return type == JointType::kFree ? 6 : type == JointType::kBall ? 3 : ConfigurationSize(type);
+}
 
 // A capsule (segment body shape, for occlusion): the points within radius_m of the segment [from, to].
 struct Capsule {

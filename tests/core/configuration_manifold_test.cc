@@ -3,8 +3,10 @@
 #include <random>
 #include <vector>
 
+#include <ceres/autodiff_manifold.h>
 #include <ceres/ceres.h>
 #include <ceres/manifold.h>
+#include <ceres/manifold_test_utils.h>
 #include <ceres/product_manifold.h>
 #include <gtest/gtest.h>
 
@@ -101,6 +103,50 @@ TEST(ConfigurationManifold, InverseKinematicsOverTheNamedManifoldsFindsTheTruePo
   EXPECT_NEAR(q.segment<4>(3).norm(), 1, kManifoldTol);
   EXPECT_NEAR(q.segment<4>(7).norm(), 1, kManifoldTol);
   EXPECT_NEAR(q.segment<4>(14).norm(), 1, kManifoldTol);
+}
+
+// Integrate and Difference of one joint type as the Plus and Minus of a Ceres manifold (Minus(y, x) = y ⊖ x =
+// Difference(x, y)), with Jacobians by automatic differentiation: what a solver wanting this project's
+// tangent would write.
+template <JointType kType>
+struct JointTypeManifold {
+  template <typename T>
+  bool Plus(const T* x, const T* delta, T* x_plus_delta) const {
+    IntegrateJoint(kType, x, delta, x_plus_delta);
+    return true;
+  }
+  template <typename T>
+  bool Minus(const T* y, const T* x, T* y_minus_x) const {
+    DifferenceJoint(kType, x, y, y_minus_x);
+    return true;
+  }
+};
+
+template <JointType kType>
+void ExpectManifoldInvariants(std::mt19937& rng) {
+  using namespace ceres;  // The invariant macro names its matchers and ceres::Vector unqualified.
+  using Manifold = AutoDiffManifold<JointTypeManifold<kType>, ConfigurationSize(kType), TangentSize(kType)>;
+  const Manifold manifold;
+  const KinematicModel model = testing::SingleJoint(kType);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Vector x = RandomConfiguration(model, rng);
+    const Vector delta = RandomTangent(model, rng, 0.5);
+    // y within pi of x, where Difference and Integrate are exact inverses in the ambient space too (Ceres
+    // compares quaternions, not rotations).
+    const Vector y = Integrate(model, x, RandomTangent(model, rng, 1.0));
+    // The Jacobian checks compare with Ridders' extrapolated central differences, which reach ~1e-12 relative
+    // on these smooth unit-scale functions (Ridders cancels the truncation terms h^2, h^4, ... and stops
+    // where rounding, eps / h, takes over); the identities alone hold to ~1e-15.
+    constexpr double kTolerance = 1e-10;
+    EXPECT_THAT_MANIFOLD_INVARIANTS_HOLD(manifold, x, delta, y, kTolerance);
+  }
+}
+
+TEST(ConfigurationManifold, IntegrateAndDifferenceSatisfyCeresManifoldInvariants) {
+  std::mt19937 rng(24);
+  ExpectManifoldInvariants<JointType::kFree>(rng);
+  ExpectManifoldInvariants<JointType::kBall>(rng);
+  ExpectManifoldInvariants<JointType::kUniversal>(rng);
 }
 
 }  // namespace

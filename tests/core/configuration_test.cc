@@ -226,7 +226,7 @@ TEST(ConfigurationMotion, HingeTakesTheTwistAndReportsTheSwing) {
   const ConfigurationFromMotion projection = ConfigurationFromMotionFrame(model, motion, 0);
   EXPECT_NEAR(projection.q[0], theta, kRoundTripTol);
   EXPECT_NEAR(projection.residual_angle_rad[0], std::abs(phi), kRoundTripTol);
-  // A rotation past pi comes back wrapped into (-pi, pi].
+  // A rotation past pi comes back wrapped into [-pi, pi].
   motion.LocalRotation(0, 0) = Eigen::AngleAxisd(4.0, Eigen::Vector3d::UnitZ());
   EXPECT_NEAR(ConfigurationFromMotionFrame(model, motion, 0).q[0], 4.0 - 2 * std::numbers::pi, kRoundTripTol);
 }
