@@ -8,8 +8,10 @@
 #include <gtest/gtest.h>
 
 #include "core/configuration.h"
+#include "core/io/model_json.h"
 #include "tests/core/test_chains.h"
 #include "tests/testing/model_builders.h"
+#include "tests/testing/test_data.h"
 
 namespace mocap {
 namespace {
@@ -179,12 +181,12 @@ std::vector<ceres::Jet<double, N>> ToJets(const Eigen::VectorXd& x, Seed seed) {
   return jets;
 }
 
-TEST(ForwardKinematicsJet, DerivativesWithRespectToConfigurationMatchCentralDifferences) {
-  const KinematicModel model = testing::EveryJointTypeChain();
-  constexpr int kNq = 18;
+// The Jacobian of every marker with respect to q, by Jets (kNq = model.nq()) and by central differences.
+template <int kNq>
+void ExpectConfigurationJacobianMatches(const KinematicModel& model, unsigned seed) {
   ASSERT_EQ(model.nq(), kNq);
   using Jet = ceres::Jet<double, kNq>;
-  std::mt19937 rng(11);
+  std::mt19937 rng(seed);
   const Eigen::VectorXd q = testing::RandomConfiguration(model, rng);
   const std::vector<Jet> q_jet = ToJets<kNq>(q, Seed::kVariables);
   const Eigen::MatrixXd jet =
@@ -192,8 +194,20 @@ TEST(ForwardKinematicsJet, DerivativesWithRespectToConfigurationMatchCentralDiff
   const auto parameters = ModelParameters<double>::FromModel(model);
   const Eigen::MatrixXd numeric = CentralDifferences(
       [&](const Eigen::VectorXd& x) { return StackedMarkers(model, parameters, x.data()); }, q);
-  EXPECT_LT((jet - numeric).lpNorm<Eigen::Infinity>(), kMaxDerivativeError);
-  EXPECT_GT(jet.lpNorm<Eigen::Infinity>(), 0.1);
+  EXPECT_LT((jet - numeric).lpNorm<Eigen::Infinity>(), kMaxDerivativeError) << model.Name();
+  EXPECT_GT(jet.lpNorm<Eigen::Infinity>(), 0.1) << model.Name();
+}
+
+TEST(ForwardKinematicsJet, DerivativesWithRespectToConfigurationMatchCentralDifferences) {
+  ExpectConfigurationJacobianMatches<18>(testing::EveryJointTypeChain(), 11);
+}
+
+TEST(ForwardKinematicsJet, FullBodyDerivativesWithRespectToConfigurationMatchCentralDifferences) {
+  // The project's body model (23 joints, 40 markers, nq = 63): the chains inverse kinematics will solve. Its
+  // reach (<= 2 m) and depth (<= 8 joints) keep the bound's reasoning above: truncation <= 3.3e-11 m,
+  // rounding <= 20 * 2.2e-16 * 3 / 1e-5 = 1.3e-9 m.
+  ExpectConfigurationJacobianMatches<63>(
+      ReadModelJson((testing::SourceRoot() / "data/models/fullbody.json").string()), 14);
 }
 
 TEST(ForwardKinematicsJet, DerivativesWithRespectToTangentMatchCentralDifferences) {
