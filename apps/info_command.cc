@@ -32,7 +32,7 @@ nlohmann::json DescribeTake(const std::string& dir) {
   int labelled = 0;
   for (const Observation2d& o : take.observations) {
     ++per_camera[o.camera];
-    labelled += !o.label.empty();
+    labelled += o.label != Observation2d::kUnlabelled;
   }
   nlohmann::json cameras = nlohmann::json::array();
   for (std::size_t i = 0; i < take.cameras.size(); ++i) {
@@ -58,7 +58,7 @@ nlohmann::json DescribeJson(const std::string& path) {
     for (const Camera& c : rig.cameras) {
       cameras.push_back({{"name", c.name},
                          {"image_size_px", {c.width_px, c.height_px}},
-                         {"fx_px", c.fx_px},
+                         {"fx_px", c.fx_px()},
                          {"centre_in_world_m", ToJson(c.CentreInWorld())}});
     }
     return {{"kind", "rig"}, {"num_cameras", rig.NumCameras()}, {"cameras", cameras}};
@@ -250,7 +250,7 @@ nlohmann::json DescribeC3d(const std::string& path, const InfoOptions& options) 
       points.push_back({{"name", file.points.MarkerNames()[i]},
                         {"position_" + unit, {p.x(), p.y(), p.z()}},
                         {"residual_" + unit, s->residual_m.value_or(0) / to_m},
-                        {"camera_mask", s->camera_mask.value_or(0)}});
+                        {"camera_mask", s->cameras ? s->cameras->Mask(kC3dCameraMaskBits) : 0}});
     }
     info["frame"] = f;
     info["frame_points"] = points;

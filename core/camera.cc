@@ -8,17 +8,33 @@
 
 namespace mocap {
 
-std::array<double, kNumIntrinsics> Camera::Intrinsics() const {
-  return {fx_px,         fy_px,         cx_px,         cy_px,        distortion.k1,
-          distortion.k2, distortion.p1, distortion.p2, distortion.k3};
+const char* CameraModelName(CameraModel model) {
+  switch (model) {
+    case CameraModel::kOpenCv:
+      return "opencv";
+  }
+  return "?";
 }
 
-void Camera::SetIntrinsics(const std::array<double, kNumIntrinsics>& p) {
-  fx_px = p[0];
-  fy_px = p[1];
-  cx_px = p[2];
-  cy_px = p[3];
-  distortion = {p[4], p[5], p[6], p[7], p[8]};
+std::optional<CameraModel> CameraModelFromName(std::string_view name) {
+  if (name == "opencv") return CameraModel::kOpenCv;
+  return std::nullopt;
+}
+
+Distortion Camera::distortion() const {
+  MOCAP_CHECK(model == CameraModel::kOpenCv, "camera '" << name << "': Brown-Conrady coefficients of a "
+                                                        << CameraModelName(model) << " camera");
+  return {intrinsics[4], intrinsics[5], intrinsics[6], intrinsics[7], intrinsics[8]};
+}
+
+void Camera::SetDistortion(const Distortion& d) {
+  MOCAP_CHECK(model == CameraModel::kOpenCv, "camera '" << name << "': Brown-Conrady coefficients of a "
+                                                        << CameraModelName(model) << " camera");
+  intrinsics[4] = d.k1;
+  intrinsics[5] = d.k2;
+  intrinsics[6] = d.p1;
+  intrinsics[7] = d.p2;
+  intrinsics[8] = d.k3;
 }
 
 bool Camera::InImage(const Eigen::Vector2d& pixel) const {
@@ -28,15 +44,15 @@ bool Camera::InImage(const Eigen::Vector2d& pixel) const {
 std::optional<Eigen::Vector2d> Camera::Project(const Eigen::Vector3d& point_in_world) const {
   const Eigen::Vector3d point_in_cam = cam_from_world * point_in_world;
   if (!(point_in_cam.z() > 0)) return std::nullopt;
-  const auto intrinsics = Intrinsics();
-  return PixelFromCam(intrinsics.data(), point_in_cam);
+  return PixelFromCam(model, intrinsics.data(), point_in_cam);
 }
 
 std::optional<Eigen::Vector2d> Camera::UndistortPixel(const Eigen::Vector2d& pixel,
                                                       const UndistortOptions& options) const {
-  const Eigen::Vector2d target((pixel.x() - cx_px) / fx_px, (pixel.y() - cy_px) / fy_px);
-  if (distortion.IsZero()) return target;
-  const auto& [k1, k2, p1, p2, k3] = distortion;
+  const Eigen::Vector2d target((pixel.x() - cx_px()) / fx_px(), (pixel.y() - cy_px()) / fy_px());
+  const Distortion d = distortion();
+  if (d.IsZero()) return target;
+  const auto& [k1, k2, p1, p2, k3] = d;
   auto residual_and_jacobian = [&](const Eigen::Vector2d& xy, Eigen::Matrix2d* jacobian) {
     const double x = xy.x(), y = xy.y();
     const double r2 = x * x + y * y;
@@ -85,13 +101,50 @@ std::optional<Eigen::Vector3d> Camera::RayInCamFromPixel(const Eigen::Vector2d& 
   return Eigen::Vector3d(xy->x(), xy->y(), 1).normalized();
 }
 
+NormalizedRegion Camera::InvertibleRegion() const {
+  constexpr double kMargin = NormalizedRegion::kFieldOfViewMargin;
+  NormalizedRegion region;
+  region.x_min = kMargin * (-0.5 - cx_px()) / fx_px();
+  region.x_max = kMargin * (width_px - 0.5 - cx_px()) / fx_px();
+  region.y_min = kMargin * (-0.5 - cy_px()) / fy_px();
+  region.y_max = kMargin * (height_px - 0.5 - cy_px()) / fy_px();
+  region.max_radius = std::numeric_limits<double>::infinity();
+  const Distortion d = distortion();
+  // d(r radial(r²))/dr = 1 + 3 k1 r² + 5 k2 r⁴ + 7 k3 r⁶.
+  auto slope = [&](double r) {
+    const double r2 = r * r;
+    return 1 + r2 * (3 * d.k1 + r2 * (5 * d.k2 + r2 * 7 * d.k3));
+  };
+  // Only radii the widened field of view reaches matter: scan up to its farthest corner for the first radius
+  // where the slope falls below the floor, then bisect to it.
+  const double reach =
+      std::hypot(std::max(-region.x_min, region.x_max), std::max(-region.y_min, region.y_max));
+  constexpr int kScanSteps = 1000;
+  for (int i = 1; i <= kScanSteps; ++i) {
+    double high = reach * i / kScanSteps;
+    if (slope(high) >= NormalizedRegion::kMinRadialSlope) continue;
+    double low = reach * (i - 1) / kScanSteps;
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (low + high);
+      (slope(mid) >= NormalizedRegion::kMinRadialSlope ? low : high) = mid;
+    }
+    region.max_radius = low;
+    break;
+  }
+  return region;
+}
+
 void Camera::Check() const {
   MOCAP_CHECK(width_px > 0 && height_px > 0,
               "camera '" << name << "': image size must be positive, got " << width_px << "x" << height_px);
-  MOCAP_CHECK(std::isfinite(fx_px) && std::isfinite(fy_px) && fx_px > 0 && fy_px > 0,
+  MOCAP_CHECK(std::isfinite(fx_px()) && std::isfinite(fy_px()) && fx_px() > 0 && fy_px() > 0,
               "camera '" << name << "': focal lengths must be positive and finite");
-  for (double v : Intrinsics())
-    MOCAP_CHECK(std::isfinite(v), "camera '" << name << "': non-finite intrinsic");
+  for (int i = 0; i < kMaxNumIntrinsics; ++i) {
+    MOCAP_CHECK(std::isfinite(intrinsics[i]), "camera '" << name << "': non-finite intrinsic " << i);
+    MOCAP_CHECK(i < NumIntrinsics(model) || intrinsics[i] == 0,
+                "camera '" << name << "': intrinsic " << i << " is unused by the " << CameraModelName(model)
+                           << " model and must be 0");
+  }
   MOCAP_CHECK(cam_from_world.translation.allFinite() && cam_from_world.rotation.coeffs().allFinite() &&
                   std::abs(cam_from_world.rotation.norm() - 1) < 1e-9,
               "camera '" << name << "': cam_from_world must be finite with a unit rotation");

@@ -1,9 +1,18 @@
-// core/camera.h — the camera model: OpenCV pinhole with Brown-Conrady distortion (k1 k2 p1 p2 k3).
+// core/camera.h — the camera models and the camera: intrinsics, image size and pose.
 //
 // Frames: the camera frame has x right, y down, z forward (optical axis). Pixels: raw (distorted) image
 // coordinates with pixel centres on integers, the top-left pixel's centre at (0, 0), as OpenCV.
 //
-// Projection of a point p_in_cam = (X, Y, Z), Z > 0:
+// Models. A camera's intrinsics are one canonical parameter array, `Camera::intrinsics`, laid out per model;
+// solvers point a Ceres parameter block of kMaxNumIntrinsics doubles at `intrinsics.data()` (no copy in and
+// out per evaluation) and hold the entries past NumIntrinsics(model) constant (they are zero). Every model
+// starts with fx, fy, cx, cy (pixels); the distortion parameters follow. Adding a model (OpenCV's fisheye,
+// Kannala-Brandt k1..k4, is the next one) means a new CameraModel, its name, its parameter count, a case in
+// DistortNormalized, UndistortPixel and InvertibleRegion; solvers that go through PixelFromCam do not
+// change.
+//
+// kOpenCv ("opencv" in rig.json): pinhole with Brown-Conrady distortion, layout fx, fy, cx, cy, k1, k2, p1,
+// p2, k3. Projection of a point p_in_cam = (X, Y, Z), Z > 0:
 //   x = X / Z, y = Y / Z, r² = x² + y²,
 //   radial = 1 + k1 r² + k2 r⁴ + k3 r⁶,
 //   x_d = x radial + 2 p1 x y + p2 (r² + 2 x²),   y_d = y radial + p1 (r² + 2 y²) + 2 p2 x y,
@@ -15,6 +24,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include <Eigen/Core>
 
@@ -22,17 +32,32 @@
 
 namespace mocap {
 
+enum class CameraModel { kOpenCv };
+
+// The largest parameter count of any model: the size of Camera::intrinsics and of a solver's block.
+inline constexpr int kMaxNumIntrinsics = 9;
+
+// Parameters the model uses (a prefix of Camera::intrinsics).
+constexpr int NumIntrinsics(CameraModel model) {
+  switch (model) {
+    case CameraModel::kOpenCv:
+      return 9;
+  }
+  return 0;
+}
+const char* CameraModelName(CameraModel model);  // As in rig.json: "opencv".
+// The model of a rig.json name; std::nullopt for a name no model has.
+std::optional<CameraModel> CameraModelFromName(std::string_view name);
+
+// The OpenCV model's distortion coefficients (intrinsics 4..8).
 struct Distortion {
   double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;
   bool IsZero() const { return k1 == 0 && k2 == 0 && p1 == 0 && p2 == 0 && k3 == 0; }
 };
 
-// Parameter block layout used by solvers: fx, fy, cx, cy, k1, k2, p1, p2, k3.
-inline constexpr int kNumIntrinsics = 9;
-
-// Applies the distortion of `intrinsics` (layout above, entries 4..8) to the normalised point (x, y).
+// The OpenCV model's distortion of the normalised point (x, y), from the layout above (entries 4..8).
 template <typename T>
-Eigen::Matrix<T, 2, 1> DistortNormalized(const T* intrinsics, const Eigen::Matrix<T, 2, 1>& xy) {
+Eigen::Matrix<T, 2, 1> DistortNormalizedOpenCv(const T* intrinsics, const Eigen::Matrix<T, 2, 1>& xy) {
   const T& k1 = intrinsics[4];
   const T& k2 = intrinsics[5];
   const T& p1 = intrinsics[6];
@@ -46,22 +71,35 @@ Eigen::Matrix<T, 2, 1> DistortNormalized(const T* intrinsics, const Eigen::Matri
           y * radial + p1 * (r2 + T(2) * y * y) + T(2) * p2 * x * y};
 }
 
+// Applies the model's distortion to the normalised point (x, y) = (X/Z, Y/Z).
+template <typename T>
+Eigen::Matrix<T, 2, 1> DistortNormalized(CameraModel model, const T* intrinsics,
+                                         const Eigen::Matrix<T, 2, 1>& xy) {
+  switch (model) {
+    case CameraModel::kOpenCv:
+      break;
+  }
+  return DistortNormalizedOpenCv(intrinsics, xy);
+}
+
 // Pixel of a point given in the camera frame. The caller checks point_in_cam.z() > 0.
 template <typename T>
-Eigen::Matrix<T, 2, 1> PixelFromCam(const T* intrinsics, const Eigen::Matrix<T, 3, 1>& point_in_cam) {
+Eigen::Matrix<T, 2, 1> PixelFromCam(CameraModel model, const T* intrinsics,
+                                    const Eigen::Matrix<T, 3, 1>& point_in_cam) {
   const Eigen::Matrix<T, 2, 1> xy(point_in_cam[0] / point_in_cam[2], point_in_cam[1] / point_in_cam[2]);
-  const Eigen::Matrix<T, 2, 1> d = DistortNormalized(intrinsics, xy);
+  const Eigen::Matrix<T, 2, 1> d = DistortNormalized(model, intrinsics, xy);
   return {intrinsics[0] * d[0] + intrinsics[2], intrinsics[1] * d[1] + intrinsics[3]};
 }
 
 // Pixel of a world point for a camera with pose cam_from_world = (q (Eigen order x,y,z,w), t).
 template <typename T>
-Eigen::Matrix<T, 2, 1> PixelFromWorld(const T* intrinsics,
+Eigen::Matrix<T, 2, 1> PixelFromWorld(CameraModel model, const T* intrinsics,
                                       const Eigen::Quaternion<T>& cam_from_world_rotation,
                                       const Eigen::Matrix<T, 3, 1>& cam_from_world_translation,
                                       const Eigen::Matrix<T, 3, 1>& point_in_world) {
-  return PixelFromCam(intrinsics, Eigen::Matrix<T, 3, 1>(cam_from_world_rotation * point_in_world +
-                                                         cam_from_world_translation));
+  return PixelFromCam(
+      model, intrinsics,
+      Eigen::Matrix<T, 3, 1>(cam_from_world_rotation * point_in_world + cam_from_world_translation));
 }
 
 struct UndistortOptions {
@@ -70,16 +108,48 @@ struct UndistortOptions {
       1e-15;  // Stop when the distorted residual |d(x) - target| (normalised units) is below this.
 };
 
+// The part of the normalised plane (x, y) = (X/Z, Y/Z) where a camera's distortion is one-to-one, so that a
+// pixel there has exactly one undistorted direction and UndistortPixel finds it: the image's field of view
+// widened by 20% on each side (lenses are calibrated from points inside the image; beyond it the
+// polynomial is an extrapolation), cut to the disc r < max_radius inside which the radial map
+// r -> r (1 + k1 r² + k2 r⁴ + k3 r⁶) keeps a slope of at least kMinRadialSlope (beyond the fold the map
+// turns back and two directions share a pixel; near it the inversion amplifies errors by 1 / slope).
+// Tangential terms (|p1|, |p2| ~ 1e-3 in real lenses) are left out of the fold: they move it by O(p r).
+// Reconstruction and calibration use it to reject points, the simulator to decide which points a camera
+// records (sim/observation_synthesis.h).
+struct NormalizedRegion {
+  static constexpr double kFieldOfViewMargin = 1.2;
+  static constexpr double kMinRadialSlope = 0.5;
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  // The widened field of view, normalised units.
+  double max_radius = 0;  // Infinite when the radial map never folds over the widened field of view.
+  bool Contains(const Eigen::Vector2d& xy) const {
+    return xy.x() >= x_min && xy.x() <= x_max && xy.y() >= y_min && xy.y() <= y_max &&
+           xy.squaredNorm() < max_radius * max_radius;
+  }
+};
+
 struct Camera {
   std::string name;
   int width_px = 0;
   int height_px = 0;
-  double fx_px = 0, fy_px = 0, cx_px = 0, cy_px = 0;
-  Distortion distortion;
+  CameraModel model = CameraModel::kOpenCv;
+  // The canonical parameters of `model` (layout in the file comment); entries past NumIntrinsics(model) are
+  // 0.
+  std::array<double, kMaxNumIntrinsics> intrinsics{};
   Rigid3d cam_from_world;
 
-  std::array<double, kNumIntrinsics> Intrinsics() const;
-  void SetIntrinsics(const std::array<double, kNumIntrinsics>& intrinsics);
+  double& fx_px() { return intrinsics[0]; }
+  double& fy_px() { return intrinsics[1]; }
+  double& cx_px() { return intrinsics[2]; }
+  double& cy_px() { return intrinsics[3]; }
+  double fx_px() const { return intrinsics[0]; }
+  double fy_px() const { return intrinsics[1]; }
+  double cx_px() const { return intrinsics[2]; }
+  double cy_px() const { return intrinsics[3]; }
+  // The OpenCV model's coefficients (throw std::invalid_argument for another model).
+  Distortion distortion() const;
+  void SetDistortion(const Distortion& distortion);
+
   Eigen::Vector3d CentreInWorld() const { return cam_from_world.Inverse().translation; }
   bool InImage(const Eigen::Vector2d& pixel) const;  // Inside [-0.5, size - 0.5) on both axes.
 
@@ -95,8 +165,11 @@ struct Camera {
                                                 const UndistortOptions& options = {}) const;
   // Unit ray through a raw pixel, in the camera frame (z > 0).
   std::optional<Eigen::Vector3d> RayInCamFromPixel(const Eigen::Vector2d& pixel) const;
+  // Where the distortion is one-to-one (see NormalizedRegion).
+  NormalizedRegion InvertibleRegion() const;
 
-  // Throws std::invalid_argument unless the size and focal lengths are positive and every number finite.
+  // Throws std::invalid_argument unless the size and focal lengths are positive, every number finite and
+  // the unused intrinsics zero.
   void Check() const;
 };
 

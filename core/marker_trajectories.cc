@@ -1,10 +1,60 @@
 #include "core/marker_trajectories.h"
 
+#include <bit>
 #include <utility>
 
 #include "core/error.h"
 
 namespace mocap {
+
+CameraSet::CameraSet(std::initializer_list<int> cameras) {
+  for (int c : cameras) Insert(c);
+}
+
+CameraSet CameraSet::FromMask(std::uint64_t mask) {
+  CameraSet set;
+  set.low_ = mask;
+  return set;
+}
+
+void CameraSet::Insert(int camera) {
+  MOCAP_CHECK(camera >= 0, "negative camera index " << camera);
+  if (camera < 64) {
+    low_ |= std::uint64_t{1} << camera;
+    return;
+  }
+  const std::size_t word = static_cast<std::size_t>(camera) / 64 - 1;
+  if (high_.size() <= word) high_.resize(word + 1, 0);
+  high_[word] |= std::uint64_t{1} << (camera % 64);
+}
+
+bool CameraSet::Contains(int camera) const {
+  if (camera < 0) return false;
+  if (camera < 64) return (low_ >> camera) & 1;
+  const std::size_t word = static_cast<std::size_t>(camera) / 64 - 1;
+  return word < high_.size() && ((high_[word] >> (camera % 64)) & 1);
+}
+
+int CameraSet::Size() const {
+  int n = std::popcount(low_);
+  for (std::uint64_t w : high_) n += std::popcount(w);
+  return n;
+}
+
+std::vector<int> CameraSet::Indices() const {
+  std::vector<int> out;
+  auto add = [&out](std::uint64_t bits, int base) {
+    for (; bits; bits &= bits - 1) out.push_back(base + std::countr_zero(bits));
+  };
+  add(low_, 0);
+  for (std::size_t w = 0; w < high_.size(); ++w) add(high_[w], 64 * static_cast<int>(w + 1));
+  return out;
+}
+
+std::uint64_t CameraSet::Mask(int num_bits) const {
+  MOCAP_CHECK(num_bits >= 0 && num_bits <= 64, "mask of " << num_bits << " bits");
+  return num_bits == 64 ? low_ : low_ & ((std::uint64_t{1} << num_bits) - 1);
+}
 
 MarkerTrajectories::MarkerTrajectories(std::vector<std::string> marker_names, int num_frames,
                                        double frame_rate_hz)

@@ -1,8 +1,9 @@
 // core/marker_trajectories.h — labelled 3-D marker trajectories: per frame, per marker, explicitly missing or
-// a sample with an optional residual and camera mask (as C3D stores them).
+// a sample with an optional residual and the set of cameras that contributed.
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,11 +12,35 @@
 
 namespace mocap {
 
+// A set of camera indices, for any number of cameras: which cameras contributed to a sample. Cameras 0-63
+// are held inline (no allocation for most rigs), more in a vector.
+class CameraSet {
+ public:
+  CameraSet() = default;
+  CameraSet(std::initializer_list<int> cameras);
+  // Bit i of mask: camera i.
+  static CameraSet FromMask(std::uint64_t mask);
+
+  void Insert(int camera);  // camera >= 0 (std::invalid_argument otherwise).
+  bool Contains(int camera) const;
+  bool Empty() const { return low_ == 0 && high_.empty(); }
+  int Size() const;
+  std::vector<int> Indices() const;  // Ascending.
+  // Cameras 0 .. num_bits - 1 as a mask (num_bits in [0, 64]): what a format with a num_bits-bit mask stores.
+  std::uint64_t Mask(int num_bits) const;
+  bool operator==(const CameraSet& other) const = default;
+
+ private:
+  std::uint64_t low_ = 0;            // Cameras 0-63.
+  std::vector<std::uint64_t> high_;  // Word w: cameras 64 (w + 1) ...; no trailing zero words.
+};
+
 struct MarkerSample {
   Eigen::Vector3d position_in_world{0, 0, 0};  // Metres.
   std::optional<double> residual_m;            // Reconstruction residual, when known.
-  std::optional<std::uint16_t>
-      camera_mask;  // Bit i: camera i contributed (C3D's 7 bits, or more), when known.
+  // The cameras that contributed (indices into the rig's cameras), when known. C3D stores cameras 0-6 only
+  // (core/io/c3d.h); markers.csv stores all (core/io/markers_csv.h).
+  std::optional<CameraSet> cameras;
 };
 
 class MarkerTrajectories {

@@ -86,9 +86,10 @@ void WriteBlobTruth(const fs::path& dir, const SynthesizedTake& st,
     const BlobTruth& b = st.blobs[i];
     std::string markers;
     for (std::size_t k = 0; k < b.points.size(); ++k) markers += (k ? ";" : "") + point_names[b.points[k]];
-    blobs += std::to_string(o.frame) + "," + st.take.cameras[o.camera] + "," + FormatDouble(o.pixel_px.x()) +
-             "," + FormatDouble(o.pixel_px.y()) + "," + BlobKindName(b.kind) + "," + markers + "," +
-             FormatDouble(b.true_pixel_px.x()) + "," + FormatDouble(b.true_pixel_px.y()) + "," +
+    blobs += std::to_string(st.take.observations.FrameOf(i)) + "," + st.take.cameras[o.camera] + "," +
+             FormatDouble(o.pixel_px.x()) + "," + FormatDouble(o.pixel_px.y()) + "," + BlobKindName(b.kind) +
+             "," + markers + "," + FormatDouble(b.true_pixel_px.x()) + "," +
+             FormatDouble(b.true_pixel_px.y()) + "," +
              (b.reflection_id >= 0 ? std::to_string(b.reflection_id) : "") + "\n";
   }
   WriteFileAtomically(dir / "blobs.csv", blobs);
@@ -162,12 +163,12 @@ void RenderImages(const Scenario& s, const CaptureOptions& options, const Camera
   std::mt19937_64 rng = StreamRng(s.seed, stream + "/images");
   const ImageRenderOptions& ro = s.images.render;
   std::vector<int> rendered(rig.NumCameras(), 0);
-  std::size_t i = 0;
   for (int f = 0; f < st.take.num_frames; ++f) {
+    std::size_t i = st.take.observations.FrameBegin(f);
+    const std::size_t frame_end = i + st.take.observations.Frame(f).size();
     for (int c = 0; c < rig.NumCameras(); ++c) {
       std::vector<Disc> discs;
-      for (; i < st.blobs.size() && st.take.observations[i].frame == f && st.take.observations[i].camera == c;
-           ++i) {
+      for (; i < frame_end && st.take.observations[i].camera == c; ++i) {
         const BlobTruth& b = st.blobs[i];
         double d = b.diameter_px;
         if (b.kind == BlobKind::kGhost) d = Uniform(rng, ro.ghost_diameter_min_px, ro.ghost_diameter_max_px);

@@ -70,6 +70,8 @@ void ObservationOptions::Check() const {
   MOCAP_CHECK(reflection_min_frames >= 1 && reflection_min_frames <= reflection_max_frames,
               "reflection frames need 1 <= min <= max");
   MOCAP_CHECK(near_m > 0, "near_m must be positive");
+  MOCAP_CHECK(ghost_diameter_min_px > 0 && ghost_diameter_min_px <= ghost_diameter_max_px,
+              "ghost diameters need 0 < min <= max");
 }
 
 bool SegmentsCloserThan(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
@@ -112,18 +114,18 @@ ObservationSynthesizer::ObservationSynthesizer(const CameraRig& rig, const Obser
       noise_rng_(StreamRng(seed, stream + "/noise")),
       ghost_rng_(StreamRng(seed, stream + "/ghosts")),
       shuffle_rng_(StreamRng(seed, stream + "/shuffle")),
+      diameter_rng_(StreamRng(seed, stream + "/diameters")),
+      seed_(seed),
+      stream_(stream),
       reflections_(rig.NumCameras()) {
   options_.Check();
   rig.Check();
   MOCAP_CHECK(frame_rate_hz > 0, "frame rate must be positive");
   out_.take.frame_rate_hz = frame_rate_hz;
   out_.take.cameras = rig.Names();
+  for (const Camera& c : rig.cameras) out_.take.image_sizes.push_back(ImageSize{c.width_px, c.height_px});
   out_.marker_blobs_per_camera.assign(rig.NumCameras(), 0);
-  for (const Camera& c : rig.cameras) {
-    const double x0 = (-0.5 - c.cx_px) / c.fx_px, x1 = (c.width_px - 0.5 - c.cx_px) / c.fx_px;
-    const double y0 = (-0.5 - c.cy_px) / c.fy_px, y1 = (c.height_px - 0.5 - c.cy_px) / c.fy_px;
-    fov_.push_back({1.2 * x0, 1.2 * x1, 1.2 * y0, 1.2 * y1});
-  }
+  for (const Camera& c : rig.cameras) invertible_.push_back(c.InvertibleRegion());
 }
 
 void ObservationSynthesizer::AddFrame(const std::vector<Eigen::Vector3d>& points,
@@ -160,10 +162,9 @@ void ObservationSynthesizer::AddFrame(const std::vector<Eigen::Vector3d>& points
         ++counts.behind;
         continue;
       }
-      const double x = p_cam.x() / p_cam.z(), y = p_cam.y() / p_cam.z();
-      const auto& fov = fov_[ci];
+      const Eigen::Vector2d xy(p_cam.x() / p_cam.z(), p_cam.y() / p_cam.z());
       const auto pixel = cam.Project(points[i]);
-      if (x < fov[0] || x > fov[1] || y < fov[2] || y > fov[3] || !pixel || !cam.InImage(*pixel)) {
+      if (!invertible_[ci].Contains(xy) || !pixel || !cam.InImage(*pixel)) {
         out_.hidden.push_back({frame, ci, i, HiddenReason::kOutside, -1});
         ++counts.outside;
         continue;
@@ -190,7 +191,7 @@ void ObservationSynthesizer::AddFrame(const std::vector<Eigen::Vector3d>& points
         continue;
       }
       visible.push_back(
-          {i, *pixel, std::max(options_.min_blob_diameter_px, cam.fx_px * diameters_m[i] / p_cam.z())});
+          {i, *pixel, std::max(options_.min_blob_diameter_px, cam.fx_px() * diameters_m[i] / p_cam.z())});
     }
     // Merge blobs closer than their mean diameter (union-find over pairs).
     const int m = static_cast<int>(visible.size());
@@ -257,6 +258,8 @@ void ObservationSynthesizer::AddFrame(const std::vector<Eigen::Vector3d>& points
       blob.kind = BlobKind::kGhost;
       blob.true_pixel_px = {Uniform(ghost_rng_, -0.5, cam.width_px - 0.5),
                             Uniform(ghost_rng_, -0.5, cam.height_px - 0.5)};
+      blob.diameter_px =
+          Uniform(diameter_rng_, options_.ghost_diameter_min_px, options_.ghost_diameter_max_px);
       kept.push_back(blob);
       ++counts.ghosts;
     }
@@ -269,6 +272,10 @@ void ObservationSynthesizer::AddFrame(const std::vector<Eigen::Vector3d>& points
       reflection.frames_left = std::uniform_int_distribution<int>(options_.reflection_min_frames,
                                                                   options_.reflection_max_frames)(ghost_rng_);
       reflection.id = next_reflection_id_++;
+      std::mt19937_64 diameter_rng =
+          StreamRng(seed_, stream_ + "/reflection/" + std::to_string(reflection.id));
+      reflection.diameter_px =
+          Uniform(diameter_rng, options_.ghost_diameter_min_px, options_.ghost_diameter_max_px);
       active.push_back(reflection);
       ++counts.reflections_started;
     }
@@ -277,6 +284,7 @@ void ObservationSynthesizer::AddFrame(const std::vector<Eigen::Vector3d>& points
       blob.kind = BlobKind::kReflection;
       blob.true_pixel_px = reflection.pixel_px;
       blob.reflection_id = reflection.id;
+      blob.diameter_px = reflection.diameter_px;
       kept.push_back(blob);
       ++counts.reflection_blobs;
       --reflection.frames_left;
@@ -285,14 +293,14 @@ void ObservationSynthesizer::AddFrame(const std::vector<Eigen::Vector3d>& points
     std::shuffle(kept.begin(), kept.end(), shuffle_rng_);
     for (BlobTruth& blob : kept) {
       Observation2d o;
-      o.frame = frame;
-      o.camera = ci;
+      o.camera = static_cast<std::uint16_t>(ci);
       o.pixel_px = blob.true_pixel_px;
+      if (blob.diameter_px > 0) o.SetDiameterPx(blob.diameter_px);
       if (options_.noise_px > 0) {
         o.pixel_px.x() += Gaussian(noise_rng_, options_.noise_px);
         o.pixel_px.y() += Gaussian(noise_rng_, options_.noise_px);
       }
-      out_.take.observations.push_back(o);
+      out_.take.observations.Add(frame, o);
       out_.blobs.push_back(std::move(blob));
     }
   }

@@ -5,8 +5,8 @@
 // Per camera and frame, in this order:
 //  1. Projection with the camera's distortion (core/camera.h). A point less than near_m in front of the
 //     camera is dropped as kBehind; one whose pixel is outside the image, or whose undistorted direction lies
-//     more than 20% beyond the image's field of view (where the distortion polynomial can fold back into the
-//     image), as kOutside.
+//     outside the camera's InvertibleRegion() (core/camera.h: the field of view widened by 20%, cut where the
+//     distortion polynomial folds back into the image), as kOutside.
 //  2. Self-occlusion (occlusion = true): the segment from the camera centre to the point passes within an
 //     occluder capsule's radius -> kOccluded, with the occluding segment. A capsule that contains the point
 //     does not occlude it (markers sit on the skin of their own segment's capsule; a marker pushed inside
@@ -21,10 +21,15 @@
 //  6. Ghosts: Poisson(ghost_rate) random false blobs per camera and frame, uniform over the image; and
 //     reflections: Poisson(reflection_rate) new reflections per camera and frame, each at a uniform random
 //     pixel, persisting for a uniform integer number of frames in [reflection_min_frames,
-//     reflection_max_frames], with the centroid noise.
+//     reflection_max_frames], with the centroid noise. Each ghost and reflection has a diameter uniform in
+//     [ghost_diameter_min_px, ghost_diameter_max_px].
+//  Every blob's observation carries its diameter (diameter_px in obs.csv), as blob detection measures it,
+//  without noise; the take carries every camera's image size.
 //  7. The blobs of each camera and frame are shuffled, so the order in obs.csv says nothing about identity.
-// Randomness: four streams per take (see sim/random.h): "<stream>/dropout", "<stream>/noise",
-// "<stream>/ghosts" and "<stream>/shuffle", where <stream> names the take (e.g. "take/walk_fast").
+// Randomness: streams per take (see sim/random.h): "<stream>/dropout", "<stream>/noise", "<stream>/ghosts",
+// "<stream>/shuffle" and "<stream>/diameters" (ghosts), and "<stream>/reflection/<id>" per reflection (its
+// diameter, the stream the image renderer draws it from), where <stream> names the take (e.g.
+// "take/walk_fast").
 #pragma once
 
 #include <array>
@@ -50,6 +55,8 @@ struct ObservationOptions {
   double reflection_rate = 0.0;  // Expected new reflections per camera and frame.
   int reflection_min_frames = 10, reflection_max_frames = 60;
   double near_m = 0.05;
+  // Ghost and reflection blobs get a diameter uniform in [min, max] (the image renderer's defaults).
+  double ghost_diameter_min_px = 3, ghost_diameter_max_px = 8;
   void Check() const;  // Throws std::invalid_argument naming the bad field.
 };
 
@@ -69,8 +76,8 @@ struct BlobTruth {
   BlobKind kind = BlobKind::kMarker;
   std::vector<int> points;  // Point indices that made the blob (empty for ghosts and reflections).
   Eigen::Vector2d true_pixel_px{0, 0};  // Before centroid noise.
-  double diameter_px = 0;               // Image diameter (merged: sqrt of the sum of squares); 0 for ghosts.
-  int reflection_id = -1;               // Per take, for kReflection.
+  double diameter_px = 0;  // Image diameter (merged: sqrt of the sum of squares); ghosts: drawn (step 6).
+  int reflection_id = -1;  // Per take, for kReflection.
 };
 
 struct HiddenTruth {
@@ -114,12 +121,15 @@ class ObservationSynthesizer {
     Eigen::Vector2d pixel_px;
     int frames_left;
     int id;
+    double diameter_px;
   };
   const CameraRig& rig_;
   ObservationOptions options_;
-  std::mt19937_64 dropout_rng_, noise_rng_, ghost_rng_, shuffle_rng_;
+  std::mt19937_64 dropout_rng_, noise_rng_, ghost_rng_, shuffle_rng_, diameter_rng_;
+  std::uint64_t seed_;
+  std::string stream_;
   std::vector<std::vector<Reflection>> reflections_;  // Per camera.
-  std::vector<std::array<double, 4>> fov_;            // Per camera: undistorted x/y bounds, widened by 20%.
+  std::vector<NormalizedRegion> invertible_;          // Per camera: where its distortion is one-to-one.
   int next_reflection_id_ = 0;
   int frame_ = 0;
   SynthesizedTake out_;

@@ -89,12 +89,12 @@ CameraRig GenerateRig(const RigOptions& options, std::uint64_t seed) {
                                                                        Uniform(rng, -1, 1),
                                                                        Uniform(rng, -1, 1));
       c.cam_from_world = LookAt(centre, aim);
-      c.fx_px = Draw(rng, options.fx_px);
-      c.fy_px = c.fx_px * (1 + Uniform(rng, -1, 1) * options.aspect_jitter);
-      c.cx_px = 0.5 * (c.width_px - 1) + Draw(rng, options.principal_offset_px);
-      c.cy_px = 0.5 * (c.height_px - 1) + Draw(rng, options.principal_offset_px);
-      c.distortion = {Draw(rng, options.k1), Draw(rng, options.k2), Draw(rng, options.p1),
-                      Draw(rng, options.p2), Draw(rng, options.k3)};
+      c.fx_px() = Draw(rng, options.fx_px);
+      c.fy_px() = c.fx_px() * (1 + Uniform(rng, -1, 1) * options.aspect_jitter);
+      c.cx_px() = 0.5 * (c.width_px - 1) + Draw(rng, options.principal_offset_px);
+      c.cy_px() = 0.5 * (c.height_px - 1) + Draw(rng, options.principal_offset_px);
+      c.SetDistortion({Draw(rng, options.k1), Draw(rng, options.k2), Draw(rng, options.p1),
+                       Draw(rng, options.p2), Draw(rng, options.k3)});
       rig.cameras.push_back(c);
     }
   }

@@ -465,7 +465,7 @@ class C3dReader {
         MarkerSample sample;
         sample.position_in_world = xyz * to_m;
         sample.residual_m = (word & 0xff) * abs_scale * to_m;
-        sample.camera_mask = static_cast<std::uint16_t>((word >> 8) & 0x7f);
+        sample.cameras = CameraSet::FromMask((word >> 8) & 0x7f);
         file_.points.Set(static_cast<int>(f), static_cast<int>(i), sample);
       }
       for (long long s = 0; s < samples_per_frame; ++s) {
@@ -842,7 +842,7 @@ std::string FormatC3d(const C3dFile& file, const C3dWriteOptions& options) {
           s->residual_m
               ? static_cast<int>(std::clamp(std::round(*s->residual_m / to_m * inverse_scale), 0.0, 255.0))
               : 0;
-      const int mask = s->camera_mask ? (*s->camera_mask & 0x7f) : 0;
+      const int mask = s->cameras ? static_cast<int>(s->cameras->Mask(kC3dCameraMaskBits)) : 0;
       const int word = mask << 8 | residual;
       if (options.integer) {
         for (int k = 0; k < 3; ++k) codec.PutI16(out, static_cast<int>(std::lround(xyz[k] * inverse_scale)));

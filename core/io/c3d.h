@@ -56,6 +56,9 @@
 
 namespace mocap {
 
+// Bits of the camera mask in a point's fourth word: cameras 0-6 (MarkerSample::cameras).
+inline constexpr int kC3dCameraMaskBits = 7;
+
 enum class C3dProcessor { kIntel = 84, kDec = 85, kMips = 86 };
 const char* C3dProcessorName(C3dProcessor processor);  // "Intel", "DEC", "SGI/MIPS".
 
@@ -74,7 +77,7 @@ struct C3dAnalog {
 };
 
 struct C3dFile {
-  MarkerTrajectories points;       // Metres, file axes; residual_m and camera_mask from the fourth word.
+  MarkerTrajectories points;       // Metres, file axes; residual_m and cameras from the fourth word.
   std::string point_units = "mm";  // POINT:UNITS as stored.
   int first_frame = 1;             // Header word 4 (1-based frame number of the first frame).
   C3dAnalog analog;
@@ -100,7 +103,8 @@ struct C3dWriteOptions {
   void Check() const;
 };
 
-// Residuals are rounded to the residual unit (|scale|) and clamped to 255 units; camera masks keep bits 0-6.
+// Residuals are rounded to the residual unit (|scale|) and clamped to 255 units; of the cameras of a sample,
+// the 7-bit mask keeps cameras 0-6 (kC3dCameraMaskBits).
 void WriteC3d(const std::string& path, const C3dFile& file, const C3dWriteOptions& options = {});  // Atomic.
 std::string FormatC3d(const C3dFile& file, const C3dWriteOptions& options = {});
 

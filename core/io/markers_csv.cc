@@ -9,6 +9,7 @@
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
 #include "core/io/number_format.h"
+#include "core/io/text_tokens.h"
 
 namespace mocap {
 
@@ -17,6 +18,31 @@ namespace {
 // Without a given frame count, frames x markers may exceed the rows by this factor (or this floor) only.
 constexpr long long kMaxSamplesPerRow = 64;
 constexpr long long kMaxSamplesWithoutFrameCount = 1 << 20;
+
+// Cameras are indices into a rig; beyond this the field is corrupt (a rig of 65536 cameras is not a rig).
+constexpr long long kMaxCameraIndex = 65535;
+
+CameraSet ParseCameras(const CsvReader& csv, int column) {
+  const std::string_view field = csv.Field(column);
+  CameraSet cameras;
+  if (field == "none") return cameras;
+  for (std::string_view token : SplitAt(field, ';')) {
+    long long camera = 0;
+    if (!ParseInteger(TrimWhitespace(token), 0, kMaxCameraIndex, &camera)) {
+      csv.Fail(column, "expected camera indices in [0, " + std::to_string(kMaxCameraIndex) +
+                           "] separated by ';' or \"none\", found '" + std::string(field) + "'");
+    }
+    cameras.Insert(static_cast<int>(camera));
+  }
+  return cameras;
+}
+
+std::string FormatCameras(const CameraSet& cameras) {
+  if (cameras.Empty()) return "none";
+  std::string out;
+  for (int c : cameras.Indices()) out += (out.empty() ? "" : ";") + std::to_string(c);
+  return out;
+}
 
 }  // namespace
 
@@ -28,6 +54,7 @@ MarkerTrajectories ReadMarkersCsv(const std::string& path, double frame_rate_hz,
   const int c_y = csv.RequireColumn("y_m");
   const int c_z = csv.RequireColumn("z_m");
   const auto c_residual = csv.Column("residual_m");
+  const auto c_cameras = csv.Column("cameras");
   struct Row {
     int frame, marker, line;
     MarkerSample sample;
@@ -55,6 +82,7 @@ MarkerTrajectories ReadMarkersCsv(const std::string& path, double frame_rate_hz,
     row.marker = it->second;
     row.sample.position_in_world = {csv.Double(c_x), csv.Double(c_y), csv.Double(c_z)};
     if (c_residual) row.sample.residual_m = csv.OptionalDouble(*c_residual);
+    if (c_cameras && !csv.IsBlank(*c_cameras)) row.sample.cameras = ParseCameras(csv, *c_cameras);
     max_frame = std::max(max_frame, row.frame);
     rows.push_back(row);
   }
@@ -85,16 +113,16 @@ MarkerTrajectories ReadMarkersCsv(const std::string& path, double frame_rate_hz,
 }
 
 void WriteMarkersCsv(const std::string& path, const MarkerTrajectories& markers) {
-  bool any_residual = false;
-  for (int f = 0; f < markers.NumFrames() && !any_residual; ++f) {
+  bool any_residual = false, any_cameras = false;
+  for (int f = 0; f < markers.NumFrames(); ++f) {
     for (int m = 0; m < markers.NumMarkers(); ++m) {
-      if (markers.At(f, m) && markers.At(f, m)->residual_m) {
-        any_residual = true;
-        break;
-      }
+      if (!markers.At(f, m)) continue;
+      any_residual = any_residual || markers.At(f, m)->residual_m.has_value();
+      any_cameras = any_cameras || markers.At(f, m)->cameras.has_value();
     }
   }
-  std::string text = any_residual ? "frame,marker,x_m,y_m,z_m,residual_m\n" : "frame,marker,x_m,y_m,z_m\n";
+  std::string text = std::string("frame,marker,x_m,y_m,z_m") + (any_residual ? ",residual_m" : "") +
+                     (any_cameras ? ",cameras" : "") + "\n";
   for (int f = 0; f < markers.NumFrames(); ++f) {
     for (int m = 0; m < markers.NumMarkers(); ++m) {
       const auto& s = markers.At(f, m);
@@ -103,6 +131,7 @@ void WriteMarkersCsv(const std::string& path, const MarkerTrajectories& markers)
               FormatDouble(s->position_in_world.x()) + "," + FormatDouble(s->position_in_world.y()) + "," +
               FormatDouble(s->position_in_world.z());
       if (any_residual) text += "," + (s->residual_m ? FormatDouble(*s->residual_m) : std::string());
+      if (any_cameras) text += "," + (s->cameras ? FormatCameras(*s->cameras) : std::string());
       text += "\n";
     }
   }

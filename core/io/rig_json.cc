@@ -1,5 +1,6 @@
 #include "core/io/rig_json.h"
 
+#include <optional>
 #include <set>
 
 #include <Eigen/SVD>
@@ -28,16 +29,20 @@ CameraRig RigFromJson(const nlohmann::json& json, const std::string& source_name
     if (c["image_size_px"].Size() != 2 || camera.width_px <= 0 || camera.height_px <= 0) {
       c["image_size_px"].Fail("expected [width, height], both positive");
     }
-    camera.fx_px = c["fx_px"].Double();
-    camera.fy_px = c["fy_px"].Double();
-    if (camera.fx_px <= 0) c["fx_px"].Fail("focal length must be positive");
-    if (camera.fy_px <= 0) c["fy_px"].Fail("focal length must be positive");
-    camera.cx_px = c["cx_px"].Double();
-    camera.cy_px = c["cy_px"].Double();
+    const std::string model_name = c.StringOr("model", "opencv");
+    const std::optional<CameraModel> model = CameraModelFromName(model_name);
+    if (!model) c["model"].Fail("unknown camera model '" + model_name + "' (known: opencv)");
+    camera.model = *model;
+    camera.fx_px() = c["fx_px"].Double();
+    camera.fy_px() = c["fy_px"].Double();
+    if (camera.fx_px() <= 0) c["fx_px"].Fail("focal length must be positive");
+    if (camera.fy_px() <= 0) c["fy_px"].Fail("focal length must be positive");
+    camera.cx_px() = c["cx_px"].Double();
+    camera.cy_px() = c["cy_px"].Double();
     if (c.Has("distortion")) {
       const JsonCursor d = c["distortion"];
-      camera.distortion = {d.DoubleOr("k1", 0), d.DoubleOr("k2", 0), d.DoubleOr("p1", 0), d.DoubleOr("p2", 0),
-                           d.DoubleOr("k3", 0)};
+      camera.SetDistortion({d.DoubleOr("k1", 0), d.DoubleOr("k2", 0), d.DoubleOr("p1", 0),
+                            d.DoubleOr("p2", 0), d.DoubleOr("k3", 0)});
     }
     const JsonCursor pose = c["cam_from_world"];
     const Eigen::Matrix3d r = pose["R"].Matrix3();
@@ -57,18 +62,15 @@ CameraRig ReadRigJson(const std::string& path) { return RigFromJson(ReadJsonFile
 nlohmann::json RigToJson(const CameraRig& rig) {
   nlohmann::json cameras = nlohmann::json::array();
   for (const Camera& c : rig.cameras) {
+    const Distortion d = c.distortion();
     cameras.push_back({{"name", c.name},
                        {"image_size_px", {c.width_px, c.height_px}},
-                       {"fx_px", c.fx_px},
-                       {"fy_px", c.fy_px},
-                       {"cx_px", c.cx_px},
-                       {"cy_px", c.cy_px},
-                       {"distortion",
-                        {{"k1", c.distortion.k1},
-                         {"k2", c.distortion.k2},
-                         {"p1", c.distortion.p1},
-                         {"p2", c.distortion.p2},
-                         {"k3", c.distortion.k3}}},
+                       {"model", CameraModelName(c.model)},
+                       {"fx_px", c.fx_px()},
+                       {"fy_px", c.fy_px()},
+                       {"cx_px", c.cx_px()},
+                       {"cy_px", c.cy_px()},
+                       {"distortion", {{"k1", d.k1}, {"k2", d.k2}, {"p1", d.p1}, {"p2", d.p2}, {"k3", d.k3}}},
                        {"cam_from_world",
                         {{"R", ToJson(c.cam_from_world.RotationMatrix())},
                          {"t_m", ToJson(c.cam_from_world.translation)}}}});

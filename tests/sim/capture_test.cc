@@ -223,7 +223,8 @@ TEST(Capture, EveryOutputReadsBackWithTheProjectsReaders) {
   for (const char* take : {"calibration/wand", "calibration/lframe", "takes/walk_a", "takes/walk_b"}) {
     const Take t = ReadTake((dir / take).string());
     EXPECT_GT(t.observations.size(), 0u) << take;
-    for (const Observation2d& o : t.observations) ASSERT_TRUE(o.label.empty());
+    for (const Observation2d& o : t.observations) ASSERT_EQ(o.label, Observation2d::kUnlabelled);
+    EXPECT_TRUE(t.labels.empty());
   }
   const fs::path truth = dir / "takes/walk_a/truth";
   const MarkerTrajectories csv = ReadMarkersCsv((truth / "markers.csv").string(), 120);
@@ -407,8 +408,8 @@ TEST(Capture, ImagesShowTheBlobsOfEachCameraFrame) {
   // Each blob of frame 0 is bright in the image; the corner is background.
   const Take take = ReadTake((dir / "takes/still").string());
   int blobs = 0;
-  for (const Observation2d& o : take.observations) {
-    if (o.frame != 0 || o.camera != 0) continue;
+  for (const Observation2d& o : take.observations.Frame(0)) {
+    if (o.camera != 0) continue;
     const int x = static_cast<int>(std::lround(o.pixel_px.x())),
               y = static_cast<int>(std::lround(o.pixel_px.y()));
     EXPECT_GT(image.At(x, y), 100) << x << ", " << y;

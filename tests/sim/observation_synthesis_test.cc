@@ -17,10 +17,10 @@ CameraRig OneCamera() {
   c.name = "cam01";
   c.width_px = 1000;
   c.height_px = 800;
-  c.fx_px = c.fy_px = 800;
-  c.cx_px = 499.5;
-  c.cy_px = 399.5;
-  c.distortion = {-0.08, 0.03, 0.0005, -0.0003, 0};
+  c.fx_px() = c.fy_px() = 800;
+  c.cx_px() = 499.5;
+  c.cy_px() = 399.5;
+  c.SetDistortion({-0.08, 0.03, 0.0005, -0.0003, 0});
   c.cam_from_world = LookAt({0, 1, 5}, {0, 1, 0});
   CameraRig rig;
   rig.cameras.push_back(c);
@@ -56,7 +56,7 @@ TEST(ObservationSynthesis, NoiseFreeBlobsAreTheProjections) {
     ASSERT_EQ(st.blobs[i].points.size(), 1u);
     const Eigen::Vector2d projected = *rig.cameras[0].Project(points[st.blobs[i].points[0]]);
     EXPECT_LT((st.take.observations[i].pixel_px - projected).norm(), kMaxErrorPx);
-    EXPECT_TRUE(st.take.observations[i].label.empty());
+    EXPECT_EQ(st.take.observations[i].label, Observation2d::kUnlabelled);
   }
 }
 
@@ -178,6 +178,56 @@ TEST(ObservationSynthesis, PointsBehindOrOutsideTheImageAreDropped) {
   EXPECT_EQ(st.counts.behind, 1);
   EXPECT_EQ(st.counts.outside, 1);
   EXPECT_EQ(st.take.observations.size(), 1u);
+}
+
+// The simulator records only directions inside the camera's InvertibleRegion (core/camera.h). With k1 = -0.3
+// the region's disc ends at r = sqrt(0.5 / 0.9) = 0.745: the direction (0.7, 0.55) (r = 0.89) lies inside
+// the widened field of view (0.75 x 0.6) and projects into the image, yet is outside the region.
+TEST(ObservationSynthesis, DirectionsOutsideTheInvertibleRegionAreOutside) {
+  CameraRig rig = OneCamera();
+  rig.cameras[0].SetDistortion({-0.3, 0, 0, 0, 0});
+  const Camera& camera = rig.cameras[0];
+  const Rigid3d world_from_cam = camera.cam_from_world.Inverse();
+  const Eigen::Vector3d beyond = world_from_cam * Eigen::Vector3d(0.7 * 4, 0.55 * 4, 4);
+  const Eigen::Vector3d inside = world_from_cam * Eigen::Vector3d(0.3 * 4, 0.2 * 4, 4);
+  ASSERT_TRUE(camera.InImage(*camera.Project(beyond)));
+  ASSERT_FALSE(camera.InvertibleRegion().Contains({0.7, 0.55}));
+  const SynthesizedTake st = Synthesize(rig, {}, 1, {beyond, inside});
+  EXPECT_EQ(st.counts.outside, 1);
+  ASSERT_EQ(st.take.observations.size(), 1u);
+  EXPECT_EQ(st.blobs[0].points, std::vector<int>{1});
+}
+
+// obs.csv's diameter_px and take.json's image_size_px come from here.
+TEST(ObservationSynthesis, EveryBlobCarriesItsDiameterAndTheTakeItsImageSizes) {
+  const CameraRig rig = OneCamera();
+  ObservationOptions options;
+  options.ghost_rate = 0.5;
+  options.reflection_rate = 0.05;
+  const SynthesizedTake st = Synthesize(rig, options, 200, Grid());
+  ASSERT_EQ(st.take.image_sizes.size(), 1u);
+  EXPECT_EQ(st.take.ImageSizeOf(0), (ImageSize{1000, 800}));
+  std::map<int, double> reflection_diameter;
+  int ghosts = 0;
+  for (std::size_t i = 0; i < st.blobs.size(); ++i) {
+    const BlobTruth& b = st.blobs[i];
+    const auto diameter = st.take.observations[i].DiameterPx();
+    ASSERT_TRUE(diameter.has_value()) << i;
+    EXPECT_EQ(*diameter, static_cast<double>(static_cast<float>(b.diameter_px))) << i;
+    if (b.kind == BlobKind::kMarker) {
+      EXPECT_GE(b.diameter_px, options.min_blob_diameter_px);
+    } else if (b.kind == BlobKind::kGhost || b.kind == BlobKind::kReflection) {
+      EXPECT_GE(b.diameter_px, options.ghost_diameter_min_px);
+      EXPECT_LE(b.diameter_px, options.ghost_diameter_max_px);
+      ghosts += b.kind == BlobKind::kGhost;
+    }
+    if (b.kind == BlobKind::kReflection) {
+      const auto [it, added] = reflection_diameter.emplace(b.reflection_id, b.diameter_px);
+      EXPECT_EQ(it->second, b.diameter_px) << "a reflection keeps its size";
+    }
+  }
+  EXPECT_GT(ghosts, 50);
+  EXPECT_GT(reflection_diameter.size(), 3u);
 }
 
 TEST(ObservationSynthesis, BlobsOfACameraFrameAreShuffled) {

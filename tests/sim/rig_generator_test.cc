@@ -17,10 +17,10 @@ TEST(RigGenerator, CamerasOnTwoRingsAimAtTheCentre) {
     // The aim point is on the optical axis: it projects to the principal point, up to distortion (zero on
     // axis).
     const Eigen::Vector2d p = *c.Project(options.aim_point_m);
-    EXPECT_LT((p - Eigen::Vector2d(c.cx_px, c.cy_px)).norm(), 1e-6) << c.name;
-    EXPECT_GE(c.fx_px, 1300);
-    EXPECT_LE(c.fx_px, 1500);
-    EXPECT_LE(c.distortion.k1, -0.02);
+    EXPECT_LT((p - Eigen::Vector2d(c.cx_px(), c.cy_px())).norm(), 1e-6) << c.name;
+    EXPECT_GE(c.fx_px(), 1300);
+    EXPECT_LE(c.fx_px(), 1500);
+    EXPECT_LE(c.distortion().k1, -0.02);
     // Up in the world is up in the image (y down): a point above the aim point has a smaller v.
     EXPECT_LT(c.Project(options.aim_point_m + Eigen::Vector3d(0, 0.5, 0))->y(), p.y());
   }
@@ -31,9 +31,9 @@ TEST(RigGenerator, CamerasOnTwoRingsAimAtTheCentre) {
 
 TEST(RigGenerator, SameSeedSameRig) {
   const CameraRig a = GenerateRig({}, 9), b = GenerateRig({}, 9), c = GenerateRig({}, 10);
-  EXPECT_EQ(a.cameras[4].fx_px, b.cameras[4].fx_px);
+  EXPECT_EQ(a.cameras[4].fx_px(), b.cameras[4].fx_px());
   EXPECT_EQ(a.cameras[4].cam_from_world.translation, b.cameras[4].cam_from_world.translation);
-  EXPECT_NE(a.cameras[4].fx_px, c.cameras[4].fx_px);
+  EXPECT_NE(a.cameras[4].fx_px(), c.cameras[4].fx_px());
 }
 
 TEST(RigGenerator, WarnsAboutACameraInsideTheVolumeLookingAway) {

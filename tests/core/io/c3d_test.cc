@@ -32,7 +32,7 @@ double MaxPointDifferenceM(const MarkerTrajectories& a, const MarkerTrajectories
       max_m = std::max(max_m, (sa->position_in_world - sb->position_in_world).cwiseAbs().maxCoeff());
       if (max_residual_diff_m < 0) continue;
       EXPECT_NEAR(sa->residual_m.value_or(-1), sb->residual_m.value_or(-1), max_residual_diff_m);
-      EXPECT_EQ(sa->camera_mask, sb->camera_mask);
+      EXPECT_EQ(sa->cameras, sb->cameras);
     }
   }
   return max_m;
@@ -58,7 +58,7 @@ TEST(C3d, DecodesSample01Facts) {
   EXPECT_NEAR(rft1->position_in_world.y() * 1e3, 226.833, kPrintedMm);
   EXPECT_NEAR(rft1->position_in_world.z() * 1e3, 37.417, kPrintedMm);
   EXPECT_NEAR(*rft1->residual_m * 1e3, 1.333, kPrintedMm);
-  EXPECT_EQ(*rft1->camera_mask, 62);
+  EXPECT_EQ(rft1->cameras->Mask(7), 62u);
   EXPECT_EQ(file.analog.NumChannels(), 16);
   EXPECT_DOUBLE_EQ(file.analog.rate_hz, 200);
   EXPECT_EQ(file.analog.samples_per_frame, 4);
@@ -201,7 +201,7 @@ TEST(C3d, IntegerFileWrittenAsIntegerKeepsEveryParameterAndValue) {
 TEST(C3d, WritesMarkerTrajectories) {
   MarkerTrajectories markers({"A", "B", "C"}, 4, 120);
   for (int f = 0; f < 4; ++f) {
-    markers.Set(f, 0, {Eigen::Vector3d(0.1 * f, 1.2345678, -0.5), 0.0012, std::uint16_t(5)});
+    markers.Set(f, 0, {Eigen::Vector3d(0.1 * f, 1.2345678, -0.5), 0.0012, CameraSet::FromMask(5)});
     if (f != 2) markers.Set(f, 1, {Eigen::Vector3d(-2.5, 0.001 * f, 3), std::nullopt, std::nullopt});
   }
   const std::string out = (testing::ScratchDir("c3d") / "markers.c3d").string();
@@ -218,9 +218,22 @@ TEST(C3d, WritesMarkerTrajectories) {
   // The residual unit is chosen from the largest residual (1.2 mm / 255, at least 0.01 mm): exact to 0.005
   // mm.
   EXPECT_NEAR(*file.points.At(0, 0)->residual_m, 0.0012, 0.005e-3);
-  EXPECT_EQ(*file.points.At(0, 0)->camera_mask, 5);
+  EXPECT_EQ(*file.points.At(0, 0)->cameras, (CameraSet{0, 2}));
   EXPECT_EQ(*file.points.At(0, 1)->residual_m, 0);  // C3D always stores a residual: unknown becomes 0.
-  EXPECT_EQ(*file.points.At(0, 1)->camera_mask, 0);
+  EXPECT_TRUE(file.points.At(0, 1)->cameras->Empty());
+}
+
+// A 20-camera lab: C3D's 7-bit mask keeps cameras 0-6 of a sample, markers.csv keeps them all
+// (markers_csv_test).
+TEST(C3d, CameraMaskKeepsTheFirstSevenCameras) {
+  MarkerTrajectories markers({"A"}, 1, 100);
+  const CameraSet cameras{0, 3, 6, 7, 12, 19};
+  markers.Set(0, 0, {Eigen::Vector3d(0.1, 0.2, 0.3), 0.001, cameras});
+  const std::string out = (testing::ScratchDir("c3d") / "mask.c3d").string();
+  WriteC3d(out, C3dFromMarkers(markers));
+  const C3dFile file = ReadC3d(out);
+  EXPECT_EQ(*file.points.At(0, 0)->cameras, (CameraSet{0, 3, 6}));
+  EXPECT_EQ(cameras.Mask(kC3dCameraMaskBits), 0b1001001u);
 }
 
 void PutU16(std::string& bytes, std::size_t offset, int value) {

@@ -30,6 +30,36 @@ TEST(MarkersCsv, RoundTripKeepsMissingSamplesAndResiduals) {
   EXPECT_FALSE(back.At(1, 0).has_value());
 }
 
+// A 20-camera lab: every contributing camera is kept (C3D keeps cameras 0-6 only, c3d_test).
+TEST(MarkersCsv, CamerasOfATwentyCameraLabRoundTrip) {
+  MarkerTrajectories markers({"LASI", "RASI"}, 3, 100);
+  markers.Set(0, 0, {{0.1, 0.9, -0.2}, 0.001, CameraSet{0, 3, 6, 7, 12, 19}});
+  markers.Set(1, 0, {{0.1, 0.9, -0.2}, std::nullopt, CameraSet{}});
+  markers.Set(1, 1, {{0.3, 0.9, -0.2}, std::nullopt, std::nullopt});
+  markers.Set(2, 1, {{0.3, 0.9, -0.2}, std::nullopt, CameraSet{70, 1}});
+  const std::string path = (testing::ScratchDir("cameras") / "markers.csv").string();
+  WriteMarkersCsv(path, markers);
+  const std::string text = ReadFileToString(path);
+  EXPECT_THAT(text, HasSubstr("frame,marker,x_m,y_m,z_m,residual_m,cameras\n"));
+  EXPECT_THAT(text, HasSubstr(",0.001,0;3;6;7;12;19\n"));
+  EXPECT_THAT(text, HasSubstr(",,none\n"));
+  const MarkerTrajectories back = ReadMarkersCsv(path, 100, 3);
+  EXPECT_EQ(back.At(0, 0)->cameras, markers.At(0, 0)->cameras);
+  EXPECT_EQ(back.At(0, 0)->cameras->Size(), 6);
+  EXPECT_TRUE(back.At(1, 0)->cameras->Empty());
+  EXPECT_FALSE(back.At(1, 1)->cameras.has_value());
+  EXPECT_EQ(back.At(2, 1)->cameras->Indices(), (std::vector<int>{1, 70}));
+}
+
+TEST(MarkersCsv, FileWithoutCamerasColumnReads) {
+  MarkerTrajectories markers({"A"}, 1, 100);
+  markers.Set(0, 0, {{0.1, 0.9, -0.2}, std::nullopt, std::nullopt});
+  const std::string path = (testing::ScratchDir("plain") / "markers.csv").string();
+  WriteMarkersCsv(path, markers);
+  EXPECT_EQ(ReadFileToString(path), "frame,marker,x_m,y_m,z_m\n0,A,0.1,0.9,-0.2\n");
+  EXPECT_FALSE(ReadMarkersCsv(path, 100).At(0, 0)->cameras.has_value());
+}
+
 std::string ErrorOf(const std::string& text) {
   const std::string path = (testing::ScratchDir("bad") / "markers.csv").string();
   WriteFileAtomically(path, text);
@@ -44,6 +74,13 @@ std::string ErrorOf(const std::string& text) {
 TEST(MarkersCsv, DuplicateSampleNamesLine) {
   EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,2,3\n0,A,1,2,3\n"),
               HasSubstr("markers.csv:line 3: marker 'A' appears twice in frame 0"));
+}
+
+TEST(MarkersCsv, BadCameraListNamesLineAndColumn) {
+  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m,cameras\n0,A,1,2,3,0;x\n"),
+              HasSubstr("line 2, column 'cameras': expected camera indices"));
+  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m,cameras\n0,A,1,2,3,-1\n"), HasSubstr("found '-1'"));
+  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m,cameras\n0,A,1,2,3,1;;2\n"), HasSubstr("found '1;;2'"));
 }
 
 TEST(MarkersCsv, NegativeFrameAndNanAreRejected) {

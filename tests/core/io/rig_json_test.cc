@@ -19,11 +19,11 @@ CameraRig TwoCameras() {
     c.name = "cam0" + std::to_string(i + 1);
     c.width_px = 1920;
     c.height_px = 1080;
-    c.fx_px = 1400.125 + i;
-    c.fy_px = 1401.5;
-    c.cx_px = 959.5;
-    c.cy_px = 539.25;
-    c.distortion = {-0.12, 0.034, 1e-4, -2e-4, 0.001};
+    c.fx_px() = 1400.125 + i;
+    c.fy_px() = 1401.5;
+    c.cx_px() = 959.5;
+    c.cy_px() = 539.25;
+    c.SetDistortion({-0.12, 0.034, 1e-4, -2e-4, 0.001});
     c.cam_from_world =
         Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(0.7 * (i + 1), Eigen::Vector3d(0, 1, 0.2).normalized())),
                 Eigen::Vector3d(0.1 * i, -1.2, 3.7));
@@ -42,7 +42,8 @@ TEST(RigJson, RoundTripIsExactToRotationPrecision) {
     const Camera& a = rig.cameras[i];
     const Camera& b = back.cameras[i];
     EXPECT_EQ(a.name, b.name);
-    EXPECT_EQ(a.Intrinsics(), b.Intrinsics());
+    EXPECT_EQ(a.model, b.model);
+    EXPECT_EQ(a.intrinsics, b.intrinsics);
     EXPECT_EQ(a.width_px, b.width_px);
     // R goes through a 3x3 matrix and re-orthonormalisation: equal to rounding.
     EXPECT_LT((a.cam_from_world.RotationMatrix() - b.cam_from_world.RotationMatrix()).norm(), 1e-15);
@@ -91,6 +92,24 @@ TEST(RigJson, DuplicateCameraNameIsRejected) {
   nlohmann::json json = RigToJson(TwoCameras());
   json["cameras"][1]["name"] = "cam01";
   EXPECT_THAT(ErrorOf(WriteText("rig.json", json.dump())), HasSubstr("used twice"));
+}
+
+TEST(RigJson, WritesTheCameraModel) { EXPECT_EQ(RigToJson(TwoCameras())["cameras"][1]["model"], "opencv"); }
+
+TEST(RigJson, CameraWithoutModelIsOpenCv) {
+  nlohmann::json json = RigToJson(TwoCameras());
+  json["cameras"][0].erase("model");
+  const CameraRig rig = RigFromJson(json, "rig.json");
+  EXPECT_EQ(rig.cameras[0].model, CameraModel::kOpenCv);
+  EXPECT_EQ(rig.cameras[0].intrinsics, TwoCameras().cameras[0].intrinsics);
+}
+
+TEST(RigJson, UnknownModelNamesTheJsonPath) {
+  nlohmann::json json = RigToJson(TwoCameras());
+  json["cameras"][1]["model"] = "kannala-brandt";
+  const std::string message = ErrorOf(WriteText("rig.json", json.dump()));
+  EXPECT_THAT(message, HasSubstr("cameras[1].model"));
+  EXPECT_THAT(message, HasSubstr("unknown camera model 'kannala-brandt'"));
 }
 
 TEST(RigJson, EmptyAndMissingFilesAreErrors) {
