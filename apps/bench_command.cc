@@ -2,8 +2,8 @@
 // plain references, printed as a table (or JSON). Stages register in bench/bench_registry.cc.
 //
 // JSON: {"machine": {"load_average": [1, 5, 15 min], "hardware_threads": n}, "<stage>": [figure, ...]}, each
-// figure {"name", "seconds", "work", "unit", "rate_per_s", "note"} plus, when it was timed against a
-// reference,
+// figure {"name", "seconds", "work", "unit", "rate_per_s", "note"}, the figure's named values (e.g.
+// "bytes_per_observation" in `core`) and, when it was timed against a reference,
 // {"reference", "reference_seconds", "ratio"} (ratio = reference_seconds / seconds).
 #include <cstdio>
 #include <fstream>
@@ -31,12 +31,15 @@ void PrintTable(const std::string& stage, const std::vector<bench::BenchFigure>&
     std::printf("  %-46s %10.4g %14s %10s  %s\n", f.name.c_str(), f.seconds, rate, ratio,
                 f.reference.empty() ? "" : ("vs " + f.reference).c_str());
     if (!f.note.empty()) std::printf("  %-46s %10s %14s %10s  %s\n", "", "", "", "", f.note.c_str());
+    for (const auto& [name, value] : f.values)
+      std::printf("  %-46s %10s %14s %10s  %s = %.6g\n", "", "", "", "", name.c_str(), value);
   }
 }
 
 nlohmann::json ToJson(const bench::BenchFigure& f) {
   nlohmann::json j = {{"name", f.name}, {"seconds", f.seconds},   {"work", f.work},
                       {"unit", f.unit}, {"rate_per_s", f.Rate()}, {"note", f.note}};
+  for (const auto& [name, value] : f.values) j[name] = value;
   if (!f.reference.empty()) {
     j["reference"] = f.reference;
     j["reference_seconds"] = f.reference_seconds;

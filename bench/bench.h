@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,8 @@ struct BenchFigure {
   std::string reference;  // Name of the reference, empty when none.
   double reference_seconds = 0;
   std::string note;  // How it was measured (sizes, scaling, fraction of peak, ...).
+  // Further named figures (e.g. "bytes_per_observation"), keys of the figure in --json.
+  std::map<std::string, double> values = {};
   double Rate() const { return seconds > 0 ? work / seconds : 0; }
   double Ratio() const { return seconds > 0 && reference_seconds > 0 ? reference_seconds / seconds : 0; }
 };
@@ -44,5 +47,6 @@ const std::vector<BenchStage>& BenchStages();
 double BestTimeS(const std::function<void()>& run, int min_runs = 5, double min_seconds = 0.5);
 
 std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& options);  // bench/similarity_bench.cc
+std::vector<BenchFigure> RunCoreBench(const BenchOptions& options);        // bench/core_bench.cc
 
 }  // namespace mocap::bench

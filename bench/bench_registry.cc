@@ -6,6 +6,9 @@ namespace mocap::bench {
 
 const std::vector<BenchStage>& BenchStages() {
   static const std::vector<BenchStage> stages = {
+      {"core",
+       "a 10M-observation take: bytes per observation, obs.csv write and read against memcpy and strtod",
+       RunCoreBench},
       {"similarity", "cost matrices (d^p, d^q) and DTW against plain references", RunSimilarityBench},
   };
   return stages;

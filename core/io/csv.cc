@@ -10,10 +10,14 @@ namespace mocap {
 
 namespace {
 
-std::vector<std::string_view> Split(std::string_view line) {
-  std::vector<std::string_view> fields = SplitAt(line, ',');
-  for (std::string_view& f : fields) f = TrimWhitespace(f);
-  return fields;
+// Trimmed fields of a line into `fields`, reusing its storage (one allocation per file, not per row).
+void Split(std::string_view line, std::vector<std::string_view>* fields) {
+  fields->clear();
+  std::size_t start = 0;
+  for (std::size_t comma; (comma = line.find(',', start)) != std::string_view::npos; start = comma + 1) {
+    fields->push_back(TrimWhitespace(line.substr(start, comma - start)));
+  }
+  fields->push_back(TrimWhitespace(line.substr(start)));
 }
 
 }  // namespace
@@ -52,7 +56,7 @@ bool CsvReader::Next() {
     position_ = end + 1;
     ++line_;
     if (TrimWhitespace(line).empty()) continue;
-    fields_ = Split(line);
+    Split(line, &fields_);
     if (!header_.empty() && fields_.size() != header_.size()) {
       throw Error(
           source_, "line " + std::to_string(line_),

@@ -13,8 +13,22 @@ namespace mocap {
 std::string ReadFileToString(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error(path.string(), "", "is a folder, expected a file");
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw Error(path.string(), "", "cannot open for reading");
+  // One read into a string of the file's size: streaming through a growing buffer and copying it out moves
+  // each byte three times (a 600 MB obs.csv spent more time there than parsing). Files without a size
+  // (pipes, /proc) are streamed.
+  const std::streamoff size = in.tellg();
+  if (size > 0) {
+    std::string text(static_cast<std::size_t>(size), '\0');
+    in.seekg(0);
+    in.read(text.data(), size);
+    if (in.gcount() == size && in.peek() == std::char_traits<char>::eof()) return text;
+    in.clear();
+    in.seekg(0);
+  } else {
+    in.seekg(0);
+  }
   std::ostringstream buffer;
   buffer << in.rdbuf();
   if (in.bad()) throw Error(path.string(), "", "read failed");

@@ -84,10 +84,12 @@ void ReadObservationsCsv(const std::string& path, Take* take) {
   MOCAP_CHECK(take->cameras.size() <= 65536, "take: more than 65536 cameras");
   NameIndex cameras(take->cameras);
   NameIndex labels(take->labels);
+  // Rows in frame order (as WriteTake writes them) go straight into the table; from the first row out of
+  // order on, the frames are kept beside the rows and the rows grouped at the end.
+  ObservationsByFrame in_order;
+  in_order.Reserve(num_rows);
   std::vector<int> frames;
   std::vector<Observation2d> observations;
-  frames.reserve(num_rows);
-  observations.reserve(num_rows);
   while (csv.Next()) {
     Observation2d o;
     const int frame = csv.Int(c_frame);
@@ -118,10 +120,26 @@ void ReadObservationsCsv(const std::string& path, Take* take) {
       }
       o.SetDiameterPx(diameter);
     }
+    if (observations.empty() && frame >= in_order.NumIndexedFrames() - 1) {
+      in_order.Add(frame, o);
+      continue;
+    }
+    if (observations.empty()) {
+      frames.reserve(num_rows);
+      observations.reserve(num_rows);
+      for (int f = 0; f < in_order.NumIndexedFrames(); ++f) {
+        for (const Observation2d& earlier : in_order.Frame(f)) {
+          frames.push_back(f);
+          observations.push_back(earlier);
+        }
+      }
+      in_order = ObservationsByFrame();
+    }
     frames.push_back(frame);
     observations.push_back(o);
   }
-  take->observations = ObservationsByFrame(frames, std::move(observations));
+  take->observations =
+      observations.empty() ? std::move(in_order) : ObservationsByFrame(frames, std::move(observations));
   take->SortObservations();
 }
 
