@@ -43,6 +43,9 @@
 // UNITS; ANALOG:USED, RATE, LABELS, SCALE, OFFSET, GEN_SCALE, UNITS; TRIAL:ACTUAL_START_FIELD/END_FIELD),
 // then the data. Every other parameter is written back unchanged, so a file read and written keeps every
 // parameter.
+//
+// This header is the public entry; the code is in c3d_codec.{h,cc} (number coding, shared helpers),
+// c3d_reader.cc and c3d_writer.cc.
 #pragma once
 
 #include <cstdint>
