@@ -12,6 +12,7 @@
 #include <ceres/sphere_manifold.h>
 #include <opencv2/calib3d.hpp>
 
+#include "core/camera_mapping.h"
 #include "core/error.h"
 #include "core/triangulation.h"
 
@@ -37,18 +38,6 @@ struct Observation {
   bool inlier = true;
 };
 
-struct CameraBlock {
-  std::array<double, kNumIntrinsics> intrinsics{};
-  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // cam_from_world, Eigen order x,y,z,w.
-  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
-  Camera ToCamera(const Camera& like) const {
-    Camera c = like;
-    c.SetIntrinsics(intrinsics);
-    c.cam_from_world = Rigid3d(rotation.normalized(), translation);
-    return c;
-  }
-};
-
 // One Ceres block, so that the wand's frame is one independent set for Schur elimination: marker 0's
 // position in the world (3), then the unit direction from marker 0 towards marker 2 (3, on the sphere).
 struct WandBlock {
@@ -58,6 +47,7 @@ struct WandBlock {
 };
 
 struct WandReprojection {
+  CameraModel model;
   Eigen::Vector2d observed_px;
   double position_m;
   template <typename T>
@@ -67,7 +57,7 @@ struct WandReprojection {
     const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(translation), o(wand), d(wand + 3);
     const Eigen::Matrix<T, 3, 1> point_in_cam = q * (o + d * T(position_m)) + t;
     if (!(point_in_cam.z() > T(1e-6))) return false;
-    const Eigen::Matrix<T, 2, 1> pixel = PixelFromCam(intrinsics, point_in_cam);
+    const Eigen::Matrix<T, 2, 1> pixel = PixelFromCam(model, intrinsics, point_in_cam);
     residual[0] = pixel[0] - T(observed_px.x());
     residual[1] = pixel[1] - T(observed_px.y());
     return true;
@@ -76,14 +66,15 @@ struct WandReprojection {
 
 // The residual of one observation at the current parameters; std::nullopt when the point is behind the
 // camera.
-std::optional<Eigen::Vector2d> Residual(const Observation& o, const std::vector<CameraBlock>& cameras,
+std::optional<Eigen::Vector2d> Residual(const Observation& o, const std::vector<Camera>& cameras,
                                         const std::vector<WandBlock>& wands, const WandGeometry& geometry) {
   Eigen::Vector2d r;
-  const CameraBlock& c = cameras[o.camera];
+  const Camera& c = cameras[o.camera];
   const WandBlock& w = wands[o.frame];
-  const WandReprojection f{o.pixel_px,
+  const WandReprojection f{c.model, o.pixel_px,
                            geometry.marker_positions_m[o.marker] - geometry.marker_positions_m[0]};
-  if (!f(c.intrinsics.data(), c.rotation.coeffs().data(), c.translation.data(), w.pose.data(), r.data()))
+  if (!f(c.intrinsics.data(), c.cam_from_world.rotation.coeffs().data(), c.cam_from_world.translation.data(),
+         w.pose.data(), r.data()))
     return std::nullopt;
   return r;
 }
@@ -137,12 +128,11 @@ std::optional<PairPose> RelativePose(const std::vector<std::array<Eigen::Vector2
   return PairPose{Rigid3d(b_from_a.rotation, b_from_a.translation * (geometry.LengthM() / median)), weight};
 }
 
-std::optional<Eigen::Vector3d> TriangulateMarker(const std::vector<CameraBlock>& cameras,
-                                                 const std::vector<Camera>& models,
+std::optional<Eigen::Vector3d> TriangulateMarker(const std::vector<Camera>& cameras,
                                                  const std::vector<const Observation*>& views) {
   std::vector<TriangulationView> tv;
   for (const Observation* o : views) {
-    const Camera cam = cameras[o->camera].ToCamera(models[o->camera]);
+    const Camera& cam = cameras[o->camera];
     const auto xy = cam.UndistortPixel(o->pixel_px);
     if (xy) tv.push_back({cam.cam_from_world, *xy});
   }
@@ -170,9 +160,9 @@ Camera NominalCamera(const std::string& name, int width_px, int height_px, doubl
   c.name = name;
   c.width_px = width_px;
   c.height_px = height_px;
-  c.fx_px = c.fy_px = 0.5 * width_px / std::tan(0.5 * horizontal_fov_deg * M_PI / 180);
-  c.cx_px = 0.5 * (width_px - 1);
-  c.cy_px = 0.5 * (height_px - 1);
+  c.fx_px() = c.fy_px() = 0.5 * width_px / std::tan(0.5 * horizontal_fov_deg * M_PI / 180);
+  c.cx_px() = 0.5 * (width_px - 1);
+  c.cy_px() = 0.5 * (height_px - 1);
   return c;
 }
 
@@ -190,37 +180,34 @@ std::string WandCalibrationSummary::BriefReport() const {
   return out.str();
 }
 
-WandCalibration CalibrateWithWand(const Take& take, const CameraRig& initial_rig,
+WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initial_rig,
                                   const WandCalibrationOptions& options) {
   options.Check();
   const auto start = Clock::now();
   WandCalibration result;
   WandCalibrationSummary& summary = result.summary;
-  summary.num_frames = take.num_frames;
+  summary.num_frames = wand_take.num_frames;
   const WandGeometry& geometry = options.wand;
 
   // Cameras: the take's, in the rig's order.
-  std::vector<int> take_to_internal(take.cameras.size(), -1);
+  const CameraMapping mapping =
+      MapTakeOntoRig(wand_take.cameras, initial_rig, "wand take", MissingRigCameras::kAllow);
+  std::vector<int> take_to_internal(wand_take.cameras.size(), -1);
   std::vector<Camera> models;
-  for (std::size_t c = 0; c < take.cameras.size(); ++c) {
-    if (!initial_rig.IndexOf(take.cameras[c])) {
-      throw Error("take camera '" + take.cameras[c] + "' is not in the initial rig (" +
-                  std::to_string(initial_rig.NumCameras()) + " cameras)");
-    }
-  }
-  for (const Camera& cam : initial_rig.cameras) {
-    const auto it = std::find(take.cameras.begin(), take.cameras.end(), cam.name);
-    if (it == take.cameras.end()) {
-      summary.warnings.push_back("camera " + cam.name + " is not in the wand take: left out");
+  for (int k = 0; k < initial_rig.NumCameras(); ++k) {
+    const int c = mapping.take_from_rig[k];
+    if (c < 0) {
+      summary.warnings.push_back("camera " + initial_rig.cameras[k].name +
+                                 " is not in the wand take: left out");
       continue;
     }
-    take_to_internal[it - take.cameras.begin()] = static_cast<int>(models.size());
-    models.push_back(cam);
+    take_to_internal[c] = static_cast<int>(models.size());
+    models.push_back(initial_rig.cameras[k]);
   }
   const int num_cameras = static_cast<int>(models.size());
 
   // 1. Detection.
-  const WandSightings detected = DetectWand(take, geometry, options.detection);
+  const WandSightings detected = DetectWand(wand_take, geometry, options.detection);
   summary.detection_seconds = SecondsSince(start);
   std::map<int, std::vector<const WandSighting*>> by_frame;
   for (const WandSighting& s : detected.sightings) by_frame[s.frame].push_back(&s);
@@ -247,7 +234,7 @@ WandCalibration CalibrateWithWand(const Take& take, const CameraRig& initial_rig
   }
   summary.num_wand_frames = static_cast<int>(frame_of_wand.size());
   summary.cameras.resize(num_cameras);
-  for (std::size_t c = 0; c < take.cameras.size(); ++c) {
+  for (std::size_t c = 0; c < wand_take.cameras.size(); ++c) {
     const int k = take_to_internal[c];
     if (k < 0) continue;
     summary.cameras[k].name = models[k].name;
@@ -279,14 +266,15 @@ WandCalibration CalibrateWithWand(const Take& take, const CameraRig& initial_rig
         if (ia != frame.end() && ib != frame.end()) xa.push_back(ia->second), xb.push_back(ib->second);
       }
       if (static_cast<int>(xa.size()) < options.min_shared_frames) continue;
-      const double threshold = options.ransac_threshold_px / models[a].fx_px;
+      const double threshold = options.ransac_threshold_px / models[a].fx_px();
       pairs[a][b] = RelativePose(xa, xb, threshold, geometry);
       if (pairs[a][b]) {
         pairs[b][a] = PairPose{pairs[a][b]->b_from_a.Inverse(), pairs[a][b]->weight};
       }
     }
   }
-  std::vector<CameraBlock> cameras(num_cameras);
+  std::vector<Camera> cameras = models;  // Initial intrinsics; poses chained below.
+  for (Camera& c : cameras) c.cam_from_world = Rigid3d();
   std::vector<bool> placed(num_cameras, false);
   placed[0] = true;
   for (int added = 1; added < num_cameras; ++added) {
@@ -306,13 +294,9 @@ WandCalibration CalibrateWithWand(const Take& take, const CameraRig& initial_rig
                   std::to_string(options.min_shared_frames) + " wand frames (or no consistent pose) with " +
                   models[0].name + "'s group");
     }
-    const Rigid3d a_from_world(cameras[best_from].rotation, cameras[best_from].translation);
-    const Rigid3d b_from_world = pairs[best_from][best_to]->b_from_a * a_from_world;
-    cameras[best_to].rotation = b_from_world.rotation;
-    cameras[best_to].translation = b_from_world.translation;
+    cameras[best_to].cam_from_world = pairs[best_from][best_to]->b_from_a * cameras[best_from].cam_from_world;
     placed[best_to] = true;
   }
-  for (int k = 0; k < num_cameras; ++k) cameras[k].intrinsics = models[k].Intrinsics();
 
   // Initial wand poses: its ends triangulated with the chained poses.
   std::vector<std::vector<const Observation*>> by_wand_marker(3 * summary.num_wand_frames);
@@ -320,8 +304,8 @@ WandCalibration CalibrateWithWand(const Take& take, const CameraRig& initial_rig
   std::vector<WandBlock> wands(summary.num_wand_frames);
   std::vector<bool> wand_ok(summary.num_wand_frames, false);
   for (int w = 0; w < summary.num_wand_frames; ++w) {
-    const auto x0 = TriangulateMarker(cameras, models, by_wand_marker[3 * w]);
-    const auto x2 = TriangulateMarker(cameras, models, by_wand_marker[3 * w + 2]);
+    const auto x0 = TriangulateMarker(cameras, by_wand_marker[3 * w]);
+    const auto x2 = TriangulateMarker(cameras, by_wand_marker[3 * w + 2]);
     if (!x0 || !x2 || (*x2 - *x0).norm() < 1e-6) continue;
     wands[w].origin() = *x0;
     wands[w].direction() = (*x2 - *x0).normalized();
@@ -337,6 +321,8 @@ WandCalibration CalibrateWithWand(const Take& take, const CameraRig& initial_rig
   if (options.fix_radial) fixed_intrinsics.insert(fixed_intrinsics.end(), {4, 5});
   if (options.fix_tangential) fixed_intrinsics.insert(fixed_intrinsics.end(), {6, 7});
   if (options.fix_radial || !options.refine_k3) fixed_intrinsics.push_back(8);
+  // The layout is the OpenCV model's (core/camera.h); entries past the model's count stay zero.
+  for (int i = NumIntrinsics(CameraModel::kOpenCv); i < kMaxNumIntrinsics; ++i) fixed_intrinsics.push_back(i);
   std::vector<double> thresholds = options.outlier_thresholds_px;
   thresholds.push_back(0);  // The final round's, from the robust sigma.
   for (std::size_t round = 0; round < thresholds.size(); ++round) {
@@ -356,8 +342,8 @@ WandCalibration CalibrateWithWand(const Take& take, const CameraRig& initial_rig
     ceres::EigenQuaternionManifold quaternion;
     ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::SphereManifold<3>> wand_manifold;
     std::optional<ceres::SubsetManifold> subset;
-    if (!fixed_intrinsics.empty() && fixed_intrinsics.size() < kNumIntrinsics)
-      subset.emplace(kNumIntrinsics, fixed_intrinsics);
+    if (!fixed_intrinsics.empty() && fixed_intrinsics.size() < kMaxNumIntrinsics)
+      subset.emplace(kMaxNumIntrinsics, fixed_intrinsics);
     ceres::Problem::Options problem_options;
     problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -368,13 +354,13 @@ WandCalibration CalibrateWithWand(const Take& take, const CameraRig& initial_rig
       if (!o.inlier) continue;
       if (!Residual(o, cameras, wands, geometry))
         continue;  // Behind the camera at the start: not this round.
-      CameraBlock& c = cameras[o.camera];
+      Camera& c = cameras[o.camera];
       WandBlock& w = wands[o.frame];
-      auto* cost =
-          new ceres::AutoDiffCostFunction<WandReprojection, 2, kNumIntrinsics, 4, 3, 6>(new WandReprojection{
-              o.pixel_px, geometry.marker_positions_m[o.marker] - geometry.marker_positions_m[0]});
-      problem.AddResidualBlock(cost, &loss, c.intrinsics.data(), c.rotation.coeffs().data(),
-                               c.translation.data(), w.pose.data());
+      auto* cost = new ceres::AutoDiffCostFunction<WandReprojection, 2, kMaxNumIntrinsics, 4, 3, 6>(
+          new WandReprojection{c.model, o.pixel_px,
+                               geometry.marker_positions_m[o.marker] - geometry.marker_positions_m[0]});
+      problem.AddResidualBlock(cost, &loss, c.intrinsics.data(), c.cam_from_world.rotation.coeffs().data(),
+                               c.cam_from_world.translation.data(), w.pose.data());
       camera_used[o.camera] = true;
       wand_used[o.frame] = true;
       ++residuals;
@@ -382,18 +368,19 @@ WandCalibration CalibrateWithWand(const Take& take, const CameraRig& initial_rig
     ceres::ParameterBlockOrdering* ordering = new ceres::ParameterBlockOrdering;
     for (int k = 0; k < num_cameras; ++k) {
       if (!camera_used[k]) continue;
-      CameraBlock& c = cameras[k];
-      problem.SetManifold(c.rotation.coeffs().data(), &quaternion);
-      if (fixed_intrinsics.size() >= kNumIntrinsics) {
+      Camera& c = cameras[k];
+      problem.SetManifold(c.cam_from_world.rotation.coeffs().data(), &quaternion);
+      if (fixed_intrinsics.size() >= kMaxNumIntrinsics) {
         problem.SetParameterBlockConstant(c.intrinsics.data());
       } else if (subset) {
         problem.SetManifold(c.intrinsics.data(), &*subset);
       }
       if (k == 0) {
-        problem.SetParameterBlockConstant(c.rotation.coeffs().data());
-        problem.SetParameterBlockConstant(c.translation.data());
+        problem.SetParameterBlockConstant(c.cam_from_world.rotation.coeffs().data());
+        problem.SetParameterBlockConstant(c.cam_from_world.translation.data());
       }
-      for (double* block : {c.intrinsics.data(), c.rotation.coeffs().data(), c.translation.data()})
+      for (double* block : {c.intrinsics.data(), c.cam_from_world.rotation.coeffs().data(),
+                            c.cam_from_world.translation.data()})
         ordering->AddElementToGroup(block, 1);
     }
     for (int w = 0; w < summary.num_wand_frames; ++w) {
@@ -466,7 +453,8 @@ WandCalibration CalibrateWithWand(const Take& take, const CameraRig& initial_rig
       summary.warnings.push_back(f.name + ": the wand covered " +
                                  std::to_string(static_cast<int>(16 * f.coverage)) + " of 16 image cells");
   }
-  for (int k = 0; k < num_cameras; ++k) result.rig.cameras.push_back(cameras[k].ToCamera(models[k]));
+  for (Camera& c : cameras) c.cam_from_world.rotation.normalize();
+  result.rig.cameras = cameras;
   // Wand length, end to end, triangulated from the inlier views with the final rig.
   std::vector<double> lengths;
   for (int w = 0; w < summary.num_wand_frames; ++w) {
@@ -476,8 +464,7 @@ WandCalibration CalibrateWithWand(const Take& take, const CameraRig& initial_rig
     for (const Observation* o : by_wand_marker[3 * w + 2])
       if (o->inlier) views[2].push_back(o);
     if (views[0].size() < 2 || views[2].size() < 2) continue;
-    const auto x0 = TriangulateMarker(cameras, models, views[0]),
-               x2 = TriangulateMarker(cameras, models, views[2]);
+    const auto x0 = TriangulateMarker(cameras, views[0]), x2 = TriangulateMarker(cameras, views[2]);
     if (x0 && x2) lengths.push_back((*x2 - *x0).norm());
   }
   if (!lengths.empty()) {

@@ -76,30 +76,31 @@ WandSightings DetectWand(const Take& take, const WandGeometry& wand, const WandD
   out.not_found.assign(num_cameras, 0);
   out.ambiguous.assign(num_cameras, 0);
   std::vector<Eigen::Vector2d> blobs;
-  const std::vector<Observation2d>& obs = take.observations;
-  for (std::size_t begin = 0; begin < obs.size();) {
-    std::size_t end = begin;
-    while (end < obs.size() && obs[end].frame == obs[begin].frame && obs[end].camera == obs[begin].camera)
-      ++end;
-    blobs.clear();
-    for (std::size_t i = begin; i < end; ++i) blobs.push_back(obs[i].pixel_px);
-    const int camera = obs[begin].camera;
-    const WandInImage found = FindWandInImage(blobs, wand, options);
-    switch (found.status) {
-      case WandImageStatus::kFound:
-        ++out.found[camera];
-        out.sightings.push_back({obs[begin].frame,
-                                 camera,
-                                 {blobs[found.blobs[0]], blobs[found.blobs[1]], blobs[found.blobs[2]]}});
-        break;
-      case WandImageStatus::kNotFound:
-        ++out.not_found[camera];
-        break;
-      case WandImageStatus::kAmbiguous:
-        ++out.ambiguous[camera];
-        break;
+  for (int frame = 0; frame < take.observations.NumIndexedFrames(); ++frame) {
+    const std::span<const Observation2d> obs = take.observations.Frame(frame);
+    // Within a frame the blobs are sorted by camera: one image after the other.
+    for (std::size_t begin = 0; begin < obs.size();) {
+      std::size_t end = begin;
+      while (end < obs.size() && obs[end].camera == obs[begin].camera) ++end;
+      blobs.clear();
+      for (std::size_t i = begin; i < end; ++i) blobs.push_back(obs[i].pixel_px);
+      const int camera = obs[begin].camera;
+      const WandInImage found = FindWandInImage(blobs, wand, options);
+      switch (found.status) {
+        case WandImageStatus::kFound:
+          ++out.found[camera];
+          out.sightings.push_back(
+              {frame, camera, {blobs[found.blobs[0]], blobs[found.blobs[1]], blobs[found.blobs[2]]}});
+          break;
+        case WandImageStatus::kNotFound:
+          ++out.not_found[camera];
+          break;
+        case WandImageStatus::kAmbiguous:
+          ++out.ambiguous[camera];
+          break;
+      }
+      begin = end;
     }
-    begin = end;
   }
   return out;
 }

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/camera_mapping.h"
 #include "core/error.h"
 #include "core/triangulation.h"
 
@@ -102,25 +103,19 @@ WorldFrame WorldFrameFromLFrame(const CameraRig& rig, const Take& take, const Wo
   WorldFrame out;
   WorldFrameSummary& summary = out.summary;
   summary.num_frames = take.num_frames;
-  std::vector<int> take_to_rig(take.cameras.size());
-  for (std::size_t c = 0; c < take.cameras.size(); ++c) {
-    const auto k = rig.IndexOf(take.cameras[c]);
-    if (!k) throw Error("L-frame take camera '" + take.cameras[c] + "' is not in the rig");
-    take_to_rig[c] = *k;
-  }
+  const CameraMapping mapping = MapTakeOntoRig(take.cameras, rig, "L-frame take", MissingRigCameras::kAllow);
   // Static points of every frame, clustered over the take.
   std::vector<Cluster> clusters;
-  const std::vector<Observation2d>& obs = take.observations;
-  for (std::size_t begin = 0; begin < obs.size();) {
-    std::size_t end = begin;
-    while (end < obs.size() && obs[end].frame == obs[begin].frame) ++end;
+  int frames_with_blobs = 0;
+  for (int frame = 0; frame < take.observations.NumIndexedFrames(); ++frame) {
+    const std::span<const Observation2d> obs = take.observations.Frame(frame);
+    if (obs.empty()) continue;
+    ++frames_with_blobs;
     std::vector<std::vector<Blob>> blobs(rig.NumCameras());
-    for (std::size_t i = begin; i < end; ++i) {
-      const int k = take_to_rig[obs[i].camera];
-      if (const auto xy = rig.cameras[k].UndistortPixel(obs[i].pixel_px))
-        blobs[k].push_back({obs[i].pixel_px, *xy});
+    for (const Observation2d& o : obs) {
+      const int k = mapping.rig_from_take[o.camera];
+      if (const auto xy = rig.cameras[k].UndistortPixel(o.pixel_px)) blobs[k].push_back({o.pixel_px, *xy});
     }
-    const int frame = obs[begin].frame;
     for (const Eigen::Vector3d& p : FramePoints(rig, blobs, options)) {
       auto it = std::find_if(clusters.begin(), clusters.end(), [&](const Cluster& c) {
         return (c.Mean() - p).norm() < options.cluster_radius_m;
@@ -130,11 +125,6 @@ WorldFrame WorldFrameFromLFrame(const CameraRig& rig, const Take& take, const Wo
       ++it->count;
       if (it->last_frame != frame) ++it->frames, it->last_frame = frame;
     }
-    begin = end;
-  }
-  int frames_with_blobs = 0;
-  for (std::size_t i = 0; i < obs.size(); ++i) {
-    if (i == 0 || obs[i].frame != obs[i - 1].frame) ++frames_with_blobs;
   }
   std::vector<Eigen::Vector3d> candidates;
   for (const Cluster& c : clusters) {
@@ -171,7 +161,8 @@ WorldFrame WorldFrameFromLFrame(const CameraRig& rig, const Take& take, const Wo
     if (depth == m) {
       for (int i = 0; i < m; ++i) measured.col(i) = candidates[choice[i]];
       const Eigen::MatrixXd t = Eigen::umeyama(world, measured, false);
-      const Eigen::MatrixXd fitted = (t.topLeftCorner(3, 3) * world).colwise() + t.topRightCorner(3, 1).col(0);
+      const Eigen::MatrixXd fitted =
+          (t.topLeftCorner(3, 3) * world).colwise() + t.topRightCorner(3, 1).col(0);
       const double rms = std::sqrt((fitted - measured).colwise().squaredNorm().mean());
       if (rms < best_rms) best_rms = rms, best_rig_from_world = t, best_choice = choice;
       return;

@@ -32,10 +32,10 @@ TEST(WandCalibration, NoiseFreeWaveGivesTheTrueRigToMachinePrecision) {
     const Camera& want = session.rig.cameras[k];
     EXPECT_LT((got.CentreInWorld() - want.CentreInWorld()).norm(), kMaxCentreErrorM) << got.name;
     EXPECT_LT(AngleDeg(got.cam_from_world.rotation, want.cam_from_world.rotation), kMaxRotationErrorDeg);
-    EXPECT_LT(std::abs(got.fx_px / want.fx_px - 1), kMaxFocalErrorRel);
-    EXPECT_LT(std::abs(got.fy_px / want.fy_px - 1), kMaxFocalErrorRel);
-    EXPECT_LT(std::abs(got.distortion.k1 - want.distortion.k1), kMaxDistortionError);
-    EXPECT_LT(std::abs(got.distortion.k2 - want.distortion.k2), kMaxDistortionError);
+    EXPECT_LT(std::abs(got.fx_px() / want.fx_px() - 1), kMaxFocalErrorRel);
+    EXPECT_LT(std::abs(got.fy_px() / want.fy_px() - 1), kMaxFocalErrorRel);
+    EXPECT_LT(std::abs(got.distortion().k1 - want.distortion().k1), kMaxDistortionError);
+    EXPECT_LT(std::abs(got.distortion().k2 - want.distortion().k2), kMaxDistortionError);
   }
   EXPECT_LT(calibration.summary.rms_reprojection_px, 1e-8);
 }
@@ -73,10 +73,11 @@ TEST(WandCalibration, CamerasThatShareNoFramesAreNamed) {
   sim::SimulatedSession session = WandSession({.num_cameras = 4, .wand_frames = 120, .noise_px = 0});
   // cam03 and cam04 see the wand only in frames the first two never see it in.
   Take& take = session.wand->observed.take;
-  std::vector<Observation2d> kept;
-  for (const Observation2d& o : take.observations) {
-    const bool early = o.frame < 60;
-    if ((o.camera < 2) == early) kept.push_back(o);
+  ObservationsByFrame kept;
+  for (int frame = 0; frame < take.observations.NumIndexedFrames(); ++frame) {
+    for (const Observation2d& o : take.observations.Frame(frame)) {
+      if ((o.camera < 2) == (frame < 60)) kept.Add(frame, o);
+    }
   }
   take.observations = kept;
   const WandCalibration calibration =

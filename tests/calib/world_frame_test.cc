@@ -51,7 +51,7 @@ TEST(WorldFrame, TrueRigInAnotherFrameComesBackToTheWorld) {
 TEST(WorldFrame, NoLFrameInViewFailsWithAMessage) {
   const sim::SimulatedSession session = LFrameSession(0.2, 0.02, 0);
   Take empty = session.lframe->observed.take;
-  empty.observations.clear();
+  empty.observations = {};
   const WorldFrame frame = WorldFrameFromLFrame(session.rig, empty, WorldFrameOptions{});
   EXPECT_FALSE(frame.summary.IsUsable());
   EXPECT_NE(frame.summary.message.find("found 0 static points"), std::string::npos) << frame.summary.message;

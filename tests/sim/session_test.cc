@@ -240,7 +240,7 @@ TEST(Session, InMemorySessionIsWhatTheFilesHold) {
   const Take& in_memory = walk.capture.observed.take;
   ASSERT_EQ(take.observations.size(), in_memory.observations.size());
   for (std::size_t i = 0; i < take.observations.size(); ++i) {
-    ASSERT_EQ(take.observations[i].frame, in_memory.observations[i].frame);
+    ASSERT_EQ(take.observations.FrameOf(i), in_memory.observations.FrameOf(i));
     ASSERT_EQ(take.observations[i].pixel_px, in_memory.observations[i].pixel_px);  // Shortest round trip.
   }
   const json report = ReadJsonFile((dir / "report.json").string());
@@ -258,7 +258,8 @@ TEST(Session, EveryOutputReadsBackWithTheProjectsReaders) {
   for (const char* take : {"calibration/wand", "calibration/lframe", "takes/walk_a", "takes/walk_b"}) {
     const Take t = ReadTake((dir / take).string());
     EXPECT_GT(t.observations.size(), 0u) << take;
-    for (const Observation2d& o : t.observations) ASSERT_TRUE(o.label.empty());
+    for (const Observation2d& o : t.observations) ASSERT_EQ(o.label, Observation2d::kUnlabelled);
+    EXPECT_TRUE(t.labels.empty());
   }
   const fs::path truth = dir / "takes/walk_a/truth";
   const MarkerTrajectories csv = ReadMarkersCsv((truth / "markers.csv").string(), 120);
@@ -443,8 +444,8 @@ TEST(Session, ImagesShowTheBlobsOfEachCameraFrame) {
   // Each blob of frame 0 is bright in the image; the corner is background.
   const Take take = ReadTake((dir / "takes/still").string());
   int blobs = 0;
-  for (const Observation2d& o : take.observations) {
-    if (o.frame != 0 || o.camera != 0) continue;
+  for (const Observation2d& o : take.observations.Frame(0)) {
+    if (o.camera != 0) continue;
     const int x = static_cast<int>(std::lround(o.pixel_px.x())),
               y = static_cast<int>(std::lround(o.pixel_px.y()));
     EXPECT_GT(image.At(x, y), 100) << x << ", " << y;

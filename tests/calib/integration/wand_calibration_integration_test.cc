@@ -43,8 +43,8 @@ TEST(WandCalibration, DefaultScenarioMatchesTheTruthWithoutAlignment) {
     EXPECT_LT(testing::AngleDeg(got.cam_from_world.rotation, want.cam_from_world.rotation),
               kMaxRotationErrorDeg)
         << got.name;
-    EXPECT_LT(std::abs(got.fx_px / want.fx_px - 1), kMaxFocalErrorRel) << got.name;
-    EXPECT_LT(std::abs(got.fy_px / want.fy_px - 1), kMaxFocalErrorRel) << got.name;
+    EXPECT_LT(std::abs(got.fx_px() / want.fx_px() - 1), kMaxFocalErrorRel) << got.name;
+    EXPECT_LT(std::abs(got.fy_px() / want.fy_px() - 1), kMaxFocalErrorRel) << got.name;
   }
   const double n = 2.0 * s.num_observations, p = s.num_parameters;
   const double expected_rms_per_axis_px = kNoisePx * std::sqrt(1 - p / n);
