@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "core/error.h"
+#include "core/units.h"
 #include "core/forward_kinematics.h"
 #include "sim/procedural_motions.h"
 
@@ -12,7 +13,6 @@ namespace mocap::sim {
 
 namespace {
 constexpr double kPi = std::numbers::pi;
-constexpr double kRadPerDeg = kPi / 180.0;
 }  // namespace
 
 void TimeWarpOptions::Check() const {

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/error.h"
+#include "core/units.h"
 #include "core/forward_kinematics.h"
 
 namespace mocap::sim {
@@ -13,7 +14,6 @@ namespace mocap::sim {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kRadPerDeg = kPi / 180.0;
 
 Eigen::Quaterniond Rx(double deg) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kRadPerDeg, Eigen::Vector3d::UnitX()));

@@ -9,12 +9,11 @@
 #include "core/error.h"
 #include "core/io/file_util.h"
 #include "core/io/text_tokens.h"
+#include "core/units.h"
 
 namespace mocap {
 
 namespace {
-
-constexpr double kDegToRad = M_PI / 180.0;
 
 std::string Lower(std::string_view s) {
   std::string out(s);
@@ -133,7 +132,7 @@ class AsfParser {
   Eigen::Vector3d Vector3(const AcclaimLine& line, std::size_t first) const {
     return {Number(line, first), Number(line, first + 1), Number(line, first + 2)};
   }
-  double Angle(double value) const { return degrees_ ? value * kDegToRad : value; }
+  double Angle(double value) const { return degrees_ ? DegToRad(value) : value; }
   // Rotation from three angles about the axes of `order` (e.g. "XYZ"), the first applied first.
   Eigen::Quaterniond OrderedRotation(const AcclaimLine& line, const std::string& order_token,
                                      const Eigen::Vector3d& angles) const {
@@ -468,7 +467,7 @@ MotionFile ParseAmc(const Skeleton& s, KinematicModel model, const std::string& 
         fail(line, "bad number '" + line.tokens[k + 1] + "'");
       }
     }
-    const auto angle = [&](double v) { return degrees ? v * kDegToRad : v; };
+    const auto angle = [&](double v) { return degrees ? DegToRad(v) : v; };
     const std::string key = Lower(head);
     if (key == "root") {
       if (seen[0]) fail(line, "root given twice in frame " + std::to_string(frame_number));

@@ -9,13 +9,12 @@
 #include "core/io/file_util.h"
 #include "core/io/number_format.h"
 #include "core/io/text_tokens.h"
+#include "core/units.h"
 
 namespace mocap {
 
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
-constexpr double kRadToDeg = 180.0 / M_PI;
 // Deeper hierarchies are errors: the parser recurses per level, and real skeletons are a few dozen deep.
 constexpr int kMaxJointDepth = 1000;
 
@@ -107,13 +106,13 @@ class BvhParser {
               position.z() = v;
               break;
             case Channel::kXrot:
-              q = q * Eigen::AngleAxisd(v * kDegToRad, Eigen::Vector3d::UnitX());
+              q = q * Eigen::AngleAxisd(DegToRad(v), Eigen::Vector3d::UnitX());
               break;
             case Channel::kYrot:
-              q = q * Eigen::AngleAxisd(v * kDegToRad, Eigen::Vector3d::UnitY());
+              q = q * Eigen::AngleAxisd(DegToRad(v), Eigen::Vector3d::UnitY());
               break;
             case Channel::kZrot:
-              q = q * Eigen::AngleAxisd(v * kDegToRad, Eigen::Vector3d::UnitZ());
+              q = q * Eigen::AngleAxisd(DegToRad(v), Eigen::Vector3d::UnitZ());
               break;
           }
         }
@@ -344,7 +343,7 @@ std::string FormatBvh(const KinematicModel& model, const Motion& motion, const B
     out << FormatDouble(root.x()) << ' ' << FormatDouble(root.y()) << ' ' << FormatDouble(root.z());
     for (int j : order) {
       const Eigen::Vector3d zyx =
-          EulerZyx(model.joint(j).rest_rotation * motion.LocalRotation(f, j)) * kRadToDeg;
+          EulerZyx(model.joint(j).rest_rotation * motion.LocalRotation(f, j)) / kRadPerDeg;
       out << ' ' << FormatDouble(zyx[0]) << ' ' << FormatDouble(zyx[1]) << ' ' << FormatDouble(zyx[2]);
     }
     out << '\n';

@@ -10,20 +10,9 @@
 #include "core/io/file_util.h"
 #include "core/io/number_format.h"
 #include "core/io/text_tokens.h"
+#include "core/units.h"
 
 namespace mocap {
-
-namespace {
-
-std::optional<double> UnitToMetres(const std::string& units) {
-  static const std::map<std::string, double> kUnits = {{"mm", 1e-3}, {"cm", 1e-2},   {"dm", 0.1},
-                                                       {"m", 1},     {"in", 0.0254}, {"ft", 0.3048}};
-  const auto it = kUnits.find(units);
-  if (it == kUnits.end()) return std::nullopt;
-  return it->second;
-}
-
-}  // namespace
 
 TrcFile ParseTrc(const std::string& source, const std::string& text) {
   const std::vector<TextLine> lines = SplitLines(text);
@@ -60,7 +49,7 @@ TrcFile ParseTrc(const std::string& source, const std::string& text) {
     fail(3, "bad NumMarkers '" + value("NumMarkers") + "'");
   }
   file.units = value("Units");
-  const auto to_m = UnitToMetres(file.units);
+  const auto to_m = MetresPerUnit(file.units);
   if (!to_m) fail(3, "unknown Units '" + file.units + "' (expected mm, cm, dm, m, in or ft)");
 
   // Marker names: line 4 after Frame# and Time.
@@ -164,7 +153,7 @@ TrcFile ReadTrc(const std::string& path) { return ParseTrc(path, ReadFileToStrin
 
 std::string FormatTrc(const std::string& file_name, const MarkerTrajectories& markers,
                       const TrcWriteOptions& options) {
-  const auto to_m = UnitToMetres(options.units);
+  const auto to_m = MetresPerUnit(options.units);
   MOCAP_CHECK(to_m.has_value(),
               "TrcWriteOptions::units must be mm, cm, dm, m, in or ft, got '" << options.units << "'");
   const double rate = markers.FrameRateHz();
