@@ -104,9 +104,11 @@ mocap_tests(ik mocap_ik mocap_sim)
 mocap_tests(similarity mocap_similarity mocap_sim)
 mocap_tests(sim mocap_sim)
 mocap_tests(apps mocap_core)
-# The command tests (tests/apps) run the built binary.
+# The command tests (tests/apps) run the built binary, and call the exception-to-exit-code mapping directly.
 if(TARGET apps_tests)
   add_dependencies(apps_tests mocap)
+  target_sources(apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/exit_status.cc)
+  target_link_libraries(apps_tests PRIVATE CLI11::CLI11)
 endif()
 
 # The layering rule of the guide, checked with the tests.

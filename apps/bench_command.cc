@@ -92,7 +92,7 @@ Command BenchCommand() {
                   PrintTable(s.name, figures);
                 }
               }
-              if (!found) throw std::invalid_argument("unknown bench stage '" + *stage + "'");
+              if (!found) throw UsageError("unknown bench stage '" + *stage + "'");
               if (*json) std::cout << out.dump(2) << "\n";
               return kExitSuccess;
             };

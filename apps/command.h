@@ -7,18 +7,15 @@
 
 #include <CLI/CLI.hpp>
 
-namespace mocap::apps {
+#include "apps/exit_status.h"
 
-// Exit codes (guide, section 5).
-inline constexpr int kExitSuccess = 0;
-inline constexpr int kExitFailure = 1;  // Bad input file, or a stage that could not produce a usable result.
-inline constexpr int kExitUsage = 2;
+namespace mocap::apps {
 
 struct Command {
   const char* name;
   const char* summary;
   // Adds the command's options to `app` and returns the action to run once parsing succeeded. The action
-  // returns an exit code; it may throw mocap::Error (exit 1) or std::invalid_argument (exit 2).
+  // returns an exit code; it may throw (apps/exit_status.h maps the exception to a message and exit code).
   std::function<std::function<int()>(CLI::App& app)> setup;
 };
 

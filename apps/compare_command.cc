@@ -85,17 +85,8 @@ int RunCompare(const CompareArgs& args) {
   const MotionFile fb = ReadMotionFile(args.b, args.skeleton_b);
   if (fa.motion.NumFrames() == 0) throw Error(args.a, "", "empty motion (no frames)");
   if (fb.motion.NumFrames() == 0) throw Error(args.b, "", "empty motion (no frames)");
-  PoseFeatures a, b;
-  try {
-    a = ComputePoseFeatures(fa.model, fa.motion);
-  } catch (const std::invalid_argument& e) {
-    throw Error(args.a, "", e.what());
-  }
-  try {
-    b = ComputePoseFeatures(fb.model, fb.motion);
-  } catch (const std::invalid_argument& e) {
-    throw Error(args.b, "", e.what());
-  }
+  PoseFeatures a = WithInputContext(args.a, "", [&] { return ComputePoseFeatures(fa.model, fa.motion); });
+  PoseFeatures b = WithInputContext(args.b, "", [&] { return ComputePoseFeatures(fb.model, fb.motion); });
   if (!args.joint_map.empty()) {
     ApplyJointMap(args.joint_map, a, b);
   } else {

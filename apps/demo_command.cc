@@ -31,7 +31,7 @@ int RunCommand(const std::vector<std::string>& args) {
     app.parse(reversed);
     return action();
   }
-  throw std::invalid_argument("demo: no command '" + args.front() + "'");
+  throw UsageError("demo: no command '" + args.front() + "'");
 }
 
 }  // namespace

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "apps/command.h"
-#include "core/error.h"
+#include "apps/exit_status.h"
 
 int main(int argc, char** argv) {
   using namespace mocap::apps;
@@ -41,15 +41,10 @@ int main(int argc, char** argv) {
     if (!sub->parsed()) continue;
     try {
       return run();
-    } catch (const mocap::Error& e) {
-      std::cerr << "mocap " << sub->get_name() << ": error: " << e.what() << "\n";
-      return kExitFailure;
-    } catch (const std::invalid_argument& e) {
-      std::cerr << "mocap " << sub->get_name() << ": usage error: " << e.what() << "\n";
-      return kExitUsage;
-    } catch (const std::exception& e) {
-      std::cerr << "mocap " << sub->get_name() << ": error: " << e.what() << "\n";
-      return kExitFailure;
+    } catch (...) {
+      const ExitStatus status = ExitStatusFor(std::current_exception());
+      std::cerr << "mocap " << sub->get_name() << ": " << status.message << "\n";
+      return status.code;
     }
   }
   return kExitUsage;

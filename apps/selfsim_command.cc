@@ -62,12 +62,8 @@ Command SelfsimCommand() {
           const auto start = std::chrono::steady_clock::now();
           const MotionFile file = ReadMotionFile(*a, *skeleton);
           if (file.motion.NumFrames() == 0) throw Error(*a, "", "empty motion (no frames)");
-          PoseFeatures f;
-          try {
-            f = ComputePoseFeatures(file.model, file.motion);
-          } catch (const std::invalid_argument& e) {
-            throw Error(*a, "", e.what());
-          }
+          const PoseFeatures f =
+              WithInputContext(*a, "", [&] { return ComputePoseFeatures(file.model, file.motion); });
           const CostOptions options = cost->Resolve(f.joint_names);
           const auto t_cost = std::chrono::steady_clock::now();
           const CostMatrix s = ComputeSelfSimilarityMatrix(f, options);

@@ -1,7 +1,6 @@
 // mocap simulate --scenario NAME|FILE.json [--seed N] [--cameras N] [--noise-px S] [--ghost-rate R]
-// [--images]
-//                [--list] --out DIR: a synthetic capture with ground truth (sim/capture.h has the output
-//                layout).
+//                [--images] [--list] --out DIR: a synthetic capture with ground truth (sim/capture.h has the
+//                output layout).
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -44,7 +43,7 @@ int Run(const SimulateArgs& args) {
     }
     return kExitSuccess;
   }
-  if (args.out.empty()) throw std::invalid_argument("--out DIR is required");
+  if (args.out.empty()) throw UsageError("--out DIR is required");
   try {
     sim::Scenario scenario = sim::LoadScenario(args.scenario);
     if (args.seed) scenario.seed = *args.seed;

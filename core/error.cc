@@ -2,10 +2,11 @@
 
 namespace mocap::internal {
 
-void ThrowCheckFailure(const char* condition, const char* file, int line, const std::string& message) {
+void ThrowInternalCheckFailure(const char* condition, const char* file, int line,
+                               const std::string& message) {
   std::ostringstream out;
   out << message << " (check '" << condition << "' failed at " << file << ":" << line << ")";
-  throw std::invalid_argument(out.str());
+  throw InternalError(out.str());
 }
 
 }  // namespace mocap::internal

@@ -395,11 +395,7 @@ KinematicModel BuildModel(const Skeleton& s, const std::string& name) {
       joints.push_back(end);
     }
   }
-  try {
-    return KinematicModel(name, std::move(joints));
-  } catch (const std::invalid_argument& e) {
-    throw Error(s.source, "", e.what());
-  }
+  return WithInputContext(s.source, "", [&] { return KinematicModel(name, std::move(joints)); });
 }
 
 Motion RestMotion(const KinematicModel& model, const Skeleton& s, double rate_hz) {

@@ -72,12 +72,9 @@ class BvhParser {
 
     std::vector<Joint> joints;
     for (const BvhJoint& j : joints_) joints.push_back(j.joint);
-    KinematicModel model;
-    try {
-      model = KinematicModel(std::filesystem::path(source_).stem().string(), std::move(joints));
-    } catch (const std::invalid_argument& e) {
-      throw Error(source_, "HIERARCHY", e.what());
-    }
+    KinematicModel model = WithInputContext(source_, "HIERARCHY", [&] {
+      return KinematicModel(std::filesystem::path(source_).stem().string(), std::move(joints));
+    });
     double rate_hz = 1.0 / frame_time_s;
     if (std::abs(rate_hz - std::round(rate_hz)) < 1e-4 * rate_hz) rate_hz = std::round(rate_hz);
     Motion motion(model.JointNames(), static_cast<int>(num_frames), rate_hz);
