@@ -158,7 +158,6 @@ std::vector<WorldCapsule> Occluders(const KinematicModel& model, const std::vect
 
 void RenderImages(const Scenario& s, const CaptureOptions& options, const CameraRig& rig,
                   const SynthesizedTake& st, const fs::path& dir, const std::string& stream) {
-  MOCAP_CHECK(options.write_image, "images are enabled but no image writer was given");
   std::mt19937_64 rng = StreamRng(s.seed, stream + "/images");
   const ImageRenderOptions& ro = s.images.render;
   std::vector<int> rendered(rig.NumCameras(), 0);
@@ -230,7 +229,11 @@ std::string CaptureSummary::BriefReport() const {
   return out.str();
 }
 
-CaptureSummary RunCapture(const Scenario& s, const std::string& out_dir, const CaptureOptions& options) {
+namespace {
+
+// RunCapture's work; `place` follows it through the scenario ("rig", "takes[2]") for RunCapture's errors.
+CaptureSummary RunCaptureAt(const Scenario& s, const std::string& out_dir, const CaptureOptions& options,
+                            std::string& place) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path dir(out_dir);
   CaptureSummary summary;
@@ -239,7 +242,9 @@ CaptureSummary RunCapture(const Scenario& s, const std::string& out_dir, const C
 
   // Subject and rig.
   const KinematicModel template_model = ReadModelJson(ResolvePath(s.model, s.base_dir, "subject.model"));
+  place = "subject";
   const Subject subject = MakeSubject(template_model, s.subject, s.seed);
+  place = "rig";
   const CameraRig rig = s.rig_file.empty() ? GenerateRig(s.rig, s.seed)
                                            : ReadRigJson(ResolvePath(s.rig_file, s.base_dir, "rig.file"));
   for (const std::string& w : RigWarnings(rig, s.volume_min_m, s.volume_max_m))
@@ -286,6 +291,9 @@ CaptureSummary RunCapture(const Scenario& s, const std::string& out_dir, const C
     return r;
   };
   json calibration = json::object();
+  place = "observation";
+  s.observation.Check();
+  place = "wand";
   if (s.wand_enabled) {
     WandOptions wand = s.wand;
     wand.volume_min_m = s.volume_min_m + Eigen::Vector3d(0.3, 0.2, 0.3);
@@ -293,6 +301,7 @@ CaptureSummary RunCapture(const Scenario& s, const std::string& out_dir, const C
     calibration["wand"] = capture_points("calibration/wand", WandWave(wand, s.frame_rate_hz, s.seed),
                                          dir / "calibration" / "wand");
   }
+  place = "lframe";
   if (s.lframe_enabled) {
     calibration["lframe"] =
         capture_points("calibration/lframe", LFrame(s.lframe), dir / "calibration" / "lframe");
@@ -302,7 +311,9 @@ CaptureSummary RunCapture(const Scenario& s, const std::string& out_dir, const C
   // Takes.
   std::map<std::string, TakeMotion> built;
   json takes = json::object();
-  for (const TakeSpec& spec : s.takes) {
+  for (std::size_t t = 0; t < s.takes.size(); ++t) {
+    const TakeSpec& spec = s.takes[t];
+    place = "takes[" + std::to_string(t) + "]";
     TakeMotion tm{subject.model, Motion(), true, {}};
     const MotionSpec& m = spec.motion;
     const std::string where = "take '" + spec.name + "'";
@@ -395,6 +406,17 @@ CaptureSummary RunCapture(const Scenario& s, const std::string& out_dir, const C
   WriteJsonFile((dir / "report.json").string(), report);
   summary.report = report;
   return summary;
+}
+
+}  // namespace
+
+CaptureSummary RunCapture(const Scenario& s, const std::string& out_dir, const CaptureOptions& options) {
+  // A bad value met while running (an unknown joint in a range of motion, an impossible option) is the
+  // scenario's content: it names the scenario and the part being run.
+  // The caller's options are not the scenario's content.
+  MOCAP_CHECK(!s.images.enabled || options.write_image, "images are enabled but no image writer was given");
+  std::string place;
+  return WithInputContext(s.source, place, [&] { return RunCaptureAt(s, out_dir, options, place); });
 }
 
 }  // namespace mocap::sim

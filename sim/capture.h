@@ -27,7 +27,8 @@
 // The calibration folders' truth/ holds markers.csv, blobs.csv and hidden.csv.
 //
 // Same scenario and seed -> byte-identical files, except report.json's elapsed_s. Bad input that stops the
-// run (an unknown joint, a missing file, an impossible option) throws; problems that leave a usable capture
+// run (an unknown joint, a missing file, an impossible option) throws mocap::Error naming the file, or the
+// scenario and the part of it being run ("scenario.json:takes[1]: range of motion: unknown joint 'x'"); problems that leave a usable capture
 // (a camera inside the volume or looking away, a camera that sees no marker, a marker seen by fewer than two
 // cameras per frame on average) are warnings in report.json.
 #pragma once

@@ -441,6 +441,7 @@ void ApplyLabDefaults(Scenario& s) {
 Scenario ScenarioFromJson(const json& j, const std::string& source_name, const std::string& base_dir) {
   Scenario s;
   s.base_dir = base_dir;
+  s.source = source_name;
   {
     Reader reader(j, source_name, "");
     VisitScenario(reader, s);

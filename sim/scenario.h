@@ -114,6 +114,7 @@ struct Scenario {
   ImageOptions images;
   std::vector<TakeSpec> takes;
   std::string base_dir;  // Folder of the scenario file, for relative paths (not written).
+  std::string source;    // The scenario file, or "builtin:NAME", for errors (not written).
 };
 
 // Parses a scenario document; source_name names it in errors, base_dir resolves relative paths.

@@ -292,14 +292,16 @@ TEST(Capture, ProblemsAreWarningsOrErrors) {
   EXPECT_NE(warnings.find("cam03 sees no part of the capture volume"), std::string::npos) << warnings;
   EXPECT_NE(warnings.find("camera cam03 sees no marker"), std::string::npos) << warnings;
   EXPECT_EQ(ReadJsonFile((dir / "capture/report.json").string())["warnings"], summary.report["warnings"]);
-  // An unknown joint stops the run with its name.
+  // An unknown joint stops the run with its name, as an error in the scenario's take.
   scenario = SmallScenario();
   scenario["takes"] = {{{"name", "rom"}, {"motion", {{"type", "rom"}, {"joints", {"l_knee", "l_elbw"}}}}}};
   try {
     Simulate(scenario, dir / "rom");
     FAIL() << "expected an error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown joint 'l_elbw'"), std::string::npos) << e.what();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(":takes[0]: range of motion: unknown joint 'l_elbw'"),
+              std::string::npos)
+        << e.what();
   }
   // A missing motion file names the take.
   scenario["takes"] = {{{"name", "f"}, {"motion", {{"type", "file"}, {"path", "missing.bvh"}}}}};
