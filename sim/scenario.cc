@@ -48,16 +48,16 @@ class Reader {
   }
   void operator()(const std::string& key, int& v) {
     if (const json* x = Find(key)) {
-      if (!x->is_number_integer()) Fail(key, "expected an integer");
-      v = x->get<int>();
+      const std::optional<int> i = ExactInteger<int>(*x);
+      if (!i) Fail(key, "expected an integer that fits 32 bits, found " + x->dump());
+      v = *i;
     }
   }
   void operator()(const std::string& key, std::uint64_t& v) {
     if (const json* x = Find(key)) {
-      if (!x->is_number_unsigned() && !(x->is_number_integer() && x->get<std::int64_t>() >= 0)) {
-        Fail(key, "expected a non-negative integer");
-      }
-      v = x->get<std::uint64_t>();
+      const std::optional<std::uint64_t> i = ExactInteger<std::uint64_t>(*x);
+      if (!i) Fail(key, "expected a non-negative integer below 2^64, found " + x->dump());
+      v = *i;
     }
   }
   void operator()(const std::string& key, bool& v) {
@@ -118,7 +118,9 @@ class Reader {
       if (!x->is_array()) Fail(key, "expected an array of [x, y, z]");
       v.clear();
       for (const json& e : *x) {
-        if (!e.is_array() || e.size() != 3) Fail(key, "expected an array of [x, y, z]");
+        if (!e.is_array() || e.size() != 3 || !e[0].is_number() || !e[1].is_number() || !e[2].is_number()) {
+          Fail(key, "expected an array of [x, y, z]");
+        }
         v.emplace_back(e[0].get<double>(), e[1].get<double>(), e[2].get<double>());
       }
     }

@@ -2,7 +2,12 @@
 // the line and column, semantic errors the JSON path of the offending value (e.g. "cameras[2].fx_px").
 #pragma once
 
+#include <cstdint>
+#include <limits>
+#include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -10,9 +15,29 @@
 
 namespace mocap {
 
-// Parses a file. Throws mocap::Error("PATH:line L, column C: ...") on a syntax error.
+// Parses a file. Throws mocap::Error("PATH:line L, column C: invalid JSON: ...") on any error of nlohmann's
+// parser: a syntax error, a number that overflows a double (1e400), invalid UTF-8 in a string.
 nlohmann::json ReadJsonFile(const std::string& path);
 nlohmann::json ParseJson(const std::string& source_name, const std::string& text);
+
+// The value as an integer of type T when it is a JSON integer that T holds exactly, else std::nullopt: a
+// number with a fraction or exponent (1.5, 1e2), an integer beyond 64 bits (which nlohmann keeps as a
+// double), a negative value for an unsigned T, or a value outside T's range. Never a wrapped number.
+template <typename T>
+std::optional<T> ExactInteger(const nlohmann::json& value) {
+  static_assert(std::is_integral_v<T>);
+  if (value.is_number_unsigned()) {
+    const auto v = value.get<std::uint64_t>();
+    if (v > static_cast<std::uint64_t>(std::numeric_limits<T>::max())) return std::nullopt;
+    return static_cast<T>(v);
+  }
+  if (value.is_number_integer()) {
+    const auto v = value.get<std::int64_t>();
+    if (!std::in_range<T>(v)) return std::nullopt;
+    return static_cast<T>(v);
+  }
+  return std::nullopt;
+}
 // Serialises with two-space indentation and writes atomically.
 void WriteJsonFile(const std::string& path, const nlohmann::json& value);
 
@@ -29,8 +54,9 @@ class JsonCursor {
   JsonCursor operator[](std::size_t index) const;       // Element of an array.
   std::size_t Size() const;                             // Array length (throws unless an array).
 
-  double Double() const;  // Finite number.
-  int Int() const;        // Integer.
+  double Double() const;         // Finite number.
+  int Int() const;               // Integer that an int holds exactly (ExactInteger).
+  std::uint64_t Uint64() const;  // Non-negative integer below 2^64 (ExactInteger).
   std::string String() const;
   bool Bool() const;
   Eigen::VectorXd Vector(int expected_size = -1) const;  // Array of finite numbers.
@@ -39,10 +65,13 @@ class JsonCursor {
   double DoubleOr(const std::string& key, double fallback) const;  // Optional member.
   std::string StringOr(const std::string& key, const std::string& fallback) const;
 
+  // Throws mocap::Error("SOURCE:PATH: message"), PATH "(top level)" at the root.
   [[noreturn]] void Fail(const std::string& message) const;
 
  private:
   void Expect(bool ok, const char* what) const;
+  template <typename T>
+  T Get() const;  // nlohmann's get<T>(), its exceptions reported with the path.
   const nlohmann::json* value_;
   std::string source_;
   std::string path_;
