@@ -2,18 +2,16 @@
 
 #include <cmath>
 #include <map>
-#include <numbers>
 
+#include "core/error.h"
 #include "core/io/json_util.h"
+#include "core/units.h"
 
 namespace mocap {
 
-namespace {
-
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
-
-}  // namespace
-
+// Reads what the file says and resolves names to indices; KinematicModel's constructor validates the rest
+// (unique names, a single root listed first, axes and limits sized for each type, non-negative sizes), and
+// its message, naming the joint or marker, is wrapped once with the file and "joints" or "markers".
 KinematicModel ModelFromJson(const nlohmann::json& json, const std::string& source_name) {
   const JsonCursor root(json, source_name);
   if (root["format"].String() != "mocap-model/1") root["format"].Fail("expected \"mocap-model/1\"");
@@ -22,40 +20,31 @@ KinematicModel ModelFromJson(const nlohmann::json& json, const std::string& sour
   std::vector<Joint> joints;
   std::map<std::string, int> index;
   const JsonCursor js = root["joints"];
-  if (js.Size() == 0) js.Fail("a model needs at least one joint");
   for (std::size_t i = 0; i < js.Size(); ++i) {
     const JsonCursor j = js[i];
     Joint joint;
     joint.name = j["name"].String();
-    if (joint.name.empty() || index.count(joint.name))
-      j["name"].Fail("joint names must be unique and non-empty");
-    if (j["parent"].value().is_null()) {
-      if (i != 0) j["parent"].Fail("only the first joint may be the root");
-    } else {
+    if (!j["parent"].value().is_null()) {
       const std::string parent = j["parent"].String();
       const auto it = index.find(parent);
       if (it == index.end()) j["parent"].Fail("parent '" + parent + "' is not listed before this joint");
       joint.parent = it->second;
     }
-    if (i == 0 && joint.parent != -1) j["parent"].Fail("the first joint must be the root (parent null)");
     const auto type = JointTypeFromName(j["type"].String());
     if (!type) j["type"].Fail("expected free, ball, hinge, universal or fixed");
     joint.type = *type;
-    if (joint.type == JointType::kFree && i != 0) j["type"].Fail("only the root may be free");
     joint.offset_in_parent = j["offset_m"].Vector3();
     if (j.Has("rest_rotation_wxyz")) {
+      // Files carry a few digits: accept a quaternion within 1e-6 of unit length and normalise it.
       const Eigen::Vector4d q = j["rest_rotation_wxyz"].Vector(4);
       if (std::abs(q.norm() - 1) > 1e-6) j["rest_rotation_wxyz"].Fail("expected a unit quaternion");
       joint.rest_rotation = FromWxyz(q.normalized());
     }
-    const int num_axes = joint.type == JointType::kHinge ? 1 : joint.type == JointType::kUniversal ? 2 : 0;
-    if (num_axes > 0 || j.Has("axes")) {
+    const bool needs_axes = joint.type == JointType::kHinge || joint.type == JointType::kUniversal;
+    if (needs_axes || j.Has("axes")) {
       const JsonCursor axes = j["axes"];
-      if (static_cast<int>(axes.Size()) != num_axes) {
-        axes.Fail(std::string("a ") + JointTypeName(joint.type) + " joint needs " + std::to_string(num_axes) +
-                  " axes");
-      }
       for (std::size_t a = 0; a < axes.Size(); ++a) {
+        // Axes need not be unit length in the file; a zero axis has no direction to normalise to.
         const Eigen::Vector3d axis = axes[a].Vector3();
         if (!(axis.norm() > 1e-9)) axes[a].Fail("axis must not be zero");
         joint.axes.push_back(axis.normalized());
@@ -63,48 +52,38 @@ KinematicModel ModelFromJson(const nlohmann::json& json, const std::string& sour
     }
     if (j.Has("limits_deg")) {
       const JsonCursor limits = j["limits_deg"];
-      const int expected = joint.type == JointType::kBall ? 3 : num_axes;
-      if (static_cast<int>(limits.Size()) != expected) {
-        limits.Fail("expected " + std::to_string(expected) + " [lower, upper] pairs");
-      }
       for (std::size_t a = 0; a < limits.Size(); ++a) {
         const Eigen::VectorXd l = limits[a].Vector(2);
-        if (l[0] > l[1]) limits[a].Fail("lower limit above upper limit");
-        joint.limits_rad.emplace_back(l[0] * kRadPerDeg, l[1] * kRadPerDeg);
+        joint.limits_rad.emplace_back(DegToRad(l[0]), DegToRad(l[1]));
       }
     }
     if (j.Has("capsule")) {
       const JsonCursor c = j["capsule"];
       joint.capsule = Capsule{c["from_m"].Vector3(), c["to_m"].Vector3(), c["radius_m"].Double()};
-      if (joint.capsule->radius_m < 0) c["radius_m"].Fail("radius must not be negative");
     }
-    index[joint.name] = static_cast<int>(joints.size());
+    index.emplace(joint.name,
+                  static_cast<int>(joints.size()));  // A name used twice: the constructor says so.
     joints.push_back(joint);
   }
+  KinematicModel model = WithInputContext(
+      source_name, "joints", [&] { return KinematicModel(root.StringOr("name", ""), std::move(joints)); });
+  if (!root.Has("markers")) return model;
   std::vector<Marker> markers;
-  if (root.Has("markers")) {
-    const JsonCursor ms = root["markers"];
-    std::map<std::string, int> marker_names;
-    for (std::size_t i = 0; i < ms.Size(); ++i) {
-      const JsonCursor m = ms[i];
-      Marker marker;
-      marker.name = m["name"].String();
-      if (marker.name.empty() || marker_names.count(marker.name))
-        m["name"].Fail("marker names must be unique");
-      marker_names[marker.name] = 1;
-      const std::string segment = m["segment"].String();
-      const auto it = index.find(segment);
-      if (it == index.end()) m["segment"].Fail("unknown segment '" + segment + "'");
-      marker.segment = it->second;
-      marker.offset_in_segment = m["offset_m"].Vector3();
-      marker.weight = m.DoubleOr("weight", 1.0);
-      marker.diameter_m = m.DoubleOr("diameter_m", 0.014);
-      if (marker.weight < 0) m["weight"].Fail("weight must not be negative");
-      if (marker.diameter_m < 0) m["diameter_m"].Fail("diameter must not be negative");
-      markers.push_back(marker);
-    }
+  const JsonCursor ms = root["markers"];
+  for (std::size_t i = 0; i < ms.Size(); ++i) {
+    const JsonCursor m = ms[i];
+    Marker marker;
+    marker.name = m["name"].String();
+    const std::string segment = m["segment"].String();
+    const auto it = index.find(segment);
+    if (it == index.end()) m["segment"].Fail("unknown segment '" + segment + "'");
+    marker.segment = it->second;
+    marker.offset_in_segment = m["offset_m"].Vector3();
+    marker.weight = m.DoubleOr("weight", 1.0);
+    marker.diameter_m = m.DoubleOr("diameter_m", 0.014);
+    markers.push_back(marker);
   }
-  return KinematicModel(root.StringOr("name", ""), std::move(joints), std::move(markers));
+  return WithInputContext(source_name, "markers", [&] { return model.WithMarkers(std::move(markers)); });
 }
 
 KinematicModel ReadModelJson(const std::string& path) { return ModelFromJson(ReadJsonFile(path), path); }
@@ -127,8 +106,7 @@ nlohmann::json ModelToJson(const KinematicModel& model) {
     }
     if (!joint.limits_rad.empty()) {
       j["limits_deg"] = nlohmann::json::array();
-      for (const auto& [lo, hi] : joint.limits_rad)
-        j["limits_deg"].push_back({lo / kRadPerDeg, hi / kRadPerDeg});
+      for (const auto& [lo, hi] : joint.limits_rad) j["limits_deg"].push_back({RadToDeg(lo), RadToDeg(hi)});
     }
     if (joint.capsule) {
       j["capsule"] = {{"from_m", ToJson(joint.capsule->from_in_segment)},

@@ -2,19 +2,25 @@
 //
 // {
 //   "format": "mocap-model/1", "name": "fullbody", "units": "m", "up_axis": "y",
-//   "joints": [                                 parents before children; the first is the root
-//     {"name": "pelvis", "parent": null, "type": "free",          free | ball | hinge | universal | fixed
-//      "offset_m": [0, 0, 0],                   joint origin in the parent's frame at rest
-//      "rest_rotation_wxyz": [1, 0, 0, 0],      optional, parent_from_joint rotation at rest (default
-//      identity) "axes": [[1, 0, 0]],                     hinge: one axis, universal: two; unit, in the joint
-//      frame "limits_deg": [[-10, 150]],              optional, one [lower, upper] per angle (ball: rotation
-//      vector xyz) "capsule": {"from_m": [0,0,0], "to_m": [0,-0.4,0], "radius_m": 0.06}},   optional body
-//      shape
+//   "joints": [                                parents before children; the first is the root
+//     {"name": "pelvis", "parent": null,
+//      "type": "free",                         free | ball | hinge | universal | fixed
+//      "offset_m": [0, 0, 0],                  joint origin in the parent's frame at rest
+//      "rest_rotation_wxyz": [1, 0, 0, 0],    optional: parent_from_joint rotation at rest (default identity)
+//      "axes": [[1, 0, 0]],                    hinge: one axis, universal: two; in the joint frame
+//      "limits_deg": [[-10, 150]],             optional: one [lower, upper] per angle (ball: rotation vector)
+//      "capsule": {"from_m": [0, 0, 0], "to_m": [0, -0.4, 0], "radius_m": 0.06}},    optional: body shape
 //     ...],
 //   "markers": [{"name": "LASI", "segment": "pelvis", "offset_m": [..], "weight": 1, "diameter_m": 0.014},
-//   ...]
+//               ...]
 // }
-// "parent" and "segment" name joints. weight (default 1) and diameter_m (default 0.014) are optional.
+// "parent" and "segment" name joints. weight (default 1) and diameter_m (default 0.014) are optional. Axes
+// need not be unit length (they are normalised); a rest rotation must be unit length within 1e-6.
+//
+// Errors: mocap::Error naming the file and the JSON path ("model.json:joints[2].parent: parent 'femur' is
+// not listed before this joint"). What KinematicModel's constructor rejects (a name used twice, a hinge with
+// two axes, a lower limit above the upper) is reported with the file and "joints" or "markers", and names
+// the joint or marker.
 #pragma once
 
 #include <string>

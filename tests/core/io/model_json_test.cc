@@ -94,7 +94,23 @@ TEST(ModelJson, MarkerOnUnknownSegmentIsRejected) {
 TEST(ModelJson, HingeNeedsOneAxis) {
   nlohmann::json json = ModelToJson(Leg());
   json["joints"][2]["axes"].push_back({0, 1, 0});
-  EXPECT_THAT(ErrorOf(json), HasSubstr("joints[2].axes: a hinge joint needs 1 axes"));
+  // The model's constructor checks the axes; the reader adds the file and where the joints are.
+  EXPECT_THAT(ErrorOf(json), HasSubstr("model.json:joints: "));
+  EXPECT_THAT(ErrorOf(json), HasSubstr("needs 1 axes, has 2"));
+}
+
+TEST(ModelJson, WhatTheModelRejectsIsAnErrorNamingTheFile) {
+  nlohmann::json json = ModelToJson(Leg());
+  json["joints"][3]["name"] = json["joints"][1]["name"];
+  EXPECT_THAT(ErrorOf(json), HasSubstr("model.json:joints: "));
+  EXPECT_THAT(ErrorOf(json), HasSubstr("used twice"));
+  json = ModelToJson(Leg());
+  json["markers"][1]["weight"] = -1;
+  EXPECT_THAT(ErrorOf(json), HasSubstr("model.json:markers: "));
+  EXPECT_THAT(ErrorOf(json), HasSubstr("RKNE"));
+  json = ModelToJson(Leg());
+  json["joints"] = nlohmann::json::array();
+  EXPECT_THAT(ErrorOf(json), HasSubstr("model.json:joints: "));
 }
 
 TEST(ModelJson, NonFiniteOffsetIsRejected) {
