@@ -65,8 +65,10 @@ function(mocap_library name)
 endfunction()
 
 mocap_library(mocap_core DIRS core core/io PUBLIC_DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
-target_compile_definitions(mocap_core PUBLIC MOCAP_VERSION="${PROJECT_VERSION}"
-                           MOCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(mocap_core PUBLIC MOCAP_VERSION="${PROJECT_VERSION}")
+# The source tree's absolute path goes into one object only: the last place core/data_dir.cc looks for data/.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/core/data_dir.cc PROPERTIES
+                            COMPILE_DEFINITIONS MOCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 mocap_library(mocap_calib DIRS calib PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS}
               PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
 mocap_library(mocap_reconstruct DIRS reconstruct PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS}
@@ -80,6 +82,11 @@ add_executable(mocap ${apps_sources})
 target_link_libraries(mocap PRIVATE mocap_core mocap_calib mocap_reconstruct mocap_ik mocap_similarity mocap_sim
                       CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS} TBB::tbb)
 
+# `cmake --install build --prefix P`: P/bin/mocap and data/ as P/share/mocap, where the binary looks for it
+# (bin/../share/mocap, core/data_dir.h): keep the two folders as they are.
+install(TARGETS mocap RUNTIME DESTINATION bin)
+install(DIRECTORY data/ DESTINATION share/mocap)
+
 enable_testing()
 include(GoogleTest)
 # One test executable per folder: tests/<folder>/**/*_test.cc -> <folder>_tests, ctest names prefixed "<folder>.".
@@ -92,7 +99,8 @@ function(mocap_tests folder)
   add_executable(${folder}_tests ${test_sources} ${testing_sources})
   target_link_libraries(${folder}_tests PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main
                         nlohmann_json::nlohmann_json)
-  target_compile_definitions(${folder}_tests PRIVATE MOCAP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  target_compile_definitions(${folder}_tests PRIVATE MOCAP_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                             MOCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(${folder}_tests TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "MOCAP_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endfunction()
@@ -129,6 +137,10 @@ add_test(NAME cli.BenchQuickPrintsJson COMMAND ${expect_exit} 0 "\"rate_per_s\""
 add_test(NAME cli.DemoRunsTheChain COMMAND ${expect_exit} 0 "demo: outputs in" $<TARGET_FILE:mocap> demo
          --out ${CMAKE_BINARY_DIR}/test-scratch/demo)
 set_tests_properties(cli.DemoRunsTheChain PROPERTIES LABELS integration)
+# Installed into a temporary prefix and run from another folder, the binary finds data/ in PREFIX/share/mocap.
+add_test(NAME cli.InstalledBinaryRunsWithoutTheSourceTree COMMAND ${CMAKE_SOURCE_DIR}/tools/install_test.sh
+         ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/install)
+set_tests_properties(cli.InstalledBinaryRunsWithoutTheSourceTree PROPERTIES LABELS integration)
 add_test(NAME cli.InfoReadsEverySimulatedOutput COMMAND ${CMAKE_SOURCE_DIR}/tools/info_reads_every_output_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/info-every-output)
 set_tests_properties(cli.InfoReadsEverySimulatedOutput PROPERTIES LABELS integration)

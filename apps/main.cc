@@ -6,6 +6,7 @@
 
 #include "apps/command.h"
 #include "apps/exit_status.h"
+#include "core/data_dir.h"
 
 int main(int argc, char** argv) {
   using namespace mocap::apps;
@@ -13,7 +14,16 @@ int main(int argc, char** argv) {
                " — optical motion capture: calibration, reconstruction, inverse kinematics "
                "and motion comparison",
                "mocap");
-  app.set_version_flag("--version", "mocap " MOCAP_VERSION);
+  // The version, and the data folder that built-in scenarios read (core/data_dir.h).
+  app.set_version_flag("--version", [] {
+    std::string data;
+    try {
+      data = mocap::DataDir().string();
+    } catch (const std::exception& e) {
+      data = std::string("not found: ") + e.what();
+    }
+    return "mocap " MOCAP_VERSION "\ndata: " + data;
+  });
   app.require_subcommand(1);
   app.fallthrough(false);
   std::function<int()> action;

@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/data_dir.h"
 #include "core/error.h"
 #include "core/io/json_util.h"
 
@@ -525,18 +526,25 @@ Scenario LoadScenario(const std::string& name_or_path) {
 
 std::string ResolvePath(const std::string& path, const std::string& base_dir, const std::string& what) {
   const fs::path p(path);
-  std::vector<fs::path> candidates;
-  if (p.is_absolute()) {
-    candidates.push_back(p);
-  } else {
-    if (!base_dir.empty()) candidates.push_back(fs::path(base_dir) / p);
-    candidates.push_back(p);
-    candidates.push_back(fs::path(MOCAP_SOURCE_DIR) / p);
-  }
   std::string looked;
-  for (const fs::path& c : candidates) {
-    if (fs::exists(c)) return c.string();
-    looked += (looked.empty() ? "" : ", ") + c.string();
+  const auto found = [&](const fs::path& candidate) {
+    if (fs::exists(candidate)) return true;
+    looked += (looked.empty() ? "" : ", ") + candidate.string();
+    return false;
+  };
+  if (p.is_absolute()) {
+    if (found(p)) return p.string();
+  } else {
+    if (!base_dir.empty() && found(fs::path(base_dir) / p)) return (fs::path(base_dir) / p).string();
+    if (found(p)) return p.string();
+    if (auto it = p.begin(); it != p.end() && *it == "data") {
+      // mocap's own data: installed or in the build's source tree, as DataDir() finds it.
+      fs::path in_data = DataDir();
+      for (++it; it != p.end(); ++it) in_data /= *it;
+      if (found(in_data)) return in_data.string();
+    } else if (const auto source = SourceTreeDir(); source && found(*source / p)) {
+      return (*source / p).string();
+    }
   }
   throw Error(what, "", "cannot find '" + path + "' (looked in " + looked + ")");
 }

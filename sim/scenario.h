@@ -38,8 +38,9 @@
 // observation model (noise 0.2 px, drop-out 0.2%, 0.02 ghosts and 0.001 new reflections per camera frame)
 // and a varied subject (segment lengths +-10%, marker offsets up to 2 cm).
 // A take's yaw_deg, translation_m and scale are applied last (motion_modifiers.h); scale != 1 also scales the
-// take's model. Relative paths are looked up next to the scenario file, then in the working folder, then in
-// the source tree (MOCAP_SOURCE_DIR), so built-in scenarios find data/.
+// take's model. Relative paths are looked up next to the scenario file, then in the working folder, then
+// "data/..." in mocap's data folder (core/data_dir.h, also for an installed binary) and any other path in the
+// source tree the binary was built from, while it exists (the from-file built-in's test data beside it).
 //
 // Errors: mocap::Error naming the source and the JSON path ("scenario.json:takes[2].motion.type: unknown
 // motion type 'wlak' (expected ...)"), also for unknown keys, so a typo never falls back to a default.
@@ -131,8 +132,9 @@ Scenario BuiltinScenario(const std::string& name);
 // A built-in name, or a path to a scenario JSON file (anything ending in .json or naming an existing file).
 Scenario LoadScenario(const std::string& name_or_path);
 
-// Finds a data file: absolute, or relative to base_dir, the working folder, or the source tree, in that
-// order. Throws mocap::Error("<what>: cannot find '<path>' (looked in ...)") when none exists.
+// Finds a data file: absolute, or relative to base_dir, the working folder, then DataDir() for "data/..." or
+// the source tree for other paths. Throws mocap::Error("<what>: cannot find '<path>' (looked in ...)") when
+// none exists.
 std::string ResolvePath(const std::string& path, const std::string& base_dir, const std::string& what);
 
 }  // namespace mocap::sim
