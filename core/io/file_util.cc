@@ -1,9 +1,12 @@
 #include "core/io/file_util.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include "core/error.h"
@@ -21,25 +24,50 @@ std::string ReadFileToString(const std::filesystem::path& path) {
   return buffer.str();
 }
 
+namespace {
+
+// The system's reason for the last failure ("No space left on device").
+std::string LastError() { return std::strerror(errno); }
+
+// Writes all of bytes to fd and flushes them to the disk.
+bool WriteAllAndSync(int fd, std::string_view bytes) {
+  while (!bytes.empty()) {
+    const ssize_t n = ::write(fd, bytes.data(), bytes.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    bytes.remove_prefix(static_cast<std::size_t>(n));
+  }
+  return ::fsync(fd) == 0;
+}
+
+}  // namespace
+
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
   std::error_code ec;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
   const std::filesystem::path temporary = path.string() + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path.string(), "", "cannot open for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::filesystem::remove(temporary, ec);
-      throw Error(path.string(), "", "write failed");
-    }
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  if (fd < 0) throw Error(path.string(), "", "cannot open for writing: " + LastError());
+  // The data reaches the disk before the rename makes it visible, so a crash leaves the old file or the new.
+  const bool written = WriteAllAndSync(fd, bytes);
+  const std::string reason = written ? "" : LastError();
+  if (::close(fd) != 0 || !written) {
+    std::filesystem::remove(temporary, ec);
+    throw Error(path.string(), "", "write failed: " + (written ? LastError() : reason));
   }
   std::filesystem::rename(temporary, path, ec);
   if (ec) {
     std::filesystem::remove(temporary, ec);
     throw Error(path.string(), "", "cannot rename the temporary file into place: " + ec.message());
   }
+  // And the rename itself reaches the disk with the folder's entry.
+  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
+  const int dir_fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir_fd < 0) throw Error(path.string(), "", "cannot open its folder to sync the rename: " + LastError());
+  const bool synced = ::fsync(dir_fd) == 0;
+  const std::string dir_reason = synced ? "" : LastError();
+  ::close(dir_fd);
+  if (!synced) throw Error(path.string(), "", "cannot sync its folder after the rename: " + dir_reason);
 }
 
 std::string LineColumnOfOffset(std::string_view text, std::size_t byte_offset) {

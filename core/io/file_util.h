@@ -12,8 +12,10 @@ namespace mocap {
 // The file's bytes. Throws mocap::Error("PATH: cannot open ...") when it cannot be read.
 std::string ReadFileToString(const std::filesystem::path& path);
 
-// Writes bytes to PATH.tmp-<pid> in the same folder, flushes, then renames over PATH. Creates missing parent
-// folders. Throws mocap::Error naming the path on failure (the temporary file is removed).
+// Writes bytes to PATH.tmp-<pid> in the same folder, fsyncs it, renames it over PATH, then fsyncs the folder,
+// so that after a crash PATH holds the old bytes or the new ones, never a part. Creates missing parent
+// folders. Throws mocap::Error naming the path and the system's reason on failure (the temporary file is
+// removed).
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 
 // 1-based line and column of a byte offset in text, for error messages: "line L, column C".
