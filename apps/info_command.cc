@@ -20,6 +20,7 @@
 #include "core/io/rig_json.h"
 #include "core/io/take_io.h"
 #include "core/io/trc.h"
+#include "core/units.h"
 #include "sim/scenario.h"
 
 namespace mocap::apps {
@@ -235,10 +236,10 @@ nlohmann::json DescribeC3d(const std::string& path, const InfoOptions& options) 
     const int f = *options.frame;
     MOCAP_CHECK(f >= 0 && f < file.points.NumFrames(),
                 "--frame " << f << " out of range [0, " << file.points.NumFrames() << ")");
-    bool known = true;
-    const std::string units = file.point_units;
-    const double to_m = units == "m" ? 1 : units == "cm" ? 1e-2 : (known = units == "mm", 1e-3);
-    const std::string unit = known ? units : "mm";
+    // In the file's own unit (C3D readers take an unknown POINT:UNITS as mm and warn).
+    const std::optional<double> file_to_m = MetresPerUnit(file.point_units);
+    const double to_m = file_to_m.value_or(1e-3);
+    const std::string unit = file_to_m ? file.point_units : "mm";
     nlohmann::json points = nlohmann::json::array();
     for (int i = 0; i < file.points.NumMarkers(); ++i) {
       const auto& s = file.points.At(f, i);
@@ -249,8 +250,8 @@ nlohmann::json DescribeC3d(const std::string& path, const InfoOptions& options) 
       const Eigen::Vector3d p = s->position_in_world / to_m;
       points.push_back({{"name", file.points.MarkerNames()[i]},
                         {"position_" + unit, {p.x(), p.y(), p.z()}},
-                        {"residual_" + unit, s->residual_m.value_or(0) / to_m},
-                        {"camera_mask", s->camera_mask.value_or(0)}});
+                        {"residual_" + unit, s->residual_m ? nlohmann::json(*s->residual_m / to_m) : nullptr},
+                        {"camera_mask", s->camera_mask ? nlohmann::json(*s->camera_mask) : nullptr}});
     }
     info["frame"] = f;
     info["frame_points"] = points;
@@ -322,6 +323,16 @@ std::string Dump(const nlohmann::json& value, int indent = -1) {
   return value.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
+// An unknown value (JSON null: a residual the file does not store) reads "unknown".
+nlohmann::json WithUnknowns(nlohmann::json item) {
+  if (item.is_object()) {
+    for (auto& [key, value] : item.items()) {
+      if (value.is_null()) value = "unknown";
+    }
+  }
+  return item;
+}
+
 void PrintHuman(const nlohmann::json& info, int indent = 0) {
   if (info.contains("kind"))
     std::cout << std::string(indent, ' ') << "kind: " << info["kind"].get<std::string>() << "\n";
@@ -331,7 +342,7 @@ void PrintHuman(const nlohmann::json& info, int indent = 0) {
     if (value.is_array() && !value.empty() && value.front().is_object()) {
       std::cout << "\n";
       for (const auto& item : value) {
-        std::cout << std::string(indent + 2, ' ') << Dump(item) << "\n";
+        std::cout << std::string(indent + 2, ' ') << Dump(WithUnknowns(item)) << "\n";
       }
     } else if (value.is_string()) {
       std::cout << value.get<std::string>() << "\n";
@@ -349,7 +360,7 @@ Command InfoCommand() {
             auto path = std::make_shared<std::string>();
             auto json = std::make_shared<bool>(false);
             auto options = std::make_shared<InfoOptions>();
-            auto frame = std::make_shared<int>(-1);
+            auto frame = std::make_shared<std::optional<int>>();
             app.add_option("FILE", *path, "File or take folder")->required();
             app.add_flag("--json", *json, "Machine-readable output");
             app.add_option("--frame", *frame,
@@ -357,7 +368,7 @@ Command InfoCommand() {
             app.add_option("--skeleton", options->skeleton,
                            "AMC: its ASF skeleton (default: the single .asf beside it)");
             return [path, json, options, frame]() {
-              if (*frame >= 0) options->frame = *frame;
+              options->frame = *frame;
               const nlohmann::json info = Describe(*path, *options);
               if (*json) {
                 std::cout << Dump(info, 2) << "\n";
