@@ -3,15 +3,14 @@
 //
 //   markers  IN .c3d | .trc | .csv (markers.csv)  ->  OUT .c3d | .trc | .csv
 //   motion   IN .bvh | .amc (+ --skeleton, default the single .asf beside it) | .asf
-//            ->  OUT .bvh, or the joint-motion CSV pair: OUT ending in angles.csv (root.csv is written beside
-//            it) or
-//                OUT a folder (existing, or a path without extension), which gets angles.csv and root.csv.
+//            ->  OUT .bvh, or the joint-motion CSV pair: OUT ending in angles.csv (root.csv is written
+//                beside it) or OUT a folder (existing, or a path without extension), which gets angles.csv
+//                and root.csv.
 // --up z: the input is Z up; it is turned to the project's Y up ((x, y, z) -> (x, z, -y), a rotation about
-// x), the
-//         only axis change made. Default y: axes are kept.
+//         x), the only axis change made. Default y: axes are kept.
 // --units: length unit of a C3D or TRC output (default: the input's when it has one, else mm); of a BVH
-// output
-//          m or mm (default: CMU's unit, 0.056444 m, which `mocap` reads by default). CSV is always metres.
+//          output m or mm (default: CMU's unit, 0.056444 m, which `mocap` reads by default). CSV is always
+//          metres.
 // --rate: frame rate of a markers.csv input (which stores none); required when writing C3D or TRC from it.
 // C3D -> C3D keeps every parameter of the input; residuals and camera masks survive C3D and CSV outputs (TRC
 // has none).

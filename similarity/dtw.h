@@ -13,14 +13,12 @@
 //
 // Global constraints restrict the cells a path may use (a "window", one column range per row):
 // - Sakoe-Chiba band of radius r (in frames of B): cells with |j - i (N-1)/(M-1)| <= r, i.e. around the
-// straight
-//   line from corner to corner, slanted to the aspect ratio. A steep line needs a wide enough band for
-//   consecutive rows to touch; when the band cannot connect (0, 0) to (M-1, N-1), MakeDtwWindow throws
+//   straight line from corner to corner, slanted to the aspect ratio. A steep line needs a wide enough band
+//   for consecutive rows to touch; when the band cannot connect (0, 0) to (M-1, N-1), MakeDtwWindow throws
 //   std::invalid_argument naming the smallest radius that would.
 // - Itakura parallelogram with slope s > 1: cells whose normalised position (x, y) = (i/(M-1), j/(N-1)) lies
-// between
-//   the lines of slope s and 1/s through both corners. Requires 1/s <= (N-1)/(M-1) <= s (else it throws);
-//   rows are widened where rounding to whole cells would disconnect them.
+//   between the lines of slope s and 1/s through both corners. Requires 1/s <= (N-1)/(M-1) <= s (else it
+//   throws); rows are widened where rounding to whole cells would disconnect them.
 //
 // Normalised costs: total / path length, and total / (M + N) (the latter needs no path, so DtwDistance offers
 // it).

@@ -12,10 +12,12 @@
 // Closed form (Kovar, Gleicher & Pighin 2002, with atan2 so that the minimum, not the maximum, is taken).
 // Over all points i of both windows with weights w_i, W = sum w_i, xbar = sum w_i x_i, x'bar = sum w_i x'_i
 // etc.:
-//   A = sum w (x x' + z z') - (xbar x'bar + zbar z'bar) / W,   B = sum w (x z' - x' z) - (xbar z'bar - x'bar
-//   zbar) / W, theta = atan2(B, A),  x0 = (xbar - x'bar cos theta - z'bar sin theta) / W, z0 = (zbar + x'bar
-//   sin theta - z'bar cos theta) / W, minimum = sum w (y - y')^2 + [sum w (x^2 + z^2) - (xbar^2 + zbar^2) /
-//   W]
+//   A = sum w (x x' + z z') - (xbar x'bar + zbar z'bar) / W,
+//   B = sum w (x z' - x' z) - (xbar z'bar - x'bar zbar) / W,
+//   theta = atan2(B, A),
+//   x0 = (xbar - x'bar cos theta - z'bar sin theta) / W,
+//   z0 = (zbar + x'bar sin theta - z'bar cos theta) / W,
+//   minimum = sum w (y - y')^2 + [sum w (x^2 + z^2) - (xbar^2 + zbar^2) / W]
 //                              + [sum w (x'^2 + z'^2) - (x'bar^2 + z'bar^2) / W] - 2 sqrt(A^2 + B^2).
 // The value is invariant to rotating either motion about y and translating it in x and z, and not to tilting
 // it.

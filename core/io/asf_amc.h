@@ -18,12 +18,11 @@
 // root:
 // - joint "root" (kFree) at the AMC root position; its local rotation is C M C^-1 of the root.
 // - one joint per bone, named after it, at the bone's start, with offset_in_parent = parent direction x
-// parent
-//   length (zero for the root's children) and local rotation q = C M C^-1 (in column-vector form; this is
-//   exactly Acclaim's C^-1 M C in row-vector form). Bones with 3 dof are kBall; 1 dof kHinge about C *
-//   e_axis; 2 dof kUniversal about the axes of the later and then the earlier dof (q = R_later R_earlier),
-//   with limits in radians; no dof kFixed. Limits of 3-dof bones are Euler-angle limits and not kept (kBall
-//   limits bound a rotation vector).
+//   parent length (zero for the root's children) and local rotation q = C M C^-1 (in column-vector form;
+//   this is exactly Acclaim's C^-1 M C in row-vector form). Bones with 3 dof are kBall; 1 dof kHinge about
+//   C * e_axis; 2 dof kUniversal about the axes of the later and then the earlier dof (q = R_later
+//   R_earlier), with limits in radians; no dof kFixed. Limits of 3-dof bones are Euler-angle limits and not
+//   kept (kBall limits bound a rotation vector).
 // - one kFixed joint "<bone>_end" at the end of every bone without children (direction x length), so forward
 //   kinematics gives every point of the Acclaim skeleton.
 // Lengths: metres = value x length_to_m; by default length_to_m = 0.0254 / L, the Acclaim/Vicon convention in

@@ -9,17 +9,15 @@
 // first):
 // - Rest frames are world-aligned: rest_rotation = identity, offset_in_parent = OFFSET x length_to_m.
 // - A joint's local rotation is its rotation channels composed in the order the file lists them, each about
-// the
-//   joint's own (intrinsic) axes: "CHANNELS 3 Zrotation Xrotation Yrotation" gives q = Rz(z) * Rx(x) * Ry(y).
+//   the joint's own (intrinsic) axes: "CHANNELS 3 Zrotation Xrotation Yrotation" gives q = Rz(z) * Rx(x) *
+//   Ry(y).
 // - The root is kFree; its position in the world is (ROOT OFFSET + position channels) x length_to_m (absent
-// position
-//   channels count as 0). Position channels on other joints are not representable on the chain: mocap::Error.
+//   position channels count as 0). Position channels on other joints are not representable on the chain:
+//   mocap::Error.
 // - Joints with rotation channels are kBall; joints without channels kFixed. End Sites become kFixed joints
-// named
-//   "<parent>_end" ("<parent>_end2", ... when a joint has several).
+//   named "<parent>_end" ("<parent>_end2", ... when a joint has several).
 // - Frame rate = 1 / Frame Time; a rate within 1e-4 (relative) of an integer is taken as that integer,
-// because files
-//   print the frame time with few digits (CMU: ".0083333" is 120 Hz).
+//   because files print the frame time with few digits (CMU: ".0083333" is 120 Hz).
 //
 // Units: BVH has no unit field. The default, length_to_m = 0.0254 / 0.45 = 0.056444, is the unit of CMU's
 // BVH conversions (and of their ASF/AMC): in 131_01.bvh the hips stand 16.9 units above the floor and the
