@@ -14,7 +14,8 @@ namespace mocap::apps {
 
 void WriteCostMatrixPng(const std::string& path, const CostMatrix& cost, const DtwPath& path_cells) {
   const int rows = static_cast<int>(cost.rows()), cols = static_cast<int>(cost.cols());
-  MOCAP_CHECK(rows > 0 && cols > 0, "empty cost matrix");
+  // Both commands reject empty motions before they compute a cost matrix.
+  MOCAP_INTERNAL_CHECK(rows > 0 && cols > 0, "empty cost matrix");
   std::vector<double> values(cost.data(), cost.data() + cost.size());
   const std::size_t p99 = std::min(values.size() - 1, values.size() * 99 / 100);
   std::nth_element(values.begin(), values.begin() + p99, values.end());
