@@ -411,10 +411,10 @@ CaptureSummary RunCaptureAt(const Scenario& s, const std::string& out_dir, const
 }  // namespace
 
 CaptureSummary RunCapture(const Scenario& s, const std::string& out_dir, const CaptureOptions& options) {
-  // A bad value met while running (an unknown joint in a range of motion, an impossible option) is the
-  // scenario's content: it names the scenario and the part being run.
   // The caller's options are not the scenario's content.
   MOCAP_CHECK(!s.images.enabled || options.write_image, "images are enabled but no image writer was given");
+  // A bad value met while running (an unknown joint in a range of motion, an impossible option) is the
+  // scenario's content: the error names the scenario and the part being run.
   std::string place;
   return WithInputContext(s.source, place, [&] { return RunCaptureAt(s, out_dir, options, place); });
 }

@@ -5,8 +5,8 @@
 #include <numbers>
 
 #include "core/error.h"
-#include "core/units.h"
 #include "core/forward_kinematics.h"
+#include "core/units.h"
 #include "sim/procedural_motions.h"
 
 namespace mocap::sim {

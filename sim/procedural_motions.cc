@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "core/error.h"
-#include "core/units.h"
 #include "core/forward_kinematics.h"
+#include "core/units.h"
 
 namespace mocap::sim {
 
