@@ -14,6 +14,9 @@ option(MOCAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(MOCAP_NATIVE "Use AVX2 and FMA (x86-64-v3) when the build machine has them" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+# __FILE__ relative to the source tree: internal errors name "core/x.cc:12", and the tree's absolute path stays
+# out of every object but core/data_dir.cc.
+add_compile_options(-fmacro-prefix-map=${CMAKE_SOURCE_DIR}/=)
 # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)
