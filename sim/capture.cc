@@ -313,7 +313,7 @@ CaptureSummary RunCaptureAt(const Scenario& s, const std::string& out_dir, const
   json takes = json::object();
   for (std::size_t t = 0; t < s.takes.size(); ++t) {
     const TakeSpec& spec = s.takes[t];
-    place = "takes[" + std::to_string(t) + "]";
+    place = "takes[" + std::to_string(t) + "].motion";
     TakeMotion tm{subject.model, Motion(), true, {}};
     const MotionSpec& m = spec.motion;
     const std::string where = "take '" + spec.name + "'";
@@ -344,6 +344,7 @@ CaptureSummary RunCaptureAt(const Scenario& s, const std::string& out_dir, const
     } else {
       tm.motion = BuildProcedural(m, subject.model, s.frame_rate_hz);
     }
+    place = "takes[" + std::to_string(t) + "]";
     if (spec.scale != 1) {
       tm.model = ScaleModel(tm.model, spec.scale);
       tm.motion = ScaleMotion(tm.motion, spec.scale);

@@ -71,7 +71,8 @@ TEST(Errors, ScenarioWithAnUnknownJointExitsOneNamingFileAndPath) {
                           {"name": "rom", "motion": {"type": "rom", "joints": ["l_knee", "l_kneee"]}}]})");
   std::string output;
   EXPECT_EQ(RunMocap(dir, "simulate --scenario bad_rom.json --out out", &output), 1) << output;
-  EXPECT_THAT(output, HasSubstr("error: bad_rom.json:takes[1]: range of motion: unknown joint 'l_kneee'"))
+  EXPECT_THAT(output,
+              HasSubstr("error: bad_rom.json:takes[1].motion: range of motion: unknown joint 'l_kneee'"))
       << output;
   ExpectNoSourceLine(output);
 }

@@ -299,7 +299,7 @@ TEST(Capture, ProblemsAreWarningsOrErrors) {
     Simulate(scenario, dir / "rom");
     FAIL() << "expected an error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(":takes[0]: range of motion: unknown joint 'l_elbw'"),
+    EXPECT_NE(std::string(e.what()).find(":takes[0].motion: range of motion: unknown joint 'l_elbw'"),
               std::string::npos)
         << e.what();
   }
