@@ -14,6 +14,9 @@ option(MOCAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(MOCAP_NATIVE "Use AVX2 and FMA (x86-64-v3) when the build machine has them" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+# __FILE__ relative to the source tree: internal errors name "core/x.cc:12", and the tree's absolute path stays
+# out of every object but core/data_dir.cc.
+add_compile_options(-fmacro-prefix-map=${CMAKE_SOURCE_DIR}/=)
 # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)
@@ -65,8 +68,10 @@ function(mocap_library name)
 endfunction()
 
 mocap_library(mocap_core DIRS core core/io PUBLIC_DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
-target_compile_definitions(mocap_core PUBLIC MOCAP_VERSION="${PROJECT_VERSION}"
-                           MOCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(mocap_core PUBLIC MOCAP_VERSION="${PROJECT_VERSION}")
+# The source tree's absolute path goes into one object only: the last place core/data_dir.cc looks for data/.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/core/data_dir.cc PROPERTIES
+                            COMPILE_DEFINITIONS MOCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 mocap_library(mocap_calib DIRS calib PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS}
               PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
 mocap_library(mocap_reconstruct DIRS reconstruct PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS}
@@ -79,6 +84,11 @@ file(GLOB apps_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cc ${CMAKE_S
 add_executable(mocap ${apps_sources})
 target_link_libraries(mocap PRIVATE mocap_core mocap_calib mocap_reconstruct mocap_ik mocap_similarity mocap_sim
                       CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS} TBB::tbb)
+
+# `cmake --install build --prefix P`: P/bin/mocap and data/ as P/share/mocap, where the binary looks for it
+# (bin/../share/mocap, core/data_dir.h): keep the two folders as they are.
+install(TARGETS mocap RUNTIME DESTINATION bin)
+install(DIRECTORY data/ DESTINATION share/mocap)
 
 enable_testing()
 include(GoogleTest)
@@ -109,7 +119,8 @@ function(mocap_tests folder)
     add_executable(${target} ${sources} ${testing_sources})
     target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main
                           nlohmann_json::nlohmann_json)
-    target_compile_definitions(${target} PRIVATE MOCAP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    target_compile_definitions(${target} PRIVATE MOCAP_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                               MOCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(${target} TEST_PREFIX "${prefix}" DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
   endforeach()
 endfunction()
@@ -121,9 +132,11 @@ mocap_tests(ik mocap_ik mocap_sim)
 mocap_tests(similarity mocap_similarity mocap_sim)
 mocap_tests(sim mocap_sim)
 mocap_tests(apps mocap_core)
-# The command tests (tests/apps) run the built binary.
+# The command tests (tests/apps) run the built binary, and call the exception-to-exit-code mapping directly.
 if(TARGET apps_tests)
   add_dependencies(apps_tests mocap)
+  target_sources(apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/exit_status.cc)
+  target_link_libraries(apps_tests PRIVATE CLI11::CLI11)
 endif()
 
 # The layering rule of the guide, checked with the tests.
@@ -144,6 +157,10 @@ add_test(NAME cli.BenchQuickPrintsJson COMMAND ${expect_exit} 0 "\"rate_per_s\""
 add_test(NAME cli.DemoRunsTheChain COMMAND ${expect_exit} 0 "demo: outputs in" $<TARGET_FILE:mocap> demo
          --out ${CMAKE_BINARY_DIR}/test-scratch/demo)
 set_tests_properties(cli.DemoRunsTheChain PROPERTIES LABELS integration)
+# Installed into a temporary prefix and run from another folder, the binary finds data/ in PREFIX/share/mocap.
+add_test(NAME cli.InstalledBinaryRunsWithoutTheSourceTree COMMAND ${CMAKE_SOURCE_DIR}/tools/install_test.sh
+         ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/test-scratch/install)
+set_tests_properties(cli.InstalledBinaryRunsWithoutTheSourceTree PROPERTIES LABELS integration)
 add_test(NAME cli.InfoReadsEverySimulatedOutput COMMAND ${CMAKE_SOURCE_DIR}/tools/info_reads_every_output_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/info-every-output)
 set_tests_properties(cli.InfoReadsEverySimulatedOutput PROPERTIES LABELS integration)

@@ -1,6 +1,5 @@
 // mocap simulate --scenario NAME|FILE.json [--seed N] [--cameras N] [--noise-px S] [--ghost-rate R]
-// [--images]
-//                [--list] --out DIR: a synthetic capture with ground truth (sim/session_writer.h has the
+//                [--images] [--list] --out DIR: a synthetic capture with ground truth (sim/session_writer.h has the
 //                output layout).
 #include <filesystem>
 #include <iostream>
@@ -46,7 +45,7 @@ int Run(const SimulateArgs& args) {
     }
     return kExitSuccess;
   }
-  if (args.out.empty()) throw std::invalid_argument("--out DIR is required");
+  if (args.out.empty()) throw UsageError("--out DIR is required");
   try {
     sim::Scenario scenario = sim::LoadScenario(args.scenario);
     if (args.seed) scenario.seed = *args.seed;

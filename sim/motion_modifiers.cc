@@ -6,13 +6,13 @@
 
 #include "core/error.h"
 #include "core/forward_kinematics.h"
+#include "core/units.h"
 #include "sim/procedural_motions.h"
 
 namespace mocap::sim {
 
 namespace {
 constexpr double kPi = std::numbers::pi;
-constexpr double kRadPerDeg = kPi / 180.0;
 }  // namespace
 
 void TimeWarpOptions::Check() const {

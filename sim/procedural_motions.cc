@@ -7,13 +7,13 @@
 
 #include "core/error.h"
 #include "core/forward_kinematics.h"
+#include "core/units.h"
 
 namespace mocap::sim {
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kRadPerDeg = kPi / 180.0;
 
 Eigen::Quaterniond Rx(double deg) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kRadPerDeg, Eigen::Vector3d::UnitX()));

@@ -7,6 +7,7 @@
 #include <utility>
 #include <variant>
 
+#include "core/data_dir.h"
 #include "core/error.h"
 #include "core/io/json_util.h"
 
@@ -51,16 +52,16 @@ class Reader {
   }
   void operator()(const std::string& key, int& v) {
     if (const json* x = Find(key)) {
-      if (!x->is_number_integer()) Fail(key, "expected an integer");
-      v = x->get<int>();
+      const std::optional<int> i = ExactInteger<int>(*x);
+      if (!i) Fail(key, "expected an integer that fits 32 bits, found " + x->dump());
+      v = *i;
     }
   }
   void operator()(const std::string& key, std::uint64_t& v) {
     if (const json* x = Find(key)) {
-      if (!x->is_number_unsigned() && !(x->is_number_integer() && x->get<std::int64_t>() >= 0)) {
-        Fail(key, "expected a non-negative integer");
-      }
-      v = x->get<std::uint64_t>();
+      const std::optional<std::uint64_t> i = ExactInteger<std::uint64_t>(*x);
+      if (!i) Fail(key, "expected a non-negative integer below 2^64, found " + x->dump());
+      v = *i;
     }
   }
   void operator()(const std::string& key, bool& v) {
@@ -121,7 +122,9 @@ class Reader {
       if (!x->is_array()) Fail(key, "expected an array of [x, y, z]");
       v.clear();
       for (const json& e : *x) {
-        if (!e.is_array() || e.size() != 3) Fail(key, "expected an array of [x, y, z]");
+        if (!e.is_array() || e.size() != 3 || !e[0].is_number() || !e[1].is_number() || !e[2].is_number()) {
+          Fail(key, "expected an array of [x, y, z]");
+        }
         v.emplace_back(e[0].get<double>(), e[1].get<double>(), e[2].get<double>());
       }
     }
@@ -472,6 +475,7 @@ void ApplyLabDefaults(Scenario& s) {
 Scenario ScenarioFromJson(const json& j, const std::string& source_name, const std::string& base_dir) {
   Scenario s;
   s.base_dir = base_dir;
+  s.source = source_name;
   {
     Reader reader(j, source_name, "");
     VisitScenario(reader, s);
@@ -554,18 +558,25 @@ Scenario LoadScenario(const std::string& name_or_path) {
 
 std::string ResolvePath(const std::string& path, const std::string& base_dir, const std::string& what) {
   const fs::path p(path);
-  std::vector<fs::path> candidates;
-  if (p.is_absolute()) {
-    candidates.push_back(p);
-  } else {
-    if (!base_dir.empty()) candidates.push_back(fs::path(base_dir) / p);
-    candidates.push_back(p);
-    candidates.push_back(fs::path(MOCAP_SOURCE_DIR) / p);
-  }
   std::string looked;
-  for (const fs::path& c : candidates) {
-    if (fs::exists(c)) return c.string();
-    looked += (looked.empty() ? "" : ", ") + c.string();
+  const auto found = [&](const fs::path& candidate) {
+    if (fs::exists(candidate)) return true;
+    looked += (looked.empty() ? "" : ", ") + candidate.string();
+    return false;
+  };
+  if (p.is_absolute()) {
+    if (found(p)) return p.string();
+  } else {
+    if (!base_dir.empty() && found(fs::path(base_dir) / p)) return (fs::path(base_dir) / p).string();
+    if (found(p)) return p.string();
+    if (auto it = p.begin(); it != p.end() && *it == "data") {
+      // mocap's own data: installed or in the build's source tree, as DataDir() finds it.
+      fs::path in_data = DataDir();
+      for (++it; it != p.end(); ++it) in_data /= *it;
+      if (found(in_data)) return in_data.string();
+    } else if (const auto source = SourceTreeDir(); source && found(*source / p)) {
+      return (*source / p).string();
+    }
   }
   throw Error(what, "", "cannot find '" + path + "' (looked in " + looked + ")");
 }

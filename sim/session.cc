@@ -43,7 +43,7 @@ Motion BuildProcedural(const MotionSpec& spec, const KinematicModel& model, doub
           return Sequence(parts, o.blend_s);
         }
         // The scenario reader keeps warps and files out of sequences.
-        MOCAP_CHECK(false, "motion type '" << spec.TypeName() << "' is not a procedural motion");
+        MOCAP_INTERNAL_CHECK(false, "motion type '" << spec.TypeName() << "' is not a procedural motion");
         return Motion();
       },
       spec.parameters);
@@ -215,7 +215,10 @@ std::string SimulationSummary::BriefReport() const {
   return out.str();
 }
 
-SimulatedSession SimulateSession(const Scenario& s, const SimulationOptions& options) {
+namespace {
+
+// SimulateSession's work; `place` follows it through the scenario ("rig", "takes[2].motion") for its errors.
+SimulatedSession SimulateSessionAt(const Scenario& s, const SimulationOptions& options, std::string& place) {
   const auto start = std::chrono::steady_clock::now();
   SimulatedSession session;
   session.scenario = s;
@@ -225,9 +228,11 @@ SimulatedSession SimulateSession(const Scenario& s, const SimulationOptions& opt
 
   // Subject and rig.
   const KinematicModel template_model = ReadModelJson(ResolvePath(s.model, s.base_dir, "subject.model"));
+  place = "subject";
   const Subject subject = MakeSubject(template_model, s.subject, s.seed);
   session.subject = subject.model;
   SummariseSubject(template_model, subject, &summary);
+  place = "rig";
   session.rig = s.rig_file.empty() ? GenerateRig(s.rig, s.seed)
                                    : ReadRigJson(ResolvePath(s.rig_file, s.base_dir, "rig.file"));
   summary.num_cameras = session.rig.NumCameras();
@@ -236,6 +241,9 @@ SimulatedSession SimulateSession(const Scenario& s, const SimulationOptions& opt
     summary.warnings.push_back("rig: " + w);
 
   // Calibration captures.
+  place = "observation";
+  s.observation.Check();
+  place = "wand";
   if (s.wand_enabled) {
     WandOptions wand = s.wand;
     wand.volume_min_m = s.volume_min_m + Eigen::Vector3d(0.3, 0.2, 0.3);
@@ -244,6 +252,7 @@ SimulatedSession SimulateSession(const Scenario& s, const SimulationOptions& opt
     VisibilityWarnings("calibration/wand", *session.wand, &summary.warnings);
     summary.calibration["wand"] = FiguresOf(*session.wand);
   }
+  place = "lframe";
   if (s.lframe_enabled) {
     session.lframe = CapturePoints(s, session.rig, "calibration/lframe", LFrame(s.lframe));
     VisibilityWarnings("calibration/lframe", *session.lframe, &summary.warnings);
@@ -251,10 +260,13 @@ SimulatedSession SimulateSession(const Scenario& s, const SimulationOptions& opt
   }
 
   // Takes.
-  for (const TakeSpec& spec : s.takes) {
+  for (std::size_t t = 0; t < s.takes.size(); ++t) {
+    const TakeSpec& spec = s.takes[t];
     SimulatedTake take;
     take.name = spec.name;
+    place = "takes[" + std::to_string(t) + "].motion";
     BuildTakeMotion(s, subject, spec, session.takes, &take);
+    place = "takes[" + std::to_string(t) + "]";
     const bool soft_tissue = take.moves_subject && subject.HasSoftTissue() && spec.scale == 1;
     ObserveTake(s, session.rig, subject, soft_tissue, options, &take);
     VisibilityWarnings("take '" + spec.name + "'", take.capture, &summary.warnings);
@@ -269,6 +281,15 @@ SimulatedSession SimulateSession(const Scenario& s, const SimulationOptions& opt
   summary.termination = Termination::kConverged;
   summary.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return session;
+}
+
+}  // namespace
+
+SimulatedSession SimulateSession(const Scenario& s, const SimulationOptions& options) {
+  // A bad value met while running (an unknown joint in a range of motion, an impossible option) is the
+  // scenario's content: the error names the scenario and the part being run.
+  std::string place;
+  return WithInputContext(s.source, place, [&] { return SimulateSessionAt(s, options, place); });
 }
 
 }  // namespace mocap::sim

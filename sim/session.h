@@ -6,9 +6,10 @@
 //
 // Same scenario and seed -> the same session, bit for bit (each random stream is seeded by the scenario's
 // seed and the stream's name: "take/<name>", "calibration/wand", ...). Bad input that stops the run (an
-// unknown joint, a missing file, an impossible option) throws; problems that leave a usable capture (a
-// camera inside the volume or looking away, a camera that sees no marker, a marker seen by fewer than two
-// cameras per frame on average) are warnings in the summary.
+// unknown joint, a missing file, an impossible option) throws mocap::Error naming the file, or the scenario
+// and the part of it being run ("scenario.json:takes[1].motion: range of motion: unknown joint 'x'");
+// problems that leave a usable capture (a camera inside the volume or looking away, a camera that sees no
+// marker, a marker seen by fewer than two cameras per frame on average) are warnings in the summary.
 #pragma once
 
 #include <cstdint>

@@ -61,7 +61,6 @@ void WriteCapture(const fs::path& dir, const SimulatedCapture& capture) {
 // writes one image per camera and rendered frame.
 void RenderImages(const Scenario& s, const SessionWriteOptions& options, const CameraRig& rig,
                   const SynthesizedTake& st, const fs::path& dir, const std::string& stream) {
-  MOCAP_CHECK(options.write_image, "images are enabled but no image writer was given");
   std::mt19937_64 rng = StreamRng(s.seed, stream + "/images");
   const ImageRenderOptions& ro = s.images.render;
   std::vector<int> rendered(rig.NumCameras(), 0);
@@ -174,6 +173,9 @@ json SimulationSummaryToJson(const SimulationSummary& s) {
 
 void WriteSession(const SimulatedSession& session, const std::string& out_dir,
                   const SessionWriteOptions& options) {
+  // The caller's options, not the scenario's content: checked before anything is written.
+  MOCAP_CHECK(!session.scenario.images.enabled || options.write_image,
+              "images are enabled but no image writer was given");
   const fs::path dir(out_dir);
   WriteJsonFile((dir / "scenario.json").string(), ScenarioToJson(session.scenario));
   WriteRigJson((dir / "truth" / "rig.json").string(), session.rig);
