@@ -248,11 +248,11 @@ nlohmann::json DescribeC3d(const std::string& path, const InfoOptions& options) 
         continue;
       }
       const Eigen::Vector3d p = s->position_in_world / to_m;
-      points.push_back({{"name", file.points.MarkerNames()[i]},
-                        {"position_" + unit, {p.x(), p.y(), p.z()}},
-                        {"residual_" + unit, s->residual_m ? nlohmann::json(*s->residual_m / to_m) : nullptr},
-                        {"camera_mask",
-                         s->cameras ? nlohmann::json(s->cameras->Mask(kC3dCameraMaskBits)) : nullptr}});
+      points.push_back(
+          {{"name", file.points.MarkerNames()[i]},
+           {"position_" + unit, {p.x(), p.y(), p.z()}},
+           {"residual_" + unit, s->residual_m ? nlohmann::json(*s->residual_m / to_m) : nullptr},
+           {"camera_mask", s->cameras ? nlohmann::json(s->cameras->Mask(kC3dCameraMaskBits)) : nullptr}});
     }
     info["frame"] = f;
     info["frame_points"] = points;

@@ -1,6 +1,6 @@
 // mocap simulate --scenario NAME|FILE.json [--seed N] [--cameras N] [--noise-px S] [--ghost-rate R]
-//                [--images] [--list] --out DIR: a synthetic capture with ground truth (sim/session_writer.h has the
-//                output layout).
+//                [--images] [--list] --out DIR: a synthetic capture with ground truth (the output layout
+//                is in sim/session_writer.h).
 #include <filesystem>
 #include <iostream>
 #include <optional>

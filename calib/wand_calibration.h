@@ -59,10 +59,10 @@ struct CameraCalibrationFigures {
 };
 
 struct WandCalibrationSummary : StageSummary {
-  int num_frames = 0;                            // Of the take.
-  int num_wand_frames = 0;                       // Frames with the wand seen by two or more cameras (used).
-  int num_rounds = 0;                            // Bundle-adjustment rounds.
-  int num_iterations = 0;                        // Ceres iterations, all rounds.
+  int num_frames = 0;       // Of the take.
+  int num_wand_frames = 0;  // Frames with the wand seen by two or more cameras (used).
+  int num_rounds = 0;       // Bundle-adjustment rounds.
+  int num_iterations = 0;   // Ceres iterations, all rounds.
   // All cameras, inliers of the final round: the RMS of the error's norm (OpenCV's convention), and the
   // per-axis noise it implies, sqrt(sum |r|^2 / (2 n - p)) for n points and p free parameters.
   double rms_reprojection_px = 0;

@@ -13,9 +13,10 @@
 namespace mocap {
 
 inline constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+inline constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 constexpr double DegToRad(double degrees) { return degrees * kRadPerDeg; }
-constexpr double RadToDeg(double radians) { return radians / kRadPerDeg; }
+constexpr double RadToDeg(double radians) { return radians * kDegPerRad; }
 
 // Metres per unit of a length-unit name: mm 1e-3, cm 1e-2, dm 0.1, m 1, in 0.0254, ft 0.3048. Case and
 // surrounding whitespace are ignored ("MM ", as some C3D writers pad it). std::nullopt for any other name;

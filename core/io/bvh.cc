@@ -340,7 +340,7 @@ std::string FormatBvh(const KinematicModel& model, const Motion& motion, const B
     out << FormatDouble(root.x()) << ' ' << FormatDouble(root.y()) << ' ' << FormatDouble(root.z());
     for (int j : order) {
       const Eigen::Vector3d zyx =
-          EulerZyx(model.joint(j).rest_rotation * motion.LocalRotation(f, j)) / kRadPerDeg;
+          EulerZyx(model.joint(j).rest_rotation * motion.LocalRotation(f, j)) * kDegPerRad;
       out << ' ' << FormatDouble(zyx[0]) << ' ' << FormatDouble(zyx[1]) << ' ' << FormatDouble(zyx[2]);
     }
     out << '\n';

@@ -30,7 +30,8 @@ TEST(Summary, BriefReportSaysHowTheRunEnded) {
   summary.message = "50 iterations";
   summary.warnings = {"cam03 sees no marker"};
   summary.elapsed_s = 1.5;
-  EXPECT_EQ(summary.BriefReport("calibrate"), "calibrate: no_convergence in 1.5 s, 1 warning (50 iterations)");
+  EXPECT_EQ(summary.BriefReport("calibrate"),
+            "calibrate: no_convergence in 1.5 s, 1 warning (50 iterations)");
 }
 
 TEST(Summary, JsonRoundTripsAndNamesABadTermination) {
