@@ -1,6 +1,7 @@
 #include "calib/world_frame.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -100,8 +101,14 @@ CameraRig TransformRig(const CameraRig& rig, const Rigid3d& new_from_old) {
 
 WorldFrame WorldFrameFromLFrame(const CameraRig& rig, const Take& take, const WorldFrameOptions& options) {
   options.Check();
+  const auto start = std::chrono::steady_clock::now();
   WorldFrame out;
   WorldFrameSummary& summary = out.summary;
+  // Every return below sets the time first.
+  const auto finish = [&](WorldFrame& frame) -> WorldFrame& {
+    frame.summary.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return frame;
+  };
   summary.num_frames = take.num_frames;
   const CameraMapping mapping = MapTakeOntoRig(take.cameras, rig, "L-frame take", MissingRigCameras::kAllow);
   // Static points of every frame, clustered over the take.
@@ -138,13 +145,13 @@ WorldFrame WorldFrameFromLFrame(const CameraRig& rig, const Take& take, const Wo
     summary.termination = Termination::kFailed;
     summary.message = "found " + std::to_string(candidates.size()) + " static points seen by " +
                       std::to_string(options.min_cameras) + "+ cameras; the L-frame has " + std::to_string(m);
-    return out;
+    return finish(out);
   }
   if (candidates.size() > 12) {
     summary.termination = Termination::kFailed;
     summary.message =
         "found " + std::to_string(candidates.size()) + " static points: too many to tell the L-frame";
-    return out;
+    return finish(out);
   }
   Eigen::MatrixXd world(3, m);
   for (int i = 0; i < m; ++i) {
@@ -188,13 +195,13 @@ WorldFrame WorldFrameFromLFrame(const CameraRig& rig, const Take& take, const Wo
     summary.message = "no choice of static points fits the L-frame within " +
                       std::to_string(options.max_fit_rms_m * 1000) + " mm RMS (best " +
                       std::to_string(best_rms * 1000) + " mm)";
-    return out;
+    return finish(out);
   }
   const Rigid3d rig_from_world = Rigid3d::FromMatrix(best_rig_from_world.topLeftCorner<3, 3>(),
                                                      best_rig_from_world.topRightCorner<3, 1>());
   out.world_from_rig = rig_from_world.Inverse();
   summary.termination = Termination::kConverged;
-  return out;
+  return finish(out);
 }
 
 }  // namespace mocap
