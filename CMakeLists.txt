@@ -170,6 +170,9 @@ set_tests_properties(cli.CalibrateRunsOnASimulatedCapture PROPERTIES LABELS inte
 add_test(NAME cli.ConvertKeepsCountsOnRealFiles COMMAND ${CMAKE_SOURCE_DIR}/tools/convert_test.sh $<TARGET_FILE:mocap>
          ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/convert)
 set_tests_properties(cli.ConvertKeepsCountsOnRealFiles PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME cli.CalibrateChessboardOnRealImages COMMAND ${CMAKE_SOURCE_DIR}/tools/calibrate_chessboard_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/calibrate-chessboard)
+set_tests_properties(cli.CalibrateChessboardOnRealImages PROPERTIES SKIP_RETURN_CODE 77 LABELS integration)
 add_test(NAME cli.InfoPrintsLabelsThatAreNotUtf8 COMMAND ${CMAKE_SOURCE_DIR}/tools/info_non_utf8_test.sh $<TARGET_FILE:mocap>
          ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/info-non-utf8)
 set_tests_properties(cli.InfoPrintsLabelsThatAreNotUtf8 PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,13 +1,22 @@
 // mocap calibrate --wand TAKE [--wand-geometry 0,0.2,0.5] [--lframe TAKE] [--intrinsics rig.json]
 //                 [--image-size WxH] --out DIR: every camera of a rig from a wand wave, in the world an
-//                 L-frame defines (calib/wand_calibration.h, calib/world_frame.h). Writes DIR/rig.json and
-//                 DIR/report.json; exit 1 when the calibration is not usable.
+//                 L-frame defines (calib/wand_calibration.h, calib/world_frame.h).
+// mocap calibrate --targets OBS.csv --object POINTS.csv (--image-size WxH | --intrinsics rig.json) --out DIR:
+//                 from views of a target with identified points (calib/target_calibration.h).
+// mocap calibrate --chessboard 9x6 --square 0.025 --images 'cam1/*.png' ['cam2/*.png' ...] --out DIR: the
+//                 same from chessboard images, one glob per camera, images of one index simultaneous
+//                 (calib/chessboard_detection.h); the detected corners go to DIR/observations.csv.
+// Each writes DIR/rig.json and DIR/report.json; exit 1 when the calibration is not usable.
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
+#include <glob.h>
+
 #include "apps/command.h"
+#include "calib/chessboard_detection.h"
+#include "calib/target_calibration.h"
 #include "calib/wand_calibration.h"
 #include "calib/world_frame.h"
 #include "core/error.h"
@@ -25,8 +34,11 @@ using nlohmann::json;
 
 struct CalibrateArgs {
   std::string wand, lframe, intrinsics, image_size, wand_geometry = "0,0.2,0.5", out;
+  std::string targets, object, chessboard, camera_names;
+  std::vector<std::string> images;
+  double square_m = 0;
   double fov_deg = 60;
-  bool refine_k3 = false;
+  bool refine_k3 = false, fix_aspect_ratio = false, fix_k3 = false;
   int threads = 1;
 };
 
@@ -48,25 +60,31 @@ std::vector<double> ParseNumbers(const std::string& option, const std::string& t
 
 // The cameras to calibrate: their names from the take, sizes and initial intrinsics from --intrinsics, or
 // nominal from --image-size.
-CameraRig InitialRig(const CalibrateArgs& args, const Take& take) {
+// "WxH" (--image-size, --chessboard): two integers of at least `min`.
+std::pair<int, int> ParseSize(const std::string& option, const std::string& text, int min,
+                              const std::string& example) {
+  int width = 0, height = 0;
+  char x = 0;
+  std::istringstream size(text);
+  if (!(size >> width >> x >> height) || x != 'x' || width < min || height < min || !size.eof())
+    throw std::invalid_argument(option + ": expected WxH such as " + example + ", got '" + text + "'");
+  return {width, height};
+}
+
+CameraRig InitialRig(const CalibrateArgs& args, const std::vector<std::string>& cameras,
+                     const std::string& what) {
   CameraRig rig;
   if (!args.intrinsics.empty()) {
     const CameraRig given = ReadRigJson(args.intrinsics);
-    for (const std::string& name : take.cameras) {
+    for (const std::string& name : cameras) {
       const auto k = given.IndexOf(name);
-      if (!k) throw Error(args.intrinsics, "cameras", "no camera '" + name + "' (the wand take has it)");
+      if (!k) throw Error(args.intrinsics, "cameras", "no camera '" + name + "' (" + what + " has it)");
       rig.cameras.push_back(given.cameras[*k]);
     }
     return rig;
   }
-  int width = 0, height = 0;
-  char x = 0;
-  std::istringstream size(args.image_size);
-  if (!(size >> width >> x >> height) || x != 'x' || width < 16 || height < 16 || !size.eof()) {
-    throw std::invalid_argument("--image-size: expected WxH such as 1920x1080, got '" + args.image_size +
-                                "'");
-  }
-  for (const std::string& name : take.cameras)
+  const auto [width, height] = ParseSize("--image-size", args.image_size, 16, "1920x1080");
+  for (const std::string& name : cameras)
     rig.cameras.push_back(NominalCamera(name, width, height, args.fov_deg));
   return rig;
 }
@@ -102,7 +120,120 @@ json CalibrationReport(const WandCalibrationSummary& s) {
   return report;
 }
 
+json TargetCalibrationReport(const TargetCalibrationSummary& s) {
+  json report = StageSummaryToJson(s);
+  report["command"] = "calibrate";
+  report["num_frames"] = s.num_frames;
+  report["num_views"] = s.num_views;
+  report["num_shared_frames"] = s.num_shared_frames;
+  report["rms_reprojection_px"] = s.rms_reprojection_px;
+  report["residual_sigma_px"] = s.residual_sigma_px;
+  report["num_observations"] = s.num_observations;
+  report["num_parameters"] = s.num_parameters;
+  report["num_iterations"] = s.num_iterations;
+  report["timings_s"] = {{"initialisation", s.initialisation_seconds}, {"adjustment", s.adjustment_seconds}};
+  json cameras = json::array();
+  for (const TargetCameraFigures& c : s.cameras) {
+    cameras.push_back({{"name", c.name},
+                       {"num_views", c.num_views},
+                       {"num_points", c.num_points},
+                       {"num_outliers", c.num_outliers},
+                       {"rms_reprojection_px", c.rms_reprojection_px},
+                       {"coverage", c.coverage},
+                       {"intrinsics_from_views", c.intrinsics_from_views},
+                       {"initial_rms_px", c.initial_rms_px}});
+  }
+  report["cameras"] = cameras;
+  return report;
+}
+
+// The sorted files of one shell pattern; a pattern matching nothing is a usage error.
+std::vector<std::string> Glob(const std::string& pattern) {
+  glob_t matches{};
+  const int status = glob(pattern.c_str(), 0, nullptr, &matches);
+  std::vector<std::string> paths(matches.gl_pathv, matches.gl_pathv + (status == 0 ? matches.gl_pathc : 0));
+  globfree(&matches);
+  if (paths.empty()) throw std::invalid_argument("--images: no file matches '" + pattern + "'");
+  return paths;
+}
+
+int RunTargetCalibration(const CalibrateArgs& args) {
+  const bool chessboard = !args.chessboard.empty();
+  TargetCalibrationOptions options;
+  options.intrinsics_given = !args.intrinsics.empty();
+  options.fix_aspect_ratio = args.fix_aspect_ratio;
+  options.fix_k3 = args.fix_k3;
+  options.num_threads = args.threads;
+  options.Check();
+  TargetObservations observations;
+  CalibrationTarget target;
+  CameraRig initial;
+  json detection;
+  std::string source;
+  if (chessboard) {
+    const auto [columns, rows] = ParseSize("--chessboard", args.chessboard, 2, "9x6 (inner corners)");
+    if (!(args.square_m > 0))
+      throw std::invalid_argument("--square: give the square size in metres, e.g. 0.025");
+    if (args.images.empty()) throw std::invalid_argument("--images: give one glob per camera");
+    if (!args.image_size.empty())
+      throw std::invalid_argument("--image-size: not used with --chessboard (the images give the size)");
+    const ChessboardPattern pattern{columns, rows, args.square_m};
+    std::vector<std::string> names;
+    if (!args.camera_names.empty()) {
+      std::stringstream list(args.camera_names);
+      for (std::string name; std::getline(list, name, ',');) names.push_back(name);
+      if (names.size() != args.images.size())
+        throw std::invalid_argument("--cameras: " + std::to_string(names.size()) + " names for " +
+                                    std::to_string(args.images.size()) + " --images globs");
+    } else {
+      for (std::size_t k = 0; k < args.images.size(); ++k) names.push_back("cam" + std::to_string(k + 1));
+    }
+    std::vector<ChessboardCameraImages> cameras;
+    for (std::size_t k = 0; k < args.images.size(); ++k) cameras.push_back({names[k], Glob(args.images[k])});
+    const ChessboardDetections d = DetectChessboards(cameras, pattern, ChessboardDetectionOptions{});
+    observations = d.observations;
+    target = pattern.Target();
+    if (!args.intrinsics.empty()) {
+      initial = InitialRig(args, names, "--cameras");
+    } else {
+      for (std::size_t k = 0; k < names.size(); ++k)
+        initial.cameras.push_back(
+            NominalCamera(names[k], d.image_size_px[k].x(), d.image_size_px[k].y(), args.fov_deg));
+    }
+    detection = {{"found", d.found}, {"not_found", d.not_found}, {"images_not_found", d.images_not_found}};
+    source = args.images.front();
+  } else {
+    if (args.object.empty()) throw std::invalid_argument("--targets needs --object POINTS.csv");
+    if (args.intrinsics.empty() == args.image_size.empty())
+      throw std::invalid_argument("give exactly one of --intrinsics rig.json and --image-size WxH");
+    observations = ReadTargetObservationsCsv(args.targets);
+    target = ReadCalibrationTargetCsv(args.object);
+    initial = InitialRig(args, observations.cameras, args.targets);
+    source = args.targets;
+  }
+  const TargetCalibration calibration = CalibrateWithTarget(observations, target, initial, options);
+  json report = TargetCalibrationReport(calibration.summary);
+  if (chessboard) report["detection"] = detection;
+  report["world"] = "the first camera's frame";
+  fs::create_directories(args.out);
+  if (chessboard)
+    WriteTargetObservationsCsv((fs::path(args.out) / "observations.csv").string(), observations);
+  if (calibration.summary.IsUsable())
+    WriteRigJson((fs::path(args.out) / "rig.json").string(), calibration.rig);
+  WriteJsonFile((fs::path(args.out) / "report.json").string(), report);
+  std::cout << calibration.summary.BriefReport();
+  if (!calibration.summary.IsUsable()) {
+    std::cerr << "mocap calibrate: no usable calibration (" << source << "): " << calibration.summary.message
+              << "\n";
+    return kExitFailure;
+  }
+  return kExitSuccess;
+}
+
 int RunCalibrate(const CalibrateArgs& args) {
+  const int modes = !args.wand.empty() + !args.targets.empty() + !args.chessboard.empty();
+  if (modes != 1) throw std::invalid_argument("give exactly one of --wand, --targets and --chessboard");
+  if (args.wand.empty()) return RunTargetCalibration(args);
   if (args.intrinsics.empty() == args.image_size.empty())
     throw std::invalid_argument("give exactly one of --intrinsics rig.json and --image-size WxH");
   WandCalibrationOptions options;
@@ -113,7 +244,8 @@ int RunCalibrate(const CalibrateArgs& args) {
   options.num_threads = args.threads;
   options.Check();
   const Take wand = ReadTake(args.wand);
-  const WandCalibration calibration = CalibrateWithWand(wand, InitialRig(args, wand), options);
+  const WandCalibration calibration =
+      CalibrateWithWand(wand, InitialRig(args, wand.cameras, "the wand take"), options);
   json report = CalibrationReport(calibration.summary);
   CameraRig rig = calibration.rig;
   bool usable = calibration.summary.IsUsable();
@@ -150,11 +282,27 @@ int RunCalibrate(const CalibrateArgs& args) {
 Command CalibrateCommand() {
   return {
       "calibrate",
-      "Calibrate a rig from a wand wave (and an L-frame for the world frame): rig.json, report.json",
+      "Calibrate a rig from a wand wave (and an L-frame for the world frame), from target observations or "
+      "from "
+      "chessboard images: rig.json, report.json",
       [](CLI::App& app) {
         auto args = std::make_shared<CalibrateArgs>();
-        app.add_option("--wand", args->wand, "Take folder of the wand wave (obs.csv + take.json)")
-            ->required();
+        app.add_option("--wand", args->wand, "Take folder of the wand wave (obs.csv + take.json)");
+        app.add_option("--targets", args->targets,
+                       "Target observations CSV: frame,camera,point_id,x_px,y_px (with --object)");
+        app.add_option("--object", args->object, "The target's points CSV: point_id,x_m,y_m,z_m");
+        app.add_option("--chessboard", args->chessboard,
+                       "Chessboard inner corners, COLUMNSxROWS such as 9x6");
+        app.add_option("--square", args->square_m, "Chessboard square size, metres");
+        app.add_option("--images", args->images,
+                       "With --chessboard: one quoted glob per camera ('cam1/*.png'); sorted, the same index "
+                       "is the same instant");
+        app.add_option("--cameras", args->camera_names,
+                       "With --chessboard: camera names, comma-separated "
+                       "(default cam1, cam2, ...)");
+        app.add_flag("--fix-aspect-ratio", args->fix_aspect_ratio,
+                     "Targets and chessboards: hold fy / fx at its initial value (1 when nominal)");
+        app.add_flag("--fix-k3", args->fix_k3, "Targets and chessboards: hold k3 at its initial value");
         app.add_option("--lframe", args->lframe, "Take folder of the L-frame on the floor (sets the world)");
         app.add_option("--wand-geometry", args->wand_geometry,
                        "Marker positions along the wand, metres, from its first marker")
@@ -165,7 +313,7 @@ Command CalibrateCommand() {
         app.add_option("--fov-deg", args->fov_deg, "Nominal horizontal field of view without --intrinsics")
             ->capture_default_str();
         app.add_flag("--refine-k3", args->refine_k3,
-                     "Also estimate k3 (fixed at its initial value otherwise)");
+                     "Wand: also estimate k3 (fixed at its initial value otherwise)");
         app.add_option("--threads", args->threads, "Ceres threads")
             ->check(CLI::PositiveNumber)
             ->capture_default_str();

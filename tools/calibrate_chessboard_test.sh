@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# mocap calibrate --chessboard on OpenCV's real left chessboard images (13 of 640x480, 9x6, 25 mm): a rig.json
+# that mocap info reads, a report.json with 13 views and an RMS near OpenCV's own 0.41 px; a bad board size is a
+# usage error. Usage: calibrate_chessboard_test.sh MOCAP DATA_DIR SCRATCH_DIR ($MOCAP_TEST_DATA overrides
+# DATA_DIR). Exits 77 (skipped) when the real data is absent.
+set -u
+mocap=$1 data=${MOCAP_TEST_DATA:-$2} dir=$3
+images=$data/calib/opencv-stereo-chessboard
+if [[ ! -f $images/left01.jpg ]]; then echo "real test data not found under $data"; exit 77; fi
+rm -rf "$dir" && mkdir -p "$dir"
+status=0
+if ! out=$("$mocap" calibrate --chessboard 9x6 --square 0.025 --images "$images/left*.jpg" --cameras left \
+             --fix-aspect-ratio --out "$dir/calib" 2>&1); then
+  echo "FAIL: calibrate: $out"; status=1
+fi
+echo "$out"
+"$mocap" info "$dir/calib/rig.json" >/dev/null || { echo "FAIL: rig.json unreadable"; status=1; }
+report=$(tr -d ' \n' <"$dir/calib/report.json")
+grep -q '"termination":"converged"' <<<"$report" || { echo "FAIL: not converged"; status=1; }
+grep -q '"num_views":13' <<<"$report" || { echo "FAIL: not 13 views: $report"; status=1; }
+# The top-level rms_reprojection_px (keys are sorted: it follows residual_sigma_px).
+rms=$(grep -o '"residual_sigma_px":[0-9.e-]*,"rms_reprojection_px":[0-9.e-]*' <<<"$report" | sed 's/.*://')
+# OpenCV 4.6's calibrateCamera with a fixed aspect ratio gives 0.409 px on these images.
+awk -v r="$rms" 'BEGIN { exit !(r > 0.35 && r < 0.45) }' || { echo "FAIL: RMS $rms px outside [0.35, 0.45]"; status=1; }
+[[ $(wc -l <"$dir/calib/observations.csv") -eq $((13 * 54 + 1)) ]] || { echo "FAIL: observations.csv rows"; status=1; }
+"$mocap" calibrate --chessboard 9by6 --square 0.025 --images "$images/left*.jpg" --out "$dir/bad" 2>/dev/null
+[[ $? -eq 2 ]] || { echo "FAIL: a bad --chessboard does not exit 2"; status=1; }
+"$mocap" calibrate --chessboard 9x6 --square 0.025 --images "$dir/none/*.png" --out "$dir/bad" 2>/dev/null
+[[ $? -eq 2 ]] || { echo "FAIL: a glob matching nothing does not exit 2"; status=1; }
+exit $status
