@@ -7,6 +7,7 @@
 //                 same from chessboard images, one glob per camera, images of one index simultaneous
 //                 (calib/chessboard_detection.h); the detected corners go to DIR/observations.csv.
 // Each writes DIR/rig.json and DIR/report.json; exit 1 when the calibration is not usable.
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -190,7 +191,10 @@ int RunTargetCalibration(const CalibrateArgs& args) {
     }
     std::vector<ChessboardCameraImages> cameras;
     for (std::size_t k = 0; k < args.images.size(); ++k) cameras.push_back({names[k], Glob(args.images[k])});
+    const auto detection_start = std::chrono::steady_clock::now();
     const ChessboardDetections d = DetectChessboards(cameras, pattern, ChessboardDetectionOptions{});
+    const double detection_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - detection_start).count();
     observations = d.observations;
     target = pattern.Target();
     if (!args.intrinsics.empty()) {
@@ -200,7 +204,10 @@ int RunTargetCalibration(const CalibrateArgs& args) {
         initial.cameras.push_back(
             NominalCamera(names[k], d.image_size_px[k].x(), d.image_size_px[k].y(), args.fov_deg));
     }
-    detection = {{"found", d.found}, {"not_found", d.not_found}, {"images_not_found", d.images_not_found}};
+    detection = {{"found", d.found},
+                 {"not_found", d.not_found},
+                 {"images_not_found", d.images_not_found},
+                 {"seconds", detection_s}};
     source = args.images.front();
   } else {
     if (args.object.empty()) throw std::invalid_argument("--targets needs --object POINTS.csv");

@@ -23,6 +23,20 @@ rms=$(grep -o '"residual_sigma_px":[0-9.e-]*,"rms_reprojection_px":[0-9.e-]*' <<
 # OpenCV 4.6's calibrateCamera with a fixed aspect ratio gives 0.409 px on these images.
 awk -v r="$rms" 'BEGIN { exit !(r > 0.35 && r < 0.45) }' || { echo "FAIL: RMS $rms px outside [0.35, 0.45]"; status=1; }
 [[ $(wc -l <"$dir/calib/observations.csv") -eq $((13 * 54 + 1)) ]] || { echo "FAIL: observations.csv rows"; status=1; }
+# The detected corners through --targets: the same calibration from observations and an object file.
+{ echo "point_id,x_m,y_m,z_m"; for r in 0 1 2 3 4 5; do for c in 0 1 2 3 4 5 6 7 8; do
+    echo "$((r * 9 + c)),$(awk -v c=$c 'BEGIN { print c * 0.025 }'),$(awk -v r=$r 'BEGIN { print r * 0.025 }'),0"
+  done; done; } >"$dir/object.csv"
+if ! out=$("$mocap" calibrate --targets "$dir/calib/observations.csv" --object "$dir/object.csv" \
+             --image-size 640x480 --fix-aspect-ratio --out "$dir/targets" 2>&1); then
+  echo "FAIL: calibrate --targets: $out"; status=1
+fi
+grep -q "left: 13 views, 702 points, RMS 0.4088 px" <<<"$out" || { echo "FAIL: --targets differs: $out"; status=1; }
+{ head -3 "$dir/calib/observations.csv"; echo "0,left,7,12.5"; } >"$dir/truncated.csv"
+err=$("$mocap" calibrate --targets "$dir/truncated.csv" --object "$dir/object.csv" --image-size 640x480 \
+        --out "$dir/bad" 2>&1)
+[[ $? -eq 1 ]] || { echo "FAIL: a truncated observations file does not exit 1"; status=1; }
+grep -q "truncated.csv:line 4" <<<"$err" || { echo "FAIL: no file and line: $err"; status=1; }
 "$mocap" calibrate --chessboard 9by6 --square 0.025 --images "$images/left*.jpg" --out "$dir/bad" 2>/dev/null
 [[ $? -eq 2 ]] || { echo "FAIL: a bad --chessboard does not exit 2"; status=1; }
 "$mocap" calibrate --chessboard 9x6 --square 0.025 --images "$dir/none/*.png" --out "$dir/bad" 2>/dev/null

@@ -45,7 +45,7 @@ struct BoardScene {
 
 struct SceneOptions {
   int num_cameras = 4;
-  int num_frames = 30;
+  int num_frames = 15;
   double noise_px = 0;
   double drop_rate = 0;  // Share of corners missing at random.
   double square_m = 0.025;
@@ -132,12 +132,12 @@ TEST(TargetCalibration, NoiseFreeBoardGivesTheTruthToMachinePrecision) {
       EXPECT_NEAR(got.intrinsics[i], want.intrinsics[i], kMaxDistortionError) << got.name;
   }
   EXPECT_LT(calibration.summary.rms_reprojection_px, kMaxRmsPx);
-  EXPECT_EQ(calibration.summary.num_frames, 30);
+  EXPECT_EQ(calibration.summary.num_frames, 15);
 }
 
 TEST(TargetCalibration, NoisyPartialBoardsGiveTheNoiseAndParametersNearTheTruth) {
   constexpr double kSigmaPx = 0.5;
-  const BoardScene scene = MakeScene({.noise_px = kSigmaPx, .drop_rate = 0.15, .square_m = 0.045});
+  const BoardScene scene = MakeScene({.num_frames = 30, .noise_px = kSigmaPx, .drop_rate = 0.15, .square_m = 0.045});
 
   const TargetCalibration calibration =
       CalibrateWithTarget(scene.observations, scene.target, Nominal(scene.truth), TargetCalibrationOptions{});
@@ -184,13 +184,14 @@ TEST(TargetCalibration, ACameraSharingNoFrameFailsNamingIt) {
   // cam3 keeps only the frames no other camera keeps.
   std::vector<TargetObservation> kept;
   for (const TargetObservation& o : scene.observations.observations)
-    if ((o.camera == 2) == (o.frame >= 20)) kept.push_back(o);
+    if ((o.camera == 2) == (o.frame >= 10)) kept.push_back(o);
   scene.observations.observations = kept;
   const TargetCalibration calibration =
       CalibrateWithTarget(scene.observations, scene.target, Nominal(scene.truth), TargetCalibrationOptions{});
   EXPECT_EQ(calibration.summary.termination, Termination::kFailed);
   EXPECT_NE(calibration.summary.message.find("cam3"), std::string::npos) << calibration.summary.message;
   EXPECT_EQ(calibration.summary.message.find("cam2"), std::string::npos) << calibration.summary.message;
+  EXPECT_NE(calibration.summary.message.find("not connected"), std::string::npos) << calibration.summary.message;
 }
 
 TEST(TargetCalibration, ACameraWithoutUsableViewsFailsNamingIt) {
@@ -214,7 +215,7 @@ TEST(TargetCalibration, APointTheTargetLacksIsAnError) {
 }
 
 TEST(TargetCalibration, OneCameraWithAFixedAspectRatioKeepsIt) {
-  const BoardScene scene = MakeScene({.num_cameras = 1, .noise_px = 0.2});
+  const BoardScene scene = MakeScene({.num_cameras = 1, .num_frames = 30, .noise_px = 0.2});
   TargetCalibrationOptions options;
   options.fix_aspect_ratio = true;
   const TargetCalibration calibration =
