@@ -137,7 +137,8 @@ TEST(TargetCalibration, NoiseFreeBoardGivesTheTruthToMachinePrecision) {
 
 TEST(TargetCalibration, NoisyPartialBoardsGiveTheNoiseAndParametersNearTheTruth) {
   constexpr double kSigmaPx = 0.5;
-  const BoardScene scene = MakeScene({.num_frames = 30, .noise_px = kSigmaPx, .drop_rate = 0.15, .square_m = 0.045});
+  const BoardScene scene =
+      MakeScene({.num_frames = 30, .noise_px = kSigmaPx, .drop_rate = 0.15, .square_m = 0.045});
 
   const TargetCalibration calibration =
       CalibrateWithTarget(scene.observations, scene.target, Nominal(scene.truth), TargetCalibrationOptions{});
@@ -179,6 +180,30 @@ TEST(TargetCalibration, NoisyPartialBoardsGiveTheNoiseAndParametersNearTheTruth)
   }
 }
 
+TEST(TargetCalibration, OutlierRoundsDropMisidentifiedCorners) {
+  constexpr double kSigmaPx = 0.3, kOutlierShiftPx = 25;
+  constexpr int kNumOutliers = 20;
+  BoardScene scene = MakeScene({.num_cameras = 2, .noise_px = kSigmaPx});
+  for (int i = 0; i < kNumOutliers; ++i)
+    scene.observations.observations[37 * i + 5].pixel_px.x() += kOutlierShiftPx;
+  TargetCalibrationOptions options;
+  options.huber_px = 2;
+  options.outlier_threshold_sigmas = 5;
+  const TargetCalibration calibration =
+      CalibrateWithTarget(scene.observations, scene.target, Nominal(scene.truth), options);
+  ASSERT_TRUE(calibration.summary.IsUsable()) << calibration.summary.message;
+  int outliers = 0;
+  for (const TargetCameraFigures& c : calibration.summary.cameras) outliers += c.num_outliers;
+  // 25 px is ~80 sigma: every shifted corner is rejected, and at 5 sigma an inlier only with probability
+  // exp(-25 / 2) ~ 4e-6 (a few of ~1500 points at most).
+  constexpr int kMaxRejectedInliers = 3;
+  EXPECT_GE(outliers, kNumOutliers);
+  EXPECT_LE(outliers, kNumOutliers + kMaxRejectedInliers);
+  // Without the outliers the RMS is the noise's, sigma sqrt(2) less the parameters' share (< 10%).
+  constexpr double kMaxRmsRelativeError = 0.1;
+  EXPECT_NEAR(calibration.summary.rms_reprojection_px / (kSigmaPx * std::sqrt(2)), 1, kMaxRmsRelativeError);
+}
+
 TEST(TargetCalibration, ACameraSharingNoFrameFailsNamingIt) {
   BoardScene scene = MakeScene({.num_cameras = 3});
   // cam3 keeps only the frames no other camera keeps.
@@ -191,7 +216,8 @@ TEST(TargetCalibration, ACameraSharingNoFrameFailsNamingIt) {
   EXPECT_EQ(calibration.summary.termination, Termination::kFailed);
   EXPECT_NE(calibration.summary.message.find("cam3"), std::string::npos) << calibration.summary.message;
   EXPECT_EQ(calibration.summary.message.find("cam2"), std::string::npos) << calibration.summary.message;
-  EXPECT_NE(calibration.summary.message.find("not connected"), std::string::npos) << calibration.summary.message;
+  EXPECT_NE(calibration.summary.message.find("not connected"), std::string::npos)
+      << calibration.summary.message;
 }
 
 TEST(TargetCalibration, ACameraWithoutUsableViewsFailsNamingIt) {
