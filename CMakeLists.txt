@@ -47,6 +47,7 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(tinyxml2 REQUIRED)
 
 # One library per folder; sources are every .cc in the folder (and core/io).
 function(mocap_library name)
@@ -73,7 +74,7 @@ target_compile_definitions(mocap_core PUBLIC MOCAP_VERSION="${PROJECT_VERSION}")
 set_source_files_properties(${CMAKE_SOURCE_DIR}/core/data_dir.cc PROPERTIES
                             COMPILE_DEFINITIONS MOCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 mocap_library(mocap_calib DIRS calib PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS}
-              PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
+              PkgConfig::TOMLPP nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
 mocap_library(mocap_reconstruct DIRS reconstruct PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS}
               TBB::tbb)
 mocap_library(mocap_ik DIRS ik PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS TBB::tbb)
