@@ -174,3 +174,9 @@ set_tests_properties(cli.ConvertKeepsCountsOnRealFiles PROPERTIES SKIP_RETURN_CO
 add_test(NAME cli.InfoPrintsLabelsThatAreNotUtf8 COMMAND ${CMAKE_SOURCE_DIR}/tools/info_non_utf8_test.sh $<TARGET_FILE:mocap>
          ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/info-non-utf8)
 set_tests_properties(cli.InfoPrintsLabelsThatAreNotUtf8 PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME cli.ImportCalibReadsQualisysAndToml COMMAND ${CMAKE_SOURCE_DIR}/tools/import_calib_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/import-calib)
+set_tests_properties(cli.ImportCalibReadsQualisysAndToml PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME cli.ExportCalibWritesTomlAndOpenCvYaml COMMAND ${CMAKE_SOURCE_DIR}/tools/export_calib_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/export-calib)
+set_tests_properties(cli.ExportCalibWritesTomlAndOpenCvYaml PROPERTIES SKIP_RETURN_CODE 77)

@@ -31,5 +31,7 @@ Command CompareCommand();
 Command SelfsimCommand();
 Command BenchCommand();
 Command DemoCommand();
+Command ImportCalibCommand();
+Command ExportCalibCommand();
 
 }  // namespace mocap::apps

@@ -4,8 +4,8 @@ namespace mocap::apps {
 
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
-      InfoCommand(),    ConvertCommand(), SimulateCommand(), CalibrateCommand(),
-      CompareCommand(), SelfsimCommand(), BenchCommand(),    DemoCommand(),
+      InfoCommand(),    ConvertCommand(), SimulateCommand(), CalibrateCommand(),   CompareCommand(),
+      SelfsimCommand(), BenchCommand(),   DemoCommand(),     ImportCalibCommand(), ExportCalibCommand(),
   };
   return commands;
 }
