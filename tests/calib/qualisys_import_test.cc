@@ -19,8 +19,8 @@ using ::testing::HasSubstr;
 
 constexpr char kQca[] = "calib/pose2sim-demo-qualisys4cam/Calib.qca.txt";
 constexpr char kPose2SimToml[] = "calib/pose2sim-demo-qualisys4cam/Calib_qualisys.toml";
-// Pose2Sim wrote its TOML with numpy's float formatting after a float32 round trip of some values: the
-// acceptance tolerance of the issue, 1e-6 in pixels, metres and rotation-matrix entries.
+// The issue's acceptance bound, in pixels, metres and rotation-matrix entries. Measured: 0 px, 1.6e-15 in R,
+// 8.9e-16 m: Pose2Sim computes the same products in float64, so only the rounding of R and t differs.
 constexpr double kPose2SimAgreement = 1e-6;
 constexpr double kExact = 1e-12;
 
