@@ -33,11 +33,15 @@ int ImportCalib(const ImportCalibOptions& o) {
   const UpAxis up = *UpAxisFromName(o.up);
   CameraRig rig;
   if (EndsWith(name, ".qca.txt") || EndsWith(name, ".qca")) {
+    if (o.units != "m") throw UsageError("--units applies to a .toml input only (QTM writes millimetres)");
     QualisysImportOptions options{.up_axis = up};
     if (o.qualisys_distortion == "divided-by-64") options.distortion = QualisysDistortion::kDividedBy64;
     if (o.qualisys_distortion == "none") options.distortion = QualisysDistortion::kNone;
     rig = ReadQualisysCalibration(o.input, options);
   } else if (EndsWith(name, ".toml")) {
+    if (o.qualisys_distortion != "as-written") {
+      throw UsageError("--qualisys-distortion applies to a .qca.txt input only");
+    }
     rig = ReadTomlCalibration(
         o.input,
         {.up_axis = up, .length_unit = o.units == "mm" ? LengthUnit::kMillimetre : LengthUnit::kMetre});

@@ -9,8 +9,9 @@
 //
 // The change of axes for Z up is the one `mocap convert --up z` applies to markers and motion, so that a rig
 // and the markers of the same lab agree: y_up_from_z_up maps (x, y, z) -> (x, z, -y), a rotation of -90
-// degrees about x. It is a signed permutation of the axes: it adds no rounding of its own (a round trip
-// through a rig's quaternions stays within 1e-15).
+// degrees about x. (Pose2Sim re-orders its TRC differently, TRC(X, Y, Z) = world(Y, Z, X): also Y up, but a
+// quarter turn about the vertical from ours.) It is a signed permutation of the axes: it adds no rounding of
+// its own (a round trip through a rig's quaternions stays within 1e-15).
 #pragma once
 
 #include <optional>

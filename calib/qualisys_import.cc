@@ -33,6 +33,7 @@ class ElementReader {
     if (!child) Fail(std::string("missing element <") + name + ">");
     return ElementReader(child, source_, where_ + " <" + name + ">");
   }
+  bool Has(const char* attribute) const { return element_->Attribute(attribute) != nullptr; }
   std::string String(const char* attribute) const {
     const char* value = element_->Attribute(attribute);
     if (!value) Fail(std::string("missing attribute '") + attribute + "'");
@@ -70,7 +71,7 @@ Camera ReadCamera(const ElementReader& c, const QualisysImportOptions& options) 
   Camera camera;
   camera.name = c.String("serial");
   if (camera.name.empty()) c.Fail("empty attribute 'serial'");
-  if (c.Double("viewrotation") != 0) {
+  if (c.Has("viewrotation") && c.Double("viewrotation") != 0) {
     c.Fail("viewrotation " + c.String("viewrotation") + " is not supported (only 0: an unrotated image)");
   }
 

@@ -1,6 +1,7 @@
 // calib/qualisys_import.h — reads a Qualisys QTM calibration export (`.qca.txt`, XML) into a rig.
 //
-// The file: <calibration><cameras><camera serial=".." viewrotation="0"> with, per camera,
+// The file: <calibration><cameras><camera serial=".." viewrotation="0"> (viewrotation optional, only 0 is
+// supported) with, per camera,
 //   <fov_video left top right bottom>  the image window in sensor pixels (inclusive bounds);
 //   <transform x y z r11 .. r33>        camera position in the world (mm) and the 3x3 matrix M (row-major
 //                                       r11 r12 r13 / r21 ..), QTM's camera axes in world coordinates;
@@ -24,7 +25,8 @@
 // a radial polynomial (a coefficient of r^2n would scale by s^2n) and is questioned in pose2sim issue #31.
 // kNone drops them. No choice is validated against images; treat QTM distortion as unvalidated.
 //
-// World: QTM's own world, usually Z up; options.up_axis = kZ turns it to our Y up (calib/calibration_up_axis.h).
+// World: QTM's own world, usually Z up; options.up_axis = kZ turns it to our Y up
+// (calib/calibration_up_axis.h).
 //
 // Errors: bad content (malformed or truncated XML, a missing element or attribute, a number that does not
 // parse or is not finite, M not a rotation, a non-positive focal length or image size, a non-zero

@@ -7,7 +7,7 @@
 //   size = [1088, 1920]                   width, height (pixels; integers or integral floats)
 //   matrix = [[fx, 0, cx], [0, fy, cy], [0, 0, 1]]
 //   distortions = [k1, k2, p1, p2]        or [k1, k2, p1, p2, k3] (OpenCV order)
-//   rotation = [rx, ry, rz]               cam_from_world as a rotation vector (cv::Rodrigues), or a 3x3 matrix
+//   rotation = [rx, ry, rz]               cam_from_world, a rotation vector (cv::Rodrigues) or a 3x3 matrix
 //   translation = [tx, ty, tz]            cam_from_world translation, in `length_unit`
 //   fisheye = false                       optional; true (OpenCV's fisheye model) is not supported
 // Cameras keep the order of their tables in the file. Writing gives each camera a table keyed by its name,

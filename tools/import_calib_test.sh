@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # mocap import-calib on the real Qualisys export and Pose2Sim's TOML of it, checked with mocap info and the
 # written rig.json: 4 cameras, cam_01's focal length (focalLengthU / 64); a truncated file exits 1 naming it,
-# an unknown extension or a bad --up exits 2.
+# an unknown extension, a bad --up or an option of the other format exits 2.
 # Usage: import_calib_test.sh MOCAP DATA_DIR SCRATCH_DIR ($MOCAP_TEST_DATA overrides DATA_DIR). Exits 77
 # (skipped) when the real data is absent.
 set -u
@@ -28,4 +28,6 @@ check "the error names the file" 1 "$(grep -c "truncated.qca.txt:line" <<<"$out"
 check "an unknown extension exits 2" 2 $?
 "$mocap" import-calib "$qca" --out "$dir/x.json" --up x 2>/dev/null
 check "a bad --up exits 2" 2 $?
+"$mocap" import-calib "$qca" --out "$dir/x.json" --units mm 2>/dev/null
+check "--units on a QTM file exits 2" 2 $?
 exit $status

@@ -1,7 +1,9 @@
 #include "calib/qualisys_import.h"
 
-#include <fstream>
+#include <algorithm>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,6 +11,8 @@
 #include "calib/toml_calibration.h"
 #include "core/error.h"
 #include "core/io/file_util.h"
+#include "core/io/json_util.h"
+#include "core/io/trc.h"
 #include "tests/testing/test_data.h"
 
 namespace mocap {
@@ -80,6 +84,52 @@ TEST(QualisysImport, DemoCalibrationEqualsPose2SimsConversion) {
     EXPECT_NEAR(da.p1, db.p1, kExact);
     EXPECT_NEAR(da.p2, db.p2, kExact);
   }
+}
+
+// Pose2Sim triangulated the demo's OpenPose keypoints with this calibration (no undistortion) into a TRC that
+// it re-ordered to Y up as TRC(X, Y, Z) = qtm(Y, Z, X). Imported with --up z, our world is (x, z, -y) of
+// QTM's, so qtm = (Z, X, Y) of the TRC and ours = (Z, Y, -X). Projecting the TRC through the imported rig
+// lands on the keypoints it came from within Pose2Sim's own acceptance: it kept points whose mean
+// reprojection error over the cameras it used was <= 15 px (SOURCE.txt: mean 10.0 px, median 10.6 px). A
+// wrong rotation, translation, focal length or up-axis change would put them hundreds of pixels off.
+TEST(QualisysImport, ProjectsPose2SimsTriangulationOntoItsKeypoints) {
+  MOCAP_TEST_DATA_PATH(qca, kQca);
+  MOCAP_TEST_DATA_PATH(trc_path,
+                       "calib/pose2sim-demo-qualisys4cam/pose-3d/S00_P00_T01_BalancingTrial_0-100.trc");
+  MOCAP_TEST_DATA_PATH(keypoints, "calib/pose2sim-demo-qualisys4cam/pose-associated");
+  constexpr double kMinLikelihood = 0.3;           // Config.toml's threshold.
+  constexpr double kMaxMedianReprojectionPx = 15;  // Pose2Sim's acceptance of a triangulated point.
+  constexpr int kBody25bIdOfTrcMarker[] = {12, 14, 16, 22, 23, 24, 11, 13, 15, 19, 20,
+                                           21, 17, 18, 0,  6,  8,  10, 5,  7,  9};
+  const CameraRig rig =
+      ReadQualisysCalibration(qca, {.up_axis = UpAxis::kZ, .distortion = QualisysDistortion::kNone});
+  const MarkerTrajectories markers = ReadTrc(trc_path).markers;
+  ASSERT_EQ(markers.NumMarkers(), 21);
+  std::vector<double> errors_px;
+  for (int camera = 0; camera < rig.NumCameras(); ++camera) {
+    for (int frame = 0; frame < markers.NumFrames(); frame += 10) {
+      char name[64];
+      std::snprintf(name, sizeof(name), "/cam%02d_json/cam%02d.%04d.json", camera + 1, camera + 1, frame);
+      const nlohmann::json json = ReadJsonFile(keypoints + name);
+      const nlohmann::json& points = json["people"][0]["pose_keypoints_2d"];
+      for (int m = 0; m < markers.NumMarkers(); ++m) {
+        const auto& sample = markers.At(frame, m);
+        const int id = kBody25bIdOfTrcMarker[m];
+        if (!sample || points[3 * id + 2].get<double>() < kMinLikelihood) continue;
+        const Eigen::Vector3d trc = sample->position_in_world;
+        const auto pixel = rig.cameras[camera].Project(Eigen::Vector3d(trc.z(), trc.y(), -trc.x()));
+        ASSERT_TRUE(pixel.has_value());
+        errors_px.push_back(
+            (*pixel - Eigen::Vector2d(points[3 * id].get<double>(), points[3 * id + 1].get<double>()))
+                .norm());
+      }
+    }
+  }
+  ASSERT_GT(errors_px.size(), 500u);
+  std::nth_element(errors_px.begin(), errors_px.begin() + errors_px.size() / 2, errors_px.end());
+  EXPECT_LT(errors_px[errors_px.size() / 2], kMaxMedianReprojectionPx);
+  std::printf("median reprojection error %.2f px over %zu views\n", errors_px[errors_px.size() / 2],
+              errors_px.size());
 }
 
 TEST(QualisysImport, KeepsQtmDistortionAsWrittenByDefault) {
@@ -155,6 +205,12 @@ TEST(QualisysImport, RotatedViewAndEmptyFilesAreErrors) {
   EXPECT_THAT(ErrorOf("<calibration><cameras/></calibration>"), HasSubstr("no <camera> elements"));
   EXPECT_THAT(ErrorOf("<other/>"), HasSubstr("root element must be <calibration>"));
   EXPECT_THAT(ErrorOf(""), HasSubstr("malformed XML"));
+}
+
+TEST(QualisysImport, ViewRotationMayBeLeftOut) {
+  std::string xml = OneCameraXml();
+  xml.replace(xml.find(" viewrotation=\"0\""), 17, "");
+  EXPECT_EQ(QualisysCalibrationFromXml(xml, "no_rotation.qca.txt").NumCameras(), 1);
 }
 
 TEST(QualisysImport, RepeatedSerialIsAnError) {
