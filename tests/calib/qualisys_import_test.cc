@@ -132,6 +132,28 @@ TEST(QualisysImport, ProjectsPose2SimsTriangulationOntoItsKeypoints) {
               errors_px.size());
 }
 
+// Import with --up z, then export with --up z: the TOML Pose2Sim itself wrote comes back, so a rig in our Y-up
+// world is handed to Pose2Sim in the Z-up world its TRC re-ordering expects.
+TEST(QualisysImport, ZUpRoundTripThroughTomlGivesPose2SimsFile) {
+  MOCAP_TEST_DATA_PATH(qca, kQca);
+  MOCAP_TEST_DATA_PATH(toml, kPose2SimToml);
+  const CameraRig y_up =
+      ReadQualisysCalibration(qca, {.up_axis = UpAxis::kZ, .distortion = QualisysDistortion::kDividedBy64});
+  const CameraRig exported =
+      TomlCalibrationFromText(TomlCalibrationText(y_up, {.up_axis = UpAxis::kZ}), "exported.toml");
+  const CameraRig pose2sim = ReadTomlCalibration(toml);
+  ASSERT_EQ(exported.NumCameras(), pose2sim.NumCameras());
+  for (int i = 0; i < exported.NumCameras(); ++i) {
+    const Camera &a = exported.cameras[i], &b = pose2sim.cameras[i];
+    EXPECT_LT((a.cam_from_world.RotationMatrix() - b.cam_from_world.RotationMatrix()).cwiseAbs().maxCoeff(),
+              kPose2SimAgreement);
+    EXPECT_LT((a.cam_from_world.translation - b.cam_from_world.translation).cwiseAbs().maxCoeff(),
+              kPose2SimAgreement);
+    for (int k = 0; k < kMaxNumIntrinsics; ++k)
+      EXPECT_NEAR(a.intrinsics[k], b.intrinsics[k], kPose2SimAgreement);
+  }
+}
+
 TEST(QualisysImport, KeepsQtmDistortionAsWrittenByDefault) {
   MOCAP_TEST_DATA_PATH(qca, kQca);
   const Distortion d = ReadQualisysCalibration(qca).cameras[0].distortion();
