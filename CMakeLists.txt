@@ -47,6 +47,7 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(tinyxml2 REQUIRED)
 
 # One library per folder; sources are every .cc in the folder (and core/io).
 function(mocap_library name)
@@ -73,7 +74,7 @@ target_compile_definitions(mocap_core PUBLIC MOCAP_VERSION="${PROJECT_VERSION}")
 set_source_files_properties(${CMAKE_SOURCE_DIR}/core/data_dir.cc PROPERTIES
                             COMPILE_DEFINITIONS MOCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 mocap_library(mocap_calib DIRS calib PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS}
-              PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
+              PkgConfig::TOMLPP nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
 mocap_library(mocap_reconstruct DIRS reconstruct PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS}
               TBB::tbb)
 mocap_library(mocap_ik DIRS ik PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS TBB::tbb)
@@ -126,7 +127,7 @@ function(mocap_tests folder)
 endfunction()
 
 mocap_tests(core mocap_core Ceres::ceres ${OpenCV_LIBS})
-mocap_tests(calib mocap_calib mocap_sim)
+mocap_tests(calib mocap_calib mocap_sim ${OpenCV_LIBS})
 mocap_tests(reconstruct mocap_reconstruct mocap_sim)
 mocap_tests(ik mocap_ik mocap_sim)
 mocap_tests(similarity mocap_similarity mocap_sim)
@@ -176,3 +177,9 @@ set_tests_properties(cli.CalibrateChessboardOnRealImages PROPERTIES SKIP_RETURN_
 add_test(NAME cli.InfoPrintsLabelsThatAreNotUtf8 COMMAND ${CMAKE_SOURCE_DIR}/tools/info_non_utf8_test.sh $<TARGET_FILE:mocap>
          ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/info-non-utf8)
 set_tests_properties(cli.InfoPrintsLabelsThatAreNotUtf8 PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME cli.ImportCalibReadsQualisysAndToml COMMAND ${CMAKE_SOURCE_DIR}/tools/import_calib_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/import-calib)
+set_tests_properties(cli.ImportCalibReadsQualisysAndToml PROPERTIES SKIP_RETURN_CODE 77)
+add_test(NAME cli.ExportCalibWritesTomlAndOpenCvYaml COMMAND ${CMAKE_SOURCE_DIR}/tools/export_calib_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/export-calib)
+set_tests_properties(cli.ExportCalibWritesTomlAndOpenCvYaml PROPERTIES SKIP_RETURN_CODE 77)
