@@ -23,7 +23,8 @@ CameraRig ExampleRig() {
   return sim::GenerateRig(options, 11);
 }
 
-double MaxAbs(const cv::Mat& m, const Eigen::MatrixXd& expected) {
+template <typename Derived>
+double MaxAbs(const cv::Mat& m, const Eigen::MatrixBase<Derived>& expected) {
   EXPECT_EQ(m.rows, expected.rows());
   EXPECT_EQ(m.cols, expected.cols());
   double max = 0;
