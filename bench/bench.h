@@ -43,6 +43,9 @@ struct BenchStage {
 // Every stage's benchmark, in the order `mocap bench all` runs them.
 const std::vector<BenchStage>& BenchStages();
 
+// printf-style text of up to three numbers, for figure names and notes.
+std::string Format(const char* format, double a, double b = 0, double c = 0);
+
 // Best wall time of `run` over repetitions (at least min_runs, until min_seconds have passed), seconds.
 double BestTimeS(const std::function<void()>& run, int min_runs = 5, double min_seconds = 0.5);
 

@@ -1,4 +1,5 @@
 #include <chrono>
+#include <cstdio>
 
 #include "bench/bench.h"
 
@@ -12,6 +13,12 @@ const std::vector<BenchStage>& BenchStages() {
       {"similarity", "cost matrices (d^p, d^q) and DTW against plain references", RunSimilarityBench},
   };
   return stages;
+}
+
+std::string Format(const char* format, double a, double b, double c) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer, format, a, b, c);
+  return buffer;
 }
 
 double BestTimeS(const std::function<void()>& run, int min_runs, double min_seconds) {

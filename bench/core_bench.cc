@@ -23,12 +23,6 @@ namespace mocap::bench {
 
 namespace {
 
-std::string Format(const char* format, double a, double b = 0, double c = 0) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer, format, a, b, c);
-  return buffer;
-}
-
 // Unlabelled blobs as blob detection writes them: full-precision noisy centroids, weight 1, a diameter.
 Take LabTake(std::size_t num_observations) {
   constexpr int kCameras = 40, kBlobsPerCameraFrame = 50;

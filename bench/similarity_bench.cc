@@ -23,12 +23,6 @@ namespace mocap::bench {
 
 namespace {
 
-std::string Format(const char* format, double a, double b = 0, double c = 0) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer, format, a, b, c);
-  return buffer;
-}
-
 // Smooth random features: J joints wandering around a body-sized cloud, unit quaternions drifting.
 PoseFeatures RandomFeatures(int frames, int joints, unsigned seed) {
   std::mt19937 rng(seed);
