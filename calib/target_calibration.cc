@@ -1,7 +1,6 @@
 #include "calib/target_calibration.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -10,21 +9,14 @@
 #include <ceres/product_manifold.h>
 #include <opencv2/calib3d.hpp>
 
+#include "calib/reprojection_tally.h"
 #include "core/camera_mapping.h"
 #include "core/error.h"
+#include "core/stopwatch.h"
 
 namespace mocap {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-// For 2-D Gaussian errors of standard deviation sigma per axis, the median of the error's norm is
-// sqrt(2 ln 2) sigma.
-constexpr double kRayleighMedianPerSigma = 1.1774100225154747;
 
 struct PointObservation {
   Eigen::Vector3d point_in_target;
@@ -156,13 +148,13 @@ TargetCalibration CalibrateWithTarget(const TargetObservations& observations, co
   options.Check();
   target.Check();
   observations.Check();
-  const auto start = Clock::now();
+  const Stopwatch stopwatch;
   TargetCalibration result;
   TargetCalibrationSummary& summary = result.summary;
   auto fail = [&](const std::string& message) {
     summary.termination = Termination::kFailed;
     summary.message = message;
-    summary.elapsed_s = SecondsSince(start);
+    summary.elapsed_s = stopwatch.ElapsedS();
     return result;
   };
 
@@ -323,10 +315,10 @@ TargetCalibration CalibrateWithTarget(const TargetObservations& observations, co
     pose.rotation() = world_from_target.rotation.normalized();
     pose.translation() = world_from_target.translation;
   }
-  summary.initialisation_seconds = SecondsSince(start);
+  summary.initialisation_seconds = stopwatch.ElapsedS();
 
   // 5. Bundle adjustment.
-  const auto adjustment_start = Clock::now();
+  const Stopwatch adjustment_stopwatch;
   std::vector<double> aspect(num_cameras, 0);
   std::vector<int> fixed;
   if (options.fix_aspect_ratio) fixed.push_back(1);
@@ -424,39 +416,27 @@ TargetCalibration CalibrateWithTarget(const TargetObservations& observations, co
       if (summary.termination == Termination::kNoConvergence) summary.message = ceres_summary.message;
     }
   }
-  summary.adjustment_seconds = SecondsSince(adjustment_start);
+  summary.adjustment_seconds = adjustment_stopwatch.ElapsedS();
 
   // Figures.
-  double total_sq = 0;
-  int total_points = 0;
-  std::vector<double> sq(num_cameras, 0);
-  std::vector<std::array<bool, 16>> cells(num_cameras);
-  for (auto& c : cells) c.fill(false);
+  ReprojectionTally tally(cameras);
   for (const View& v : views) {
-    const Camera& camera = cameras[v.camera];
-    TargetCameraFigures& f = summary.cameras[v.camera];
     for (const PointObservation& p : v.points) {
-      const auto r = p.inlier ? Residual(camera, poses[v.frame], p) : std::nullopt;
-      if (!r) {
-        ++f.num_outliers;
-        continue;
+      if (const auto r = p.inlier ? Residual(cameras[v.camera], poses[v.frame], p) : std::nullopt) {
+        tally.AddInlier(v.camera, p.pixel_px, *r);
+      } else {
+        tally.AddOutlier(v.camera);
       }
-      ++f.num_points;
-      sq[v.camera] += r->squaredNorm();
-      total_sq += r->squaredNorm();
-      ++total_points;
-      const int cx = std::clamp(static_cast<int>(4 * (p.pixel_px.x() + 0.5) / camera.width_px), 0, 3);
-      const int cy = std::clamp(static_cast<int>(4 * (p.pixel_px.y() + 0.5) / camera.height_px), 0, 3);
-      cells[v.camera][4 * cy + cx] = true;
     }
   }
-  summary.rms_reprojection_px = total_points > 0 ? std::sqrt(total_sq / total_points) : 0;
-  const int dof = 2 * total_points - summary.num_parameters;
-  summary.residual_sigma_px = dof > 0 ? std::sqrt(total_sq / dof) : 0;
+  summary.rms_reprojection_px = tally.RmsPx();
+  summary.residual_sigma_px = tally.ResidualSigmaPx(summary.num_parameters);
   for (int k = 0; k < num_cameras; ++k) {
     TargetCameraFigures& f = summary.cameras[k];
-    f.rms_reprojection_px = f.num_points > 0 ? std::sqrt(sq[k] / f.num_points) : 0;
-    f.coverage = std::count(cells[k].begin(), cells[k].end(), true) / 16.0;
+    f.num_points += tally.NumPoints(k);
+    f.num_outliers += tally.NumOutliers(k);
+    f.rms_reprojection_px = tally.RmsPx(k);
+    f.coverage = tally.CoverageFraction(k);
     if (f.coverage < 0.5)
       summary.warnings.push_back(f.name + ": the target covered " +
                                  std::to_string(static_cast<int>(16 * f.coverage)) + " of 16 image cells");
@@ -464,7 +444,7 @@ TargetCalibration CalibrateWithTarget(const TargetObservations& observations, co
   for (Camera& c : cameras) c.cam_from_world.rotation.normalize();
   result.rig.cameras = cameras;
   for (const auto& [frame, pose] : poses) result.world_from_target[frame] = pose.WorldFromTarget();
-  summary.elapsed_s = SecondsSince(start);
+  summary.elapsed_s = stopwatch.ElapsedS();
   return result;
 }
 

@@ -1,7 +1,6 @@
 #include "calib/wand_calibration.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -12,22 +11,15 @@
 #include <ceres/sphere_manifold.h>
 #include <opencv2/calib3d.hpp>
 
+#include "calib/reprojection_tally.h"
 #include "core/camera_mapping.h"
 #include "core/error.h"
+#include "core/stopwatch.h"
 #include "core/triangulation.h"
 
 namespace mocap {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-// For 2-D Gaussian errors of standard deviation sigma per axis, the median of the error's norm is
-// sqrt(2 ln 2) sigma.
-constexpr double kRayleighMedianPerSigma = 1.1774100225154747;
 
 // One wand marker seen by one camera.
 struct Observation {
@@ -183,7 +175,7 @@ std::string WandCalibrationSummary::BriefReport() const {
 WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initial_rig,
                                   const WandCalibrationOptions& options) {
   options.Check();
-  const auto start = Clock::now();
+  const Stopwatch stopwatch;
   WandCalibration result;
   WandCalibrationSummary& summary = result.summary;
   summary.num_frames = wand_take.num_frames;
@@ -208,7 +200,7 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
 
   // 1. Detection.
   const WandSightings detected = DetectWand(wand_take, geometry, options.detection);
-  summary.detection_seconds = SecondsSince(start);
+  summary.detection_seconds = stopwatch.ElapsedS();
   std::map<int, std::vector<const WandSighting*>> by_frame;
   for (const WandSighting& s : detected.sightings) by_frame[s.frame].push_back(&s);
   std::vector<Observation> observations;
@@ -245,7 +237,7 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
   auto fail = [&](const std::string& message) {
     summary.termination = Termination::kFailed;
     summary.message = message;
-    summary.elapsed_s = SecondsSince(start);
+    summary.elapsed_s = stopwatch.ElapsedS();
     return result;
   };
   if (num_cameras < 2) return fail("a wand calibration needs two or more cameras");
@@ -255,7 +247,7 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
   }
 
   // 2-4. Pairwise poses, maximum spanning tree from the first camera, chained poses.
-  const auto init_start = Clock::now();
+  const Stopwatch init_stopwatch;
   std::vector<std::vector<std::optional<PairPose>>> pairs(num_cameras,
                                                           std::vector<std::optional<PairPose>>(num_cameras));
   for (int a = 0; a < num_cameras; ++a) {
@@ -312,7 +304,7 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
     wand_ok[w] = true;
   }
   for (Observation& o : observations) o.inlier = wand_ok[o.frame];
-  summary.initialisation_seconds = SecondsSince(init_start);
+  summary.initialisation_seconds = init_stopwatch.ElapsedS();
 
   // 5. Bundle adjustment rounds.
   std::vector<int> fixed_intrinsics;
@@ -326,7 +318,7 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
   std::vector<double> thresholds = options.outlier_thresholds_px;
   thresholds.push_back(0);  // The final round's, from the robust sigma.
   for (std::size_t round = 0; round < thresholds.size(); ++round) {
-    const auto round_start = Clock::now();
+    const Stopwatch round_stopwatch;
     if (round + 1 == thresholds.size()) {
       std::vector<double> norms;
       for (const Observation& o : observations) {
@@ -399,7 +391,7 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
     ceres::Solve(solver_options, &problem, &ceres_summary);
     summary.num_iterations += static_cast<int>(ceres_summary.iterations.size());
     ++summary.num_rounds;
-    summary.round_seconds.push_back(SecondsSince(round_start));
+    summary.round_seconds.push_back(round_stopwatch.ElapsedS());
     if (!ceres_summary.IsSolutionUsable()) return fail("bundle adjustment failed: " + ceres_summary.message);
     summary.num_observations = residuals;
     summary.num_parameters = ceres_summary.num_effective_parameters;
@@ -419,34 +411,22 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
   }
 
   // Figures of the final round.
-  double total_sq = 0;
-  int total_points = 0;
-  std::vector<double> sq(num_cameras, 0);
-  std::vector<std::array<bool, 16>> cells(num_cameras);
-  for (auto& c : cells) c.fill(false);
+  ReprojectionTally tally(models);
   for (const Observation& o : observations) {
-    const auto r = o.inlier ? Residual(o, cameras, wands, geometry) : std::nullopt;
-    CameraCalibrationFigures& f = summary.cameras[o.camera];
-    if (!r) {
-      ++f.num_outliers;
-      continue;
+    if (const auto r = o.inlier ? Residual(o, cameras, wands, geometry) : std::nullopt) {
+      tally.AddInlier(o.camera, o.pixel_px, *r);
+    } else {
+      tally.AddOutlier(o.camera);
     }
-    ++f.num_points;
-    sq[o.camera] += r->squaredNorm();
-    total_sq += r->squaredNorm();
-    ++total_points;
-    const Camera& m = models[o.camera];
-    const int cx = std::clamp(static_cast<int>(4 * (o.pixel_px.x() + 0.5) / m.width_px), 0, 3);
-    const int cy = std::clamp(static_cast<int>(4 * (o.pixel_px.y() + 0.5) / m.height_px), 0, 3);
-    cells[o.camera][4 * cy + cx] = true;
   }
-  summary.rms_reprojection_px = total_points > 0 ? std::sqrt(total_sq / total_points) : 0;
-  const int dof = 2 * total_points - summary.num_parameters;
-  summary.residual_sigma_px = dof > 0 ? std::sqrt(total_sq / dof) : 0;
+  summary.rms_reprojection_px = tally.RmsPx();
+  summary.residual_sigma_px = tally.ResidualSigmaPx(summary.num_parameters);
   for (int k = 0; k < num_cameras; ++k) {
     CameraCalibrationFigures& f = summary.cameras[k];
-    f.rms_reprojection_px = f.num_points > 0 ? std::sqrt(sq[k] / f.num_points) : 0;
-    f.coverage = std::count(cells[k].begin(), cells[k].end(), true) / 16.0;
+    f.num_points = tally.NumPoints(k);
+    f.num_outliers = tally.NumOutliers(k);
+    f.rms_reprojection_px = tally.RmsPx(k);
+    f.coverage = tally.CoverageFraction(k);
     if (f.num_points < 300)
       summary.warnings.push_back(f.name + ": only " + std::to_string(f.num_points) + " wand points");
     if (f.coverage < 0.5)
@@ -474,7 +454,7 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
     summary.wand_length_mean_m = mean;
     summary.wand_length_sd_m = lengths.size() > 1 ? std::sqrt(var / (lengths.size() - 1)) : 0;
   }
-  summary.elapsed_s = SecondsSince(start);
+  summary.elapsed_s = stopwatch.ElapsedS();
   return result;
 }
 

@@ -1,7 +1,6 @@
 #include "calib/world_frame.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -9,6 +8,7 @@
 
 #include "core/camera_mapping.h"
 #include "core/error.h"
+#include "core/stopwatch.h"
 #include "core/triangulation.h"
 
 namespace mocap {
@@ -101,12 +101,12 @@ CameraRig TransformRig(const CameraRig& rig, const Rigid3d& new_from_old) {
 
 WorldFrame WorldFrameFromLFrame(const CameraRig& rig, const Take& take, const WorldFrameOptions& options) {
   options.Check();
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch stopwatch;
   WorldFrame out;
   WorldFrameSummary& summary = out.summary;
   // Every return below sets the time first.
   const auto finish = [&](WorldFrame& frame) -> WorldFrame& {
-    frame.summary.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    frame.summary.elapsed_s = stopwatch.ElapsedS();
     return frame;
   };
   summary.num_frames = take.num_frames;

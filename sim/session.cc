@@ -1,7 +1,6 @@
 #include "sim/session.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <utility>
@@ -13,6 +12,7 @@
 #include "core/io/motion_file.h"
 #include "core/io/rig_json.h"
 #include "core/progress.h"
+#include "core/stopwatch.h"
 #include "sim/marker_set.h"
 
 namespace mocap::sim {
@@ -219,7 +219,7 @@ namespace {
 
 // SimulateSession's work; `place` follows it through the scenario ("rig", "takes[2].motion") for its errors.
 SimulatedSession SimulateSessionAt(const Scenario& s, const SimulationOptions& options, std::string& place) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch stopwatch;
   SimulatedSession session;
   session.scenario = s;
   SimulationSummary& summary = session.summary;
@@ -279,7 +279,7 @@ SimulatedSession SimulateSessionAt(const Scenario& s, const SimulationOptions& o
     session.takes.push_back(std::move(take));
   }
   summary.termination = Termination::kConverged;
-  summary.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.elapsed_s = stopwatch.ElapsedS();
   return session;
 }
 
