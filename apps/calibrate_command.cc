@@ -105,7 +105,9 @@ json CalibrationReport(const WandCalibrationSummary& s) {
   report["num_iterations"] = s.num_iterations;
   report["timings_s"] = {{"detection", s.detection_seconds},
                          {"initialisation", s.initialisation_seconds},
-                         {"rounds", s.round_seconds}};
+                         {"rounds", s.round_seconds},
+                         {"covariance", s.covariance_seconds}};
+  report["uncertainty_relative_to"] = s.cameras.empty() ? "" : s.cameras.front().name;
   json cameras = json::array();
   for (const CameraCalibrationFigures& c : s.cameras) {
     cameras.push_back({{"name", c.name},
@@ -115,7 +117,10 @@ json CalibrationReport(const WandCalibrationSummary& s) {
                        {"coverage", c.coverage},
                        {"wand_found", c.wand_found},
                        {"wand_not_found", c.wand_not_found},
-                       {"wand_ambiguous", c.wand_ambiguous}});
+                       {"wand_ambiguous", c.wand_ambiguous},
+                       {"focal_sd_rel", c.focal_sd_rel},
+                       {"centre_sd_m", c.centre_sd_m},
+                       {"rotation_sd_deg", c.rotation_sd_deg}});
   }
   report["cameras"] = cameras;
   return report;

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
 #include <ceres/ceres.h>
 #include <ceres/product_manifold.h>
 #include <ceres/sphere_manifold.h>
@@ -16,6 +17,7 @@
 #include "core/error.h"
 #include "core/stopwatch.h"
 #include "core/triangulation.h"
+#include "core/units.h"
 
 namespace mocap {
 
@@ -120,15 +122,75 @@ std::optional<PairPose> RelativePose(const std::vector<std::array<Eigen::Vector2
   return PairPose{Rigid3d(b_from_a.rotation, b_from_a.translation * (geometry.LengthM() / median)), weight};
 }
 
+// Unit-variance covariances of the cameras' centres, orientations and focal lengths at the solution of a
+// problem (scale them by the residual variance); std::nullopt when Ceres finds the problem rank-deficient.
+struct CameraCovariance {
+  Eigen::Matrix3d centre = Eigen::Matrix3d::Zero();    // m^2, of the centre in the first camera's frame.
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Zero();  // rad^2, of the rotation vector of R' R^T.
+  double fx = 0;                                       // px^2.
+};
+
+std::optional<std::vector<CameraCovariance>> CameraCovariances(ceres::Problem& problem,
+                                                               std::vector<Camera>& cameras,
+                                                               const std::vector<bool>& used, bool fix_focal,
+                                                               int num_threads) {
+  ceres::Covariance::Options covariance_options;
+  covariance_options.num_threads = num_threads;
+  ceres::Covariance covariance(covariance_options);
+  std::vector<std::pair<const double*, const double*>> blocks;
+  auto variable = [&](const double* block) { return !problem.IsParameterBlockConstant(block); };
+  for (std::size_t k = 0; k < cameras.size(); ++k) {
+    if (!used[k]) continue;
+    const double* q = cameras[k].cam_from_world.rotation.coeffs().data();
+    const double* t = cameras[k].cam_from_world.translation.data();
+    const double* intrinsics = cameras[k].intrinsics.data();
+    if (variable(q)) blocks.insert(blocks.end(), {{q, q}, {q, t}, {t, t}});
+    if (variable(intrinsics)) blocks.push_back({intrinsics, intrinsics});
+  }
+  if (!covariance.Compute(blocks, &problem)) return std::nullopt;
+  std::vector<CameraCovariance> out(cameras.size());
+  for (std::size_t k = 0; k < cameras.size(); ++k) {
+    if (!used[k]) continue;
+    const Camera& c = cameras[k];
+    const double* q = c.cam_from_world.rotation.coeffs().data();
+    const double* t = c.cam_from_world.translation.data();
+    if (variable(q)) {
+      // Ceres' quaternion increment is a half-angle on the left, q' = [cos |d|, sin |d| d / |d|] q, so the
+      // rotation vector is w = 2 d, R' = Exp(w) R, and the centre C = -R^T t moves by
+      // dC = -R^T [t]x w - R^T dt = -2 R^T [t]x d - R^T dt.
+      Eigen::Matrix<double, 6, 6, Eigen::RowMajor> joint;
+      Eigen::Matrix<double, 3, 3, Eigen::RowMajor> qq, qt, tt;
+      covariance.GetCovarianceBlockInTangentSpace(q, q, qq.data());
+      covariance.GetCovarianceBlockInTangentSpace(q, t, qt.data());
+      covariance.GetCovarianceBlockInTangentSpace(t, t, tt.data());
+      joint << qq, qt, qt.transpose(), tt;
+      const Eigen::Matrix3d r_t = c.cam_from_world.rotation.toRotationMatrix().transpose();
+      const Eigen::Vector3d& tr = c.cam_from_world.translation;
+      Eigen::Matrix3d skew;
+      skew << 0, -tr.z(), tr.y(), tr.z(), 0, -tr.x(), -tr.y(), tr.x(), 0;
+      Eigen::Matrix<double, 3, 6> jacobian;
+      jacobian << -2 * r_t * skew, -r_t;
+      out[k].centre = jacobian * joint * jacobian.transpose();
+      out[k].rotation = 4 * qq;  // Of w = 2 d.
+    }
+    if (variable(c.intrinsics.data())) {
+      // The tangent space of the intrinsics is their free entries in order: fx first unless it is fixed.
+      const int n = problem.ParameterBlockTangentSize(c.intrinsics.data());
+      std::vector<double> ii(static_cast<std::size_t>(n) * n);
+      covariance.GetCovarianceBlockInTangentSpace(c.intrinsics.data(), c.intrinsics.data(), ii.data());
+      if (!fix_focal) out[k].fx = ii[0];
+    }
+  }
+  return out;
+}
+
 std::optional<Eigen::Vector3d> TriangulateMarker(const std::vector<Camera>& cameras,
                                                  const std::vector<const Observation*>& views) {
   std::vector<TriangulationView> tv;
   for (const Observation* o : views) {
-    const Camera& cam = cameras[o->camera];
-    const auto xy = cam.UndistortPixel(o->pixel_px);
-    if (xy) tv.push_back({cam.cam_from_world, *xy});
+    if (const auto v = TriangulationViewOf(cameras[o->camera], o->pixel_px)) tv.push_back(*v);
   }
-  return TriangulateDlt(tv);
+  return Triangulate(tv);
 }
 
 }  // namespace
@@ -166,7 +228,9 @@ std::string WandCalibrationSummary::BriefReport() const {
       << " px; wand length " << wand_length_mean_m * 1000 << " +- " << wand_length_sd_m * 1000 << " mm\n";
   for (const CameraCalibrationFigures& c : cameras) {
     out << "  " << c.name << ": " << c.num_points << " points, RMS " << c.rms_reprojection_px << " px, "
-        << c.num_outliers << " outliers, coverage " << c.coverage << "\n";
+        << c.num_outliers << " outliers, coverage " << c.coverage;
+    if (c.focal_sd_rel > 0) out << ", focal +- " << c.focal_sd_rel * 100 << "%";
+    out << "\n";
   }
   for (const std::string& w : warnings) out << "  warning: " << w << "\n";
   return out.str();
@@ -315,6 +379,7 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
   if (options.fix_radial || !options.refine_k3) fixed_intrinsics.push_back(8);
   // The layout is the OpenCV model's (core/camera.h); entries past the model's count stay zero.
   for (int i = NumIntrinsics(CameraModel::kOpenCv); i < kMaxNumIntrinsics; ++i) fixed_intrinsics.push_back(i);
+  std::optional<std::vector<CameraCovariance>> covariances;
   std::vector<double> thresholds = options.outlier_thresholds_px;
   thresholds.push_back(0);  // The final round's, from the robust sigma.
   for (std::size_t round = 0; round < thresholds.size(); ++round) {
@@ -400,6 +465,14 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
                                 ? Termination::kConverged
                                 : Termination::kNoConvergence;
       if (summary.termination == Termination::kNoConvergence) summary.message = ceres_summary.message;
+      if (options.estimate_uncertainty) {
+        const Stopwatch covariance_stopwatch;
+        covariances =
+            CameraCovariances(problem, cameras, camera_used, options.fix_focal, options.num_threads);
+        if (!covariances)
+          summary.warnings.push_back("the cameras' covariance is rank-deficient: no uncertainty");
+        summary.covariance_seconds = covariance_stopwatch.ElapsedS();
+      }
       break;
     }
     // Rejection for the next round: every observation against this round's threshold.
@@ -427,6 +500,15 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
     f.num_outliers = tally.NumOutliers(k);
     f.rms_reprojection_px = tally.RmsPx(k);
     f.coverage = tally.CoverageFraction(k);
+    if (covariances) {
+      const double variance = summary.residual_sigma_px * summary.residual_sigma_px;
+      const CameraCovariance& v = (*covariances)[k];
+      f.centre_sd_m = std::sqrt(
+          variance * std::max(0.0, v.centre.selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff()));
+      f.rotation_sd_deg = RadToDeg(std::sqrt(
+          variance * std::max(0.0, v.rotation.selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff())));
+      f.focal_sd_rel = std::sqrt(variance * v.fx) / cameras[k].fx_px();
+    }
     if (f.num_points < 300)
       summary.warnings.push_back(f.name + ": only " + std::to_string(f.num_points) + " wand points");
     if (f.coverage < 0.5)

@@ -44,7 +44,8 @@ struct WandCalibrationOptions {
   std::vector<double> outlier_thresholds_px = {20, 8, 4};  // Rejection rounds before the final one.
   double final_threshold_sigmas = 5;
   double huber_px = 2;
-  int max_iterations = 100;  // Per round.
+  int max_iterations = 100;          // Per round.
+  bool estimate_uncertainty = true;  // Covariance of the cameras at the solution (CameraCalibrationFigures).
   int num_threads = 1;
   void Check() const;  // Throws std::invalid_argument naming the bad field.
 };
@@ -56,6 +57,10 @@ struct CameraCalibrationFigures {
   double rms_reprojection_px = 0;
   double coverage = 0;  // Share of the 4x4 image cells holding at least one used point.
   int wand_found = 0, wand_not_found = 0, wand_ambiguous = 0;  // Camera frames, from detection.
+  // Standard deviations that the noise leaves, from the final adjustment's covariance scaled by the residual
+  // variance: the largest axis of the centre's error ellipsoid and of the orientation's, and the focal length's
+  // relative to it. In the first camera's frame, whose pose is the gauge (zero for it); 0 when not estimated.
+  double centre_sd_m = 0, rotation_sd_deg = 0, focal_sd_rel = 0;
 };
 
 struct WandCalibrationSummary : StageSummary {
@@ -72,6 +77,7 @@ struct WandCalibrationSummary : StageSummary {
   std::vector<CameraCalibrationFigures> cameras;        // In the rig's order.
   std::vector<double> round_seconds;                    // Wall time of each adjustment round.
   double detection_seconds = 0, initialisation_seconds = 0;
+  double covariance_seconds = 0;  // Of the uncertainty estimate, after the last round.
 
   std::string BriefReport() const;  // A few lines: overall, then one per camera.
 };

@@ -55,10 +55,13 @@ std::vector<Eigen::Vector3d> FramePoints(const CameraRig& rig, const std::vector
           std::vector<TriangulationView> views;
           for (int c = 0; c < n; ++c) {
             const int i = nearest(c, *x);
-            if (i >= 0) views.push_back({rig.cameras[c].cam_from_world, blobs[c][i].xy});
+            if (i >= 0) {
+              const Camera& camera = rig.cameras[c];
+              views.push_back({camera.cam_from_world, blobs[c][i].xy, {camera.fx_px(), camera.fy_px()}});
+            }
           }
           if (static_cast<int>(views.size()) < options.min_cameras) continue;
-          const auto refined = TriangulateDlt(views);
+          const auto refined = Triangulate(views);
           if (!refined) continue;
           const bool known = std::any_of(points.begin(), points.end(), [&](const Eigen::Vector3d& p) {
             return (p - *refined).norm() < options.cluster_radius_m;

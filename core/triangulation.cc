@@ -1,10 +1,19 @@
 #include "core/triangulation.h"
 
 #include <cmath>
+#include <limits>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 
 namespace mocap {
+
+std::optional<TriangulationView> TriangulationViewOf(const Camera& camera, const Eigen::Vector2d& pixel_px) {
+  const auto xy = camera.UndistortPixel(pixel_px);
+  if (!xy) return std::nullopt;
+  return TriangulationView{camera.cam_from_world, *xy, {camera.fx_px(), camera.fy_px()}};
+}
 
 std::optional<Eigen::Vector3d> TriangulateDlt(std::span<const TriangulationView> views) {
   if (views.size() < 2) return std::nullopt;
@@ -28,6 +37,71 @@ std::optional<Eigen::Vector3d> TriangulateDlt(std::span<const TriangulationView>
     if ((v.cam_from_world * point).z() <= 0) return std::nullopt;
   }
   return point;
+}
+
+namespace {
+
+// Sum of squared weighted residuals at a point; +infinity when the point is not in front of every camera.
+double Cost(std::span<const TriangulationView> views, const Eigen::Vector3d& point) {
+  double sum = 0;
+  for (const TriangulationView& v : views) {
+    const Eigen::Vector3d p = v.cam_from_world * point;
+    if (!(p.z() > 0)) return std::numeric_limits<double>::infinity();
+    sum += (v.pixels_per_unit.cwiseProduct(p.head<2>() / p.z() - v.normalized_xy)).squaredNorm();
+  }
+  return sum;
+}
+
+}  // namespace
+
+std::optional<Eigen::Vector3d> RefineTriangulation(std::span<const TriangulationView> views,
+                                                   const Eigen::Vector3d& initial_point_in_world,
+                                                   const TriangulationRefinementOptions& options) {
+  if (views.size() < 2) return std::nullopt;
+  Eigen::Vector3d point = initial_point_in_world;
+  double cost = Cost(views, point);
+  if (!std::isfinite(cost)) return std::nullopt;
+  double damping = 1e-6;  // Levenberg's, relative to the normal matrix's diagonal.
+  for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
+    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+    for (const TriangulationView& v : views) {
+      const Eigen::Vector3d p = v.cam_from_world * point;
+      const Eigen::Matrix3d r = v.cam_from_world.rotation.toRotationMatrix();
+      // d(x / z, y / z) / dp, then by the chain rule through p = R X + t.
+      Eigen::Matrix<double, 2, 3> d_projection;
+      d_projection << 1 / p.z(), 0, -p.x() / (p.z() * p.z()), 0, 1 / p.z(), -p.y() / (p.z() * p.z());
+      const Eigen::Matrix<double, 2, 3> jacobian = v.pixels_per_unit.asDiagonal() * d_projection * r;
+      const Eigen::Vector2d residual = v.pixels_per_unit.cwiseProduct(p.head<2>() / p.z() - v.normalized_xy);
+      normal += jacobian.transpose() * jacobian;
+      gradient += jacobian.transpose() * residual;
+    }
+    bool accepted = false;
+    for (int attempt = 0; attempt < 20 && !accepted; ++attempt) {
+      Eigen::Matrix3d damped = normal;
+      damped.diagonal() *= 1 + damping;
+      const Eigen::Vector3d step = -damped.ldlt().solve(gradient);
+      const double new_cost = step.allFinite() ? Cost(views, point + step) : cost;
+      if (new_cost < cost) {
+        point += step;
+        cost = new_cost;
+        damping = std::max(damping / 10, 1e-9);
+        accepted = true;
+        if (step.norm() < options.step_tolerance_m) return point;
+      } else {
+        damping *= 10;
+      }
+    }
+    if (!accepted) break;  // No step lowers the cost: a minimum to working precision.
+  }
+  return point;
+}
+
+std::optional<Eigen::Vector3d> Triangulate(std::span<const TriangulationView> views,
+                                           const TriangulationRefinementOptions& options) {
+  const auto initial = TriangulateDlt(views);
+  if (!initial) return std::nullopt;
+  return RefineTriangulation(views, *initial, options);
 }
 
 double RayAngleRad(const Rigid3d& cam_a_from_world, const Rigid3d& cam_b_from_world,

@@ -23,9 +23,9 @@ TEST(WandCalibration, NoiseFreeWaveGivesTheTrueRigToMachinePrecision) {
       WorldFrameFromLFrame(calibration.rig, session.lframe->observed.take, WorldFrameOptions{});
   ASSERT_TRUE(frame.summary.IsUsable()) << frame.summary.message;
   const CameraRig rig = TransformRig(calibration.rig, frame.world_from_rig);
-  // From 28% off in focal length and no distortion to the truth: only rounding is left (1e-12 px residuals
-  // scale to ~1e-12 of 5 m).
-  constexpr double kMaxCentreErrorM = 1e-8, kMaxRotationErrorDeg = 1e-8, kMaxFocalErrorRel = 1e-9;
+  // From 28% off in focal length and no distortion to the truth: only what the solver's stopping tolerances
+  // leave (1e-10 relative): centres to 1e-8 m, orientations to the angle that is at 5 m (2e-9 rad).
+  constexpr double kMaxCentreErrorM = 1e-8, kMaxRotationErrorDeg = 1e-7, kMaxFocalErrorRel = 1e-9;
   constexpr double kMaxDistortionError = 1e-8;
   for (int k = 0; k < rig.NumCameras(); ++k) {
     const Camera& got = rig.cameras[k];

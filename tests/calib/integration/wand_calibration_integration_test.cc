@@ -28,11 +28,13 @@ TEST(WandCalibration, DefaultScenarioMatchesTheTruthWithoutAlignment) {
   ASSERT_TRUE(frame.summary.IsUsable()) << frame.summary.message;
   const CameraRig rig = TransformRig(calibration.rig, frame.world_from_rig);
   // Acceptance bounds where this wave meets them: focal lengths within 0.1%, the RMS within 10% of
-  // sigma sqrt(1 - p / n). Centres and orientations: the issue asks for 1 mm and 0.05 degrees; a 600-frame
-  // wave leaves the focal length to ~3e-4 (relative), and at 5-6 m that moves a centre along its optical axis
-  // by ~2 mm (distance times the focal error: the depth-focal coupling of a volume much shallower than its
-  // distance), with orientations to ~0.09 degrees. These bounds are what the noise allows at this length; the
-  // 2000-frame wave halves them (docs/BENCHMARKS.md).
+  // sigma sqrt(1 - p / n), the wand length SD below 0.5 mm. Centres and orientations: the issue asks for 1 mm
+  // and 0.05 degrees, more than a 600-frame wave at 0.2 px holds. The adjustment's covariance (checked below
+  // against the errors) leaves each focal length to 1.2-2.9e-4 (one SD, relative), which at 4-6 m moves a
+  // centre along its optical axis by 0.6-1.5 mm (the depth-focal coupling of a volume much shallower than its
+  // distance), and each orientation relative to the first camera to 0.03-0.06 degrees; the largest of 12
+  // cameras is 2-3 SD. These bounds are what the noise allows at this length; the 2000-frame wave meets the
+  // orientation bound and comes closer on the centres (docs/BENCHMARKS.md).
   constexpr double kMaxFocalErrorRel = 1e-3;
   constexpr double kMaxCentreErrorM = 3e-3;
   constexpr double kMaxRotationErrorDeg = 0.12;
@@ -45,15 +47,28 @@ TEST(WandCalibration, DefaultScenarioMatchesTheTruthWithoutAlignment) {
         << got.name;
     EXPECT_LT(std::abs(got.fx_px() / want.fx_px() - 1), kMaxFocalErrorRel) << got.name;
     EXPECT_LT(std::abs(got.fy_px() / want.fy_px() - 1), kMaxFocalErrorRel) << got.name;
+    // The stated uncertainty describes the errors: a standard normal exceeds 5 in 6e-7 of draws.
+    const CameraCalibrationFigures& f = s.cameras[k];
+    ASSERT_GT(f.focal_sd_rel, 0) << got.name;
+    EXPECT_LT(std::abs(got.fx_px() / want.fx_px() - 1), 5 * f.focal_sd_rel) << got.name;
+    if (k > 0) {  // Orientation relative to the first camera, whose pose is the gauge.
+      const Eigen::Quaterniond got_rel =
+          got.cam_from_world.rotation * rig.cameras[0].cam_from_world.rotation.conjugate();
+      const Eigen::Quaterniond want_rel =
+          want.cam_from_world.rotation * session.rig.cameras[0].cam_from_world.rotation.conjugate();
+      // The angle is the norm of a 3-D error whose largest axis has this SD: at most sqrt(3) SD in RMS.
+      EXPECT_LT(testing::AngleDeg(got_rel, want_rel), 5 * std::sqrt(3.0) * f.rotation_sd_deg) << got.name;
+    }
   }
   const double n = 2.0 * s.num_observations, p = s.num_parameters;
   const double expected_rms_per_axis_px = kNoisePx * std::sqrt(1 - p / n);
   EXPECT_NEAR(s.rms_reprojection_px / std::sqrt(2.0), expected_rms_per_axis_px,
               0.1 * expected_rms_per_axis_px);
-  // Wand length: mean within 4 standard errors of 0.5 m; the acceptance's SD < 0.5 mm is not met by the
-  // per-frame DLT ends (0.57 mm measured), 0.7 mm bounds it.
+  // Wand length: mean within 4 standard errors of 0.5 m. Its SD: the Cramer-Rao bound of the ends' positions
+  // with the true rig is 0.32 mm for this wave (the per-frame DLT alone gives 0.44 mm with the true rig, 0.57 mm
+  // with the calibrated one; the refined triangulation reaches the bound); the acceptance asks below 0.5 mm.
   EXPECT_NEAR(s.wand_length_mean_m, 0.5, 4 * s.wand_length_sd_m / std::sqrt(s.num_wand_frames));
-  EXPECT_LT(s.wand_length_sd_m, 0.7e-3);
+  EXPECT_LT(s.wand_length_sd_m, 0.5e-3);
 }
 
 }  // namespace
