@@ -40,6 +40,7 @@ struct CalibrateArgs {
   double square_m = 0;
   double fov_deg = 60;
   bool refine_k3 = false, fix_aspect_ratio = false, fix_k3 = false;
+  std::vector<std::string> fix, share;  // Wand: intrinsics groups.
   int threads = 1;
 };
 
@@ -253,6 +254,17 @@ int RunCalibrate(const CalibrateArgs& args) {
   options.nominal_horizontal_fov_deg = args.fov_deg;
   options.intrinsics_given = !args.intrinsics.empty();
   options.refine_k3 = args.refine_k3;
+  for (const std::string& g : args.fix) {
+    (g == "focal"             ? options.fix_focal
+     : g == "principal-point" ? options.fix_principal_point
+     : g == "radial"          ? options.fix_radial
+                              : options.fix_tangential) = true;
+  }
+  for (const std::string& g : args.share) {
+    (g == "focal"             ? options.share_focal
+     : g == "principal-point" ? options.share_principal_point
+                              : options.share_distortion) = true;
+  }
   options.num_threads = args.threads;
   options.Check();
   const Take wand = ReadTake(args.wand);
@@ -326,6 +338,13 @@ Command CalibrateCommand() {
             ->capture_default_str();
         app.add_flag("--refine-k3", args->refine_k3,
                      "Wand: also estimate k3 (fixed at its initial value otherwise)");
+        app.add_option("--fix", args->fix, "Wand: hold intrinsics groups at their initial values")
+            ->delimiter(',')
+            ->check(CLI::IsMember({"focal", "principal-point", "radial", "tangential"}));
+        app.add_option("--share", args->share,
+                       "Wand: one value of these groups for all cameras (identical cameras and lenses)")
+            ->delimiter(',')
+            ->check(CLI::IsMember({"focal", "principal-point", "distortion"}));
         app.add_option("--threads", args->threads, "Ceres threads")
             ->check(CLI::PositiveNumber)
             ->capture_default_str();

@@ -40,13 +40,23 @@ struct WandBlock {
   Eigen::Map<Eigen::Vector3d> direction() { return Eigen::Map<Eigen::Vector3d>(pose.data() + 3); }
 };
 
+// The OpenCV model's intrinsics (core/camera.h: fx, fy, cx, cy, k1, k2, p1, p2, k3) as Ceres blocks, one per
+// group, so that a group is fixed by holding its block and shared by giving every camera the same block.
+constexpr int kNumIntrinsicsGroups = 5;  // Focal lengths, principal point, k1 k2, p1 p2, k3.
+constexpr std::array<int, kNumIntrinsicsGroups> kGroupOffset = {0, 2, 4, 6, 8};
+constexpr std::array<int, kNumIntrinsicsGroups> kGroupSize = {2, 2, 2, 2, 1};
+static_assert(kGroupOffset.back() + kGroupSize.back() == kMaxNumIntrinsics);
+
 struct WandReprojection {
   CameraModel model;
   Eigen::Vector2d observed_px;
   double position_m;
   template <typename T>
-  bool operator()(const T* intrinsics, const T* rotation, const T* translation, const T* wand,
-                  T* residual) const {
+  bool operator()(const T* focal, const T* principal_point, const T* radial, const T* tangential, const T* k3,
+                  const T* rotation, const T* translation, const T* wand, T* residual) const {
+    const T intrinsics[kMaxNumIntrinsics] = {focal[0],           focal[1],      principal_point[0],
+                                             principal_point[1], radial[0],     radial[1],
+                                             tangential[0],      tangential[1], k3[0]};
     const Eigen::Map<const Eigen::Quaternion<T>> q(rotation);
     const Eigen::Map<const Eigen::Matrix<T, 3, 1>> t(translation), o(wand), d(wand + 3);
     const Eigen::Matrix<T, 3, 1> point_in_cam = q * (o + d * T(position_m)) + t;
@@ -67,7 +77,9 @@ std::optional<Eigen::Vector2d> Residual(const Observation& o, const std::vector<
   const WandBlock& w = wands[o.frame];
   const WandReprojection f{c.model, o.pixel_px,
                            geometry.marker_positions_m[o.marker] - geometry.marker_positions_m[0]};
-  if (!f(c.intrinsics.data(), c.cam_from_world.rotation.coeffs().data(), c.cam_from_world.translation.data(),
+  const double* i = c.intrinsics.data();
+  if (!f(i + kGroupOffset[0], i + kGroupOffset[1], i + kGroupOffset[2], i + kGroupOffset[3],
+         i + kGroupOffset[4], c.cam_from_world.rotation.coeffs().data(), c.cam_from_world.translation.data(),
          w.pose.data(), r.data()))
     return std::nullopt;
   return r;
@@ -132,7 +144,8 @@ struct CameraCovariance {
 
 std::optional<std::vector<CameraCovariance>> CameraCovariances(ceres::Problem& problem,
                                                                std::vector<Camera>& cameras,
-                                                               const std::vector<bool>& used, bool fix_focal,
+                                                               const std::vector<bool>& used,
+                                                               const std::vector<const double*>& focal_blocks,
                                                                int num_threads) {
   ceres::Covariance::Options covariance_options;
   covariance_options.num_threads = num_threads;
@@ -143,9 +156,10 @@ std::optional<std::vector<CameraCovariance>> CameraCovariances(ceres::Problem& p
     if (!used[k]) continue;
     const double* q = cameras[k].cam_from_world.rotation.coeffs().data();
     const double* t = cameras[k].cam_from_world.translation.data();
-    const double* intrinsics = cameras[k].intrinsics.data();
+    const double* focal = focal_blocks[k];
     if (variable(q)) blocks.insert(blocks.end(), {{q, q}, {q, t}, {t, t}});
-    if (variable(intrinsics)) blocks.push_back({intrinsics, intrinsics});
+    const bool listed = std::find(blocks.begin(), blocks.end(), std::pair(focal, focal)) != blocks.end();
+    if (variable(focal) && !listed) blocks.push_back({focal, focal});  // Shared blocks once.
   }
   if (!covariance.Compute(blocks, &problem)) return std::nullopt;
   std::vector<CameraCovariance> out(cameras.size());
@@ -173,12 +187,10 @@ std::optional<std::vector<CameraCovariance>> CameraCovariances(ceres::Problem& p
       out[k].centre = jacobian * joint * jacobian.transpose();
       out[k].rotation = 4 * qq;  // Of w = 2 d.
     }
-    if (variable(c.intrinsics.data())) {
-      // The tangent space of the intrinsics is their free entries in order: fx first unless it is fixed.
-      const int n = problem.ParameterBlockTangentSize(c.intrinsics.data());
-      std::vector<double> ii(static_cast<std::size_t>(n) * n);
-      covariance.GetCovarianceBlockInTangentSpace(c.intrinsics.data(), c.intrinsics.data(), ii.data());
-      if (!fix_focal) out[k].fx = ii[0];
+    if (variable(focal_blocks[k])) {
+      Eigen::Matrix<double, 2, 2, Eigen::RowMajor> ff;  // (fx, fy).
+      covariance.GetCovarianceBlock(focal_blocks[k], focal_blocks[k], ff.data());
+      out[k].fx = ff(0, 0);
     }
   }
   return out;
@@ -371,14 +383,34 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
   summary.initialisation_seconds = init_stopwatch.ElapsedS();
 
   // 5. Bundle adjustment rounds.
-  std::vector<int> fixed_intrinsics;
-  if (options.fix_focal) fixed_intrinsics.insert(fixed_intrinsics.end(), {0, 1});
-  if (options.fix_principal_point) fixed_intrinsics.insert(fixed_intrinsics.end(), {2, 3});
-  if (options.fix_radial) fixed_intrinsics.insert(fixed_intrinsics.end(), {4, 5});
-  if (options.fix_tangential) fixed_intrinsics.insert(fixed_intrinsics.end(), {6, 7});
-  if (options.fix_radial || !options.refine_k3) fixed_intrinsics.push_back(8);
-  // The layout is the OpenCV model's (core/camera.h); entries past the model's count stay zero.
-  for (int i = NumIntrinsics(CameraModel::kOpenCv); i < kMaxNumIntrinsics; ++i) fixed_intrinsics.push_back(i);
+  const std::array<bool, kNumIntrinsicsGroups> fixed = {options.fix_focal, options.fix_principal_point,
+                                                        options.fix_radial, options.fix_tangential,
+                                                        options.fix_radial || !options.refine_k3};
+  const std::array<bool, kNumIntrinsicsGroups> shared = {options.share_focal, options.share_principal_point,
+                                                         options.share_distortion, options.share_distortion,
+                                                         options.share_distortion};
+  // The block of group g that camera k's residuals use: the first camera's when the group is shared.
+  auto group_block = [&](int k, int g) {
+    return cameras[shared[g] ? 0 : k].intrinsics.data() + kGroupOffset[g];
+  };
+  if (std::any_of(shared.begin(), shared.end(), [](bool s) { return s; })) {
+    std::string differ;
+    for (const Camera& c : cameras) {
+      if (c.width_px != cameras[0].width_px || c.height_px != cameras[0].height_px)
+        differ += (differ.empty() ? "" : ", ") + c.name;
+    }
+    if (!differ.empty())
+      return fail("shared intrinsics need one image size; " + differ + " differ from " + cameras[0].name);
+  }
+  // Shared groups are solved in the first camera's block; every camera gets its values.
+  auto spread_shared = [&] {
+    for (Camera& c : cameras) {
+      for (int g = 0; g < kNumIntrinsicsGroups; ++g) {
+        if (shared[g]) std::copy_n(group_block(0, g), kGroupSize[g], c.intrinsics.data() + kGroupOffset[g]);
+      }
+    }
+  };
+  spread_shared();
   std::optional<std::vector<CameraCovariance>> covariances;
   std::vector<double> thresholds = options.outlier_thresholds_px;
   thresholds.push_back(0);  // The final round's, from the robust sigma.
@@ -398,9 +430,6 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
     ceres::HuberLoss loss(options.huber_px);
     ceres::EigenQuaternionManifold quaternion;
     ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::SphereManifold<3>> wand_manifold;
-    std::optional<ceres::SubsetManifold> subset;
-    if (!fixed_intrinsics.empty() && fixed_intrinsics.size() < kMaxNumIntrinsics)
-      subset.emplace(kMaxNumIntrinsics, fixed_intrinsics);
     ceres::Problem::Options problem_options;
     problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -413,11 +442,14 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
         continue;  // Behind the camera at the start: not this round.
       Camera& c = cameras[o.camera];
       WandBlock& w = wands[o.frame];
-      auto* cost = new ceres::AutoDiffCostFunction<WandReprojection, 2, kMaxNumIntrinsics, 4, 3, 6>(
-          new WandReprojection{c.model, o.pixel_px,
-                               geometry.marker_positions_m[o.marker] - geometry.marker_positions_m[0]});
-      problem.AddResidualBlock(cost, &loss, c.intrinsics.data(), c.cam_from_world.rotation.coeffs().data(),
-                               c.cam_from_world.translation.data(), w.pose.data());
+      auto* cost =
+          new ceres::AutoDiffCostFunction<WandReprojection, 2, 2, 2, 2, 2, 1, 4, 3, 6>(new WandReprojection{
+              c.model, o.pixel_px, geometry.marker_positions_m[o.marker] - geometry.marker_positions_m[0]});
+      const int k = o.camera;
+      problem.AddResidualBlock(
+          cost, &loss,
+          {group_block(k, 0), group_block(k, 1), group_block(k, 2), group_block(k, 3), group_block(k, 4),
+           c.cam_from_world.rotation.coeffs().data(), c.cam_from_world.translation.data(), w.pose.data()});
       camera_used[o.camera] = true;
       wand_used[o.frame] = true;
       ++residuals;
@@ -427,17 +459,17 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
       if (!camera_used[k]) continue;
       Camera& c = cameras[k];
       problem.SetManifold(c.cam_from_world.rotation.coeffs().data(), &quaternion);
-      if (fixed_intrinsics.size() >= kMaxNumIntrinsics) {
-        problem.SetParameterBlockConstant(c.intrinsics.data());
-      } else if (subset) {
-        problem.SetManifold(c.intrinsics.data(), &*subset);
+      for (int g = 0; g < kNumIntrinsicsGroups; ++g) {
+        double* block = group_block(k, g);
+        if (ordering->IsMember(block)) continue;  // Shared, placed already.
+        if (fixed[g]) problem.SetParameterBlockConstant(block);
+        ordering->AddElementToGroup(block, 1);
       }
       if (k == 0) {
         problem.SetParameterBlockConstant(c.cam_from_world.rotation.coeffs().data());
         problem.SetParameterBlockConstant(c.cam_from_world.translation.data());
       }
-      for (double* block : {c.intrinsics.data(), c.cam_from_world.rotation.coeffs().data(),
-                            c.cam_from_world.translation.data()})
+      for (double* block : {c.cam_from_world.rotation.coeffs().data(), c.cam_from_world.translation.data()})
         ordering->AddElementToGroup(block, 1);
     }
     for (int w = 0; w < summary.num_wand_frames; ++w) {
@@ -454,6 +486,7 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
     solver_options.parameter_tolerance = 1e-10;
     ceres::Solver::Summary ceres_summary;
     ceres::Solve(solver_options, &problem, &ceres_summary);
+    spread_shared();
     summary.num_iterations += static_cast<int>(ceres_summary.iterations.size());
     ++summary.num_rounds;
     summary.round_seconds.push_back(round_stopwatch.ElapsedS());
@@ -467,8 +500,9 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
       if (summary.termination == Termination::kNoConvergence) summary.message = ceres_summary.message;
       if (options.estimate_uncertainty) {
         const Stopwatch covariance_stopwatch;
-        covariances =
-            CameraCovariances(problem, cameras, camera_used, options.fix_focal, options.num_threads);
+        std::vector<const double*> focal_blocks;
+        for (int k = 0; k < num_cameras; ++k) focal_blocks.push_back(group_block(k, 0));
+        covariances = CameraCovariances(problem, cameras, camera_used, focal_blocks, options.num_threads);
         if (!covariances)
           summary.warnings.push_back("the cameras' covariance is rank-deficient: no uncertainty");
         summary.covariance_seconds = covariance_stopwatch.ElapsedS();

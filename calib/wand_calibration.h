@@ -10,7 +10,7 @@
 //  chained
 //     along the tree. The first camera's frame is the world until a world frame is set (calib/world_frame.h).
 //  5. Bundle adjustment with Ceres of all cameras at once: intrinsics (fx, fy, cx, cy, k1, k2, p1, p2, k3;
-//     each group can be fixed), extrinsics (the first camera fixed: the gauge), and per frame the wand as a
+//     each group can be fixed or shared by all cameras), extrinsics (the first camera fixed: the gauge), and per frame the wand as a
 //     rigid body of known geometry (first marker's position and a unit direction, on Ceres' sphere manifold),
 //     Huber loss, Schur elimination of the wand poses. Rounds of outlier rejection with shrinking thresholds
 //     in pixels, then a last one at 5 robust standard deviations (for 2-D Gaussian errors the norm's median
@@ -38,6 +38,10 @@ struct WandCalibrationOptions {
   double nominal_horizontal_fov_deg = 60;  // Initial focal length when no intrinsics are given.
   bool intrinsics_given = false;           // The initial rig's intrinsics are measured, not nominal.
   bool fix_focal = false, fix_principal_point = false, fix_radial = false, fix_tangential = false;
+  // One value for all cameras (identical cameras and lenses; they must share one image size), solved from
+  // every camera's views: focal lengths, principal point, distortion (k1, k2, p1, p2, k3). A shared group
+  // can also be fixed.
+  bool share_focal = false, share_principal_point = false, share_distortion = false;
   bool refine_k3 = false;          // k3 is fixed (at its initial value) unless this is set.
   int min_shared_frames = 15;      // A camera pair that shares fewer wand frames gives no initial pose.
   double ransac_threshold_px = 3;  // Of the essential-matrix RANSAC, in pixels at the nominal focal length.

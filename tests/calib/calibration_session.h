@@ -16,18 +16,28 @@ struct WandSessionOptions {
   double ghost_rate = 0;
   int lframe_frames = 30;
   int seed = 11;
+  bool identical_cameras = false;  // One lens for all: fx = fy = 1400 px, centred, k1 = -0.05, k2 = 0.01.
 };
 
 // The rig generator's lab cameras (1920 x 1080, fx in [1300, 1500], k1 in [-0.08, 0.02], k2 in [-0.01,
 // 0.01]), a wand wave and an L-frame, no takes.
 inline sim::SimulatedSession WandSession(const WandSessionOptions& o) {
-  const nlohmann::json scenario = {
-      {"seed", o.seed},
-      {"rig", {{"num_cameras", o.num_cameras}, {"k1", {-0.08, 0.02}}, {"k2", {-0.01, 0.01}}}},
-      {"observation", {{"noise_px", o.noise_px}, {"ghost_rate", o.ghost_rate}}},
-      {"wand", {{"num_frames", o.wand_frames}}},
-      {"lframe", {{"num_frames", o.lframe_frames}}},
-      {"takes", nlohmann::json::array()}};
+  nlohmann::json rig = {{"num_cameras", o.num_cameras}, {"k1", {-0.08, 0.02}}, {"k2", {-0.01, 0.01}}};
+  if (o.identical_cameras) {
+    rig.update({{"fx_px", {1400, 1400}},
+                {"aspect_jitter", 0},
+                {"principal_offset_px", {0, 0}},
+                {"k1", {-0.05, -0.05}},
+                {"k2", {0.01, 0.01}},
+                {"p1", {0, 0}},
+                {"p2", {0, 0}}});
+  }
+  const nlohmann::json scenario = {{"seed", o.seed},
+                                   {"rig", rig},
+                                   {"observation", {{"noise_px", o.noise_px}, {"ghost_rate", o.ghost_rate}}},
+                                   {"wand", {{"num_frames", o.wand_frames}}},
+                                   {"lframe", {{"num_frames", o.lframe_frames}}},
+                                   {"takes", nlohmann::json::array()}};
   sim::SimulationOptions quiet;
   quiet.show_progress = false;
   return sim::SimulateSession(sim::ScenarioFromJson(scenario, "test", ""), quiet);

@@ -69,6 +69,42 @@ TEST(WandCalibration, NoisyWaveLeavesResidualsAtTheNoiseAndTheWandAtItsLength) {
   }
 }
 
+TEST(WandCalibration, SharedIntrinsicsAreOneValueSolvedFromEveryCamera) {
+  constexpr double kNoisePx = 0.2;
+  const sim::SimulatedSession session =
+      WandSession({.num_cameras = 6, .wand_frames = 300, .noise_px = kNoisePx, .identical_cameras = true});
+  WandCalibrationOptions separate_options, shared_options;
+  shared_options.share_focal = shared_options.share_principal_point = shared_options.share_distortion = true;
+  const WandCalibration separate =
+      CalibrateWithWand(session.wand->observed.take, NominalRig(session.rig), separate_options);
+  const WandCalibration shared =
+      CalibrateWithWand(session.wand->observed.take, NominalRig(session.rig), shared_options);
+  ASSERT_EQ(separate.summary.termination, Termination::kConverged) << separate.summary.message;
+  ASSERT_EQ(shared.summary.termination, Termination::kConverged) << shared.summary.message;
+  // One value: every camera carries the first camera's intrinsics exactly.
+  for (const Camera& c : shared.rig.cameras)
+    EXPECT_EQ(c.intrinsics, shared.rig.cameras[0].intrinsics) << c.name;
+  // Six cameras' views for one focal length: its standard deviation is below every per-camera one, and the
+  // error is within 5 of it.
+  const double truth_fx = session.rig.cameras[0].fx_px();
+  const double shared_sd = shared.summary.cameras[0].focal_sd_rel;
+  for (const CameraCalibrationFigures& f : separate.summary.cameras) EXPECT_LT(shared_sd, f.focal_sd_rel);
+  EXPECT_LT(std::abs(shared.rig.cameras[0].fx_px() / truth_fx - 1), 5 * shared_sd);
+  EXPECT_NEAR(shared.rig.cameras[0].distortion().k1, -0.05, 0.01);
+}
+
+TEST(WandCalibration, SharedIntrinsicsNeedOneImageSize) {
+  const sim::SimulatedSession session = WandSession({.num_cameras = 3, .wand_frames = 60, .noise_px = 0});
+  CameraRig initial = NominalRig(session.rig);
+  initial.cameras[2] = NominalCamera(initial.cameras[2].name, 1280, 720, 60);
+  WandCalibrationOptions options;
+  options.share_focal = true;
+  const WandCalibration calibration = CalibrateWithWand(session.wand->observed.take, initial, options);
+  EXPECT_EQ(calibration.summary.termination, Termination::kFailed);
+  EXPECT_NE(calibration.summary.message.find("cam03 differ"), std::string::npos)
+      << calibration.summary.message;
+}
+
 TEST(WandCalibration, CamerasThatShareNoFramesAreNamed) {
   sim::SimulatedSession session = WandSession({.num_cameras = 4, .wand_frames = 120, .noise_px = 0});
   // cam03 and cam04 see the wand only in frames the first two never see it in.
