@@ -64,7 +64,9 @@ TEST(Reconstruction, TracksEveryMarkerAndLeavesGhostsAndHiddenFramesOut) {
   // comes back as a new track.
   ASSERT_EQ(r.trajectories.NumMarkers(), 4) << r.summary.BriefReport();
   for (std::size_t i = 0; i < s.is_ghost.size(); ++i) {
-    if (s.is_ghost[i]) EXPECT_EQ(r.track_of_observation[i], -1) << "ghost " << i << " was used";
+    if (s.is_ghost[i]) {
+      EXPECT_EQ(r.track_of_observation[i], -1) << "ghost " << i << " was used";
+    }
   }
   // 0.1 px over 8 cameras at ~4 m: ~0.1 mm; 1 mm bounds every sample.
   constexpr double kMaxErrorM = 1e-3;
