@@ -381,8 +381,13 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
       ordering->AddElementToGroup(wands[w].pose.data(), 0);
     }
     ceres::Solver::Options solver_options;
-    solver_options.linear_solver_type = ceres::DENSE_SCHUR;
-    solver_options.linear_solver_ordering.reset(ordering);
+    if (options.solver == BundleAdjustmentSolver::kSchur) {
+      solver_options.linear_solver_type = ceres::DENSE_SCHUR;
+      solver_options.linear_solver_ordering.reset(ordering);
+    } else {
+      solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+      delete ordering;
+    }
     solver_options.max_num_iterations = options.max_iterations;
     solver_options.num_threads = options.num_threads;
     solver_options.function_tolerance = 1e-10;

@@ -32,6 +32,12 @@
 
 namespace mocap {
 
+// The linear solver of each bundle-adjustment round.
+enum class BundleAdjustmentSolver {
+  kSchur,        // Dense Schur complement with the wand poses eliminated first (the reduced camera system).
+  kPlainSparse,  // The same problem by sparse normal Cholesky, no elimination ordering: the plain reference.
+};
+
 struct WandCalibrationOptions {
   WandGeometry wand;
   WandDetectionOptions detection;
@@ -45,6 +51,7 @@ struct WandCalibrationOptions {
   double final_threshold_sigmas = 5;
   double huber_px = 2;
   int max_iterations = 100;  // Per round.
+  BundleAdjustmentSolver solver = BundleAdjustmentSolver::kSchur;
   int num_threads = 1;
   void Check() const;  // Throws std::invalid_argument naming the bad field.
 };
