@@ -168,6 +168,9 @@ set_tests_properties(cli.InfoReadsEverySimulatedOutput PROPERTIES LABELS integra
 add_test(NAME cli.CalibrateRunsOnASimulatedCapture COMMAND ${CMAKE_SOURCE_DIR}/tools/calibrate_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/calibrate)
 set_tests_properties(cli.CalibrateRunsOnASimulatedCapture PROPERTIES LABELS integration)
+add_test(NAME cli.CalibrateNamesBrokenWandWaves COMMAND ${CMAKE_SOURCE_DIR}/tools/calibrate_robustness_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/calibrate-robustness)
+set_tests_properties(cli.CalibrateNamesBrokenWandWaves PROPERTIES LABELS integration)
 add_test(NAME cli.ConvertKeepsCountsOnRealFiles COMMAND ${CMAKE_SOURCE_DIR}/tools/convert_test.sh $<TARGET_FILE:mocap>
          ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/convert)
 set_tests_properties(cli.ConvertKeepsCountsOnRealFiles PROPERTIES SKIP_RETURN_CODE 77)

@@ -6,7 +6,8 @@
 // mocap calibrate --chessboard 9x6 --square 0.025 --images 'cam1/*.png' ['cam2/*.png' ...] --out DIR: the
 //                 same from chessboard images, one glob per camera, images of one index simultaneous
 //                 (calib/chessboard_detection.h); the detected corners go to DIR/observations.csv.
-// Each writes DIR/rig.json and DIR/report.json; exit 1 when the calibration is not usable.
+// Each writes DIR/report.json, and DIR/rig.json when usable; exit 1 without rig.json when the calibration
+// is not usable (for a wand, also when its last adjustment round stopped on --max-iterations).
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -41,6 +42,7 @@ struct CalibrateArgs {
   double fov_deg = 60;
   bool refine_k3 = false, fix_aspect_ratio = false, fix_k3 = false;
   int threads = 1;
+  int max_iterations = WandCalibrationOptions{}.max_iterations;
 };
 
 std::vector<double> ParseNumbers(const std::string& option, const std::string& text) {
@@ -249,13 +251,15 @@ int RunCalibrate(const CalibrateArgs& args) {
   options.intrinsics_given = !args.intrinsics.empty();
   options.refine_k3 = args.refine_k3;
   options.num_threads = args.threads;
+  options.max_iterations = args.max_iterations;
   options.Check();
   const Take wand = ReadTake(args.wand);
   const WandCalibration calibration =
       CalibrateWithWand(wand, InitialRig(args, wand.cameras, "the wand take"), options);
   json report = CalibrationReport(calibration.summary);
   CameraRig rig = calibration.rig;
-  bool usable = calibration.summary.IsUsable();
+  // A rig that stopped on the iteration limit is reported but not written: exit 1 means no rig.json.
+  bool usable = calibration.summary.termination == Termination::kConverged;
   std::string world = "the first camera's frame (no --lframe)";
   if (usable && !args.lframe.empty()) {
     const WorldFrame frame = WorldFrameFromLFrame(rig, ReadTake(args.lframe), WorldFrameOptions{});
@@ -277,8 +281,12 @@ int RunCalibrate(const CalibrateArgs& args) {
   WriteJsonFile((fs::path(args.out) / "report.json").string(), report);
   std::cout << calibration.summary.BriefReport() << "  world frame: " << world << "\n";
   if (!usable) {
-    std::cerr << "mocap calibrate: no usable calibration (" << args.wand
-              << "): " << (calibration.summary.IsUsable() ? world : calibration.summary.message) << "\n";
+    std::cerr << "mocap calibrate: no usable calibration (" << args.wand << "): "
+              << (calibration.summary.termination == Termination::kConverged
+                      ? world
+                      : std::string(TerminationName(calibration.summary.termination)) + ": " +
+                            calibration.summary.message)
+              << "\n";
     return kExitFailure;
   }
   return kExitSuccess;
@@ -321,6 +329,11 @@ Command CalibrateCommand() {
             ->capture_default_str();
         app.add_flag("--refine-k3", args->refine_k3,
                      "Wand: also estimate k3 (fixed at its initial value otherwise)");
+        app.add_option("--max-iterations", args->max_iterations,
+                       "Wand: Ceres iterations per bundle-adjustment round; a final round that needs more "
+                       "is no convergence (exit 1)")
+            ->check(CLI::PositiveNumber)
+            ->capture_default_str();
         app.add_option("--threads", args->threads, "Ceres threads")
             ->check(CLI::PositiveNumber)
             ->capture_default_str();
