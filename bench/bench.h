@@ -51,5 +51,6 @@ double BestTimeS(const std::function<void()>& run, int min_runs = 5, double min_
 
 std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& options);  // bench/similarity_bench.cc
 std::vector<BenchFigure> RunCoreBench(const BenchOptions& options);        // bench/core_bench.cc
+std::vector<BenchFigure> RunCalibBench(const BenchOptions& options);       // bench/calib_bench.cc
 
 }  // namespace mocap::bench

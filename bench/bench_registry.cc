@@ -10,6 +10,8 @@ const std::vector<BenchStage>& BenchStages() {
       {"core",
        "a 10M-observation take: bytes per observation, obs.csv write and read against memcpy and strtod",
        RunCoreBench},
+      {"calib", "wand calibration of the default scenario (600 and 2000 frames): Schur against plain sparse",
+       RunCalibBench},
       {"similarity", "cost matrices (d^p, d^q) and DTW against plain references", RunSimilarityBench},
   };
   return stages;
