@@ -95,8 +95,10 @@ RigDifference Compare(const CameraRig& a, const CameraRig& b) {
   return d;
 }
 
-double AdjustmentSeconds(const WandCalibrationSummary& s) {
-  return std::accumulate(s.round_seconds.begin(), s.round_seconds.end(), 0.0);
+// All adjustment rounds (problem set-up and outlier rejection included) over all their Ceres iterations.
+double SecondsPerIteration(const WandCalibrationSummary& s) {
+  const double rounds_s = std::accumulate(s.round_seconds.begin(), s.round_seconds.end(), 0.0);
+  return s.num_iterations > 0 ? rounds_s / s.num_iterations : 0;
 }
 
 // The figures of one wave: both totals, then the stages and one iteration of each solver. The Schur solver
@@ -142,8 +144,7 @@ void AddWaveFigures(const std::string& label, const Wave& wave, int runs, double
       figures->push_back({"  " + name + Format(": adjustment round %.0f", k + 1), r.round_seconds[k], 1,
                           "round", "", 0, ""});
     }
-    const double adjustment_s = AdjustmentSeconds(r);
-    const double per_iteration_s = r.num_iterations > 0 ? adjustment_s / r.num_iterations : 0;
+    const double per_iteration_s = SecondsPerIteration(r);
     std::map<std::string, double> values = {{"iterations", static_cast<double>(r.num_iterations)},
                                             {"residual_blocks", static_cast<double>(r.num_observations)},
                                             {"parameters", static_cast<double>(r.num_parameters)}};
@@ -177,8 +178,11 @@ void AddWaveFigures(const std::string& label, const Wave& wave, int runs, double
       note +=
           Format("normal equations of all %.0f parameters, sparse Cholesky (SuiteSparse)", r.num_parameters);
     }
+    const bool fast = run == &schur;
     figures->push_back({"  " + name + ": one Ceres iteration", per_iteration_s,
-                        static_cast<double>(r.num_observations), "residual block", "", 0, note, values});
+                        static_cast<double>(r.num_observations), "residual block",
+                        fast ? "plain: one Ceres iteration" : "", fast ? SecondsPerIteration(p) : 0, note,
+                        values});
   }
 }
 
