@@ -74,14 +74,16 @@ Run Calibrate(const Wave& wave, BundleAdjustmentSolver solver, int runs) {
 
 // The largest differences between two rigs of the same cameras in the same frame.
 struct RigDifference {
+  bool same_cameras = false;  // Both rigs hold the same number of cameras, one or more.
   double centre_m = 0, rotation_deg = 0, focal_rel = 0;
-  // Two solutions of the same least-squares problem at the solvers' tolerances (1e-10 relative): a thousandth
-  // of what the noise leaves (~1 mm, 0.05 degrees, 1e-4 in focal length) or less.
-  bool SameRig() const { return centre_m < 1e-6 && rotation_deg < 1e-4 && focal_rel < 1e-6; }
+  // Two solutions of the same least-squares problem at the solvers' tolerances (1e-10 relative) differ far
+  // less than the noise leaves (~1 mm, 0.05 degrees, 1e-4 in focal length): bounds 100-1000 times smaller.
+  bool SameRig() const { return same_cameras && centre_m < 1e-6 && rotation_deg < 1e-4 && focal_rel < 1e-6; }
 };
 
 RigDifference Compare(const CameraRig& a, const CameraRig& b) {
   RigDifference d;
+  d.same_cameras = a.NumCameras() == b.NumCameras() && a.NumCameras() > 0;
   for (int k = 0; k < a.NumCameras() && k < b.NumCameras(); ++k) {
     const Camera &x = a.cameras[k], &y = b.cameras[k];
     d.centre_m = std::max(d.centre_m, (x.CentreInWorld() - y.CentreInWorld()).norm());
