@@ -15,6 +15,7 @@ void ReprojectionTally::AddInlier(int camera, const Eigen::Vector2d& pixel_px,
   ++c.points;
   ++points_;
   c.sum_sq += residual_px.squaredNorm();
+  c.norms_px.push_back(static_cast<float>(residual_px.norm()));
   sum_sq_ += residual_px.squaredNorm();
   const int cx = std::clamp(static_cast<int>(4 * (pixel_px.x() + 0.5) / c.width_px), 0, 3);
   const int cy = std::clamp(static_cast<int>(4 * (pixel_px.y() + 0.5) / c.height_px), 0, 3);

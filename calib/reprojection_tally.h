@@ -27,6 +27,8 @@ class ReprojectionTally {
   int NumOutliers(int camera) const { return cameras_[camera].outliers; }
   double RmsPx(int camera) const;             // sqrt(mean |r|^2) over the camera's inliers; 0 without any.
   double CoverageFraction(int camera) const;  // In [0, 1].
+  // |r| of every inlier of the camera, in the order added (for histograms).
+  const std::vector<float>& ResidualNormsPx(int camera) const { return cameras_[camera].norms_px; }
   int NumPoints() const { return points_; }
   double RmsPx() const;  // All cameras.
   // sqrt(sum |r|^2 / (2 n - p)) for n points and p free parameters; 0 when 2 n <= p.
@@ -38,6 +40,7 @@ class ReprojectionTally {
     int points = 0, outliers = 0;
     double sum_sq = 0;
     std::array<bool, 16> cells{};
+    std::vector<float> norms_px{};
   };
   std::vector<PerCamera> cameras_;
   int points_ = 0;

@@ -444,6 +444,7 @@ TargetCalibration CalibrateWithTarget(const TargetObservations& observations, co
   for (Camera& c : cameras) c.cam_from_world.rotation.normalize();
   result.rig.cameras = cameras;
   for (const auto& [frame, pose] : poses) result.world_from_target[frame] = pose.WorldFromTarget();
+  for (int k = 0; k < num_cameras; ++k) result.residuals_px.push_back(tally.ResidualNormsPx(k));
   summary.elapsed_s = stopwatch.ElapsedS();
   return result;
 }

@@ -84,6 +84,8 @@ struct TargetCalibrationSummary : StageSummary {
 struct TargetCalibration {
   CameraRig rig;                             // In the first camera's frame; usable when summary.IsUsable().
   std::map<int, Rigid3d> world_from_target;  // Per used frame.
+  // For figures: the norm of every final-round inlier's reprojection error per camera of rig (px).
+  std::vector<std::vector<float>> residuals_px;
   TargetCalibrationSummary summary;
 };
 

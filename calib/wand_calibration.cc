@@ -435,6 +435,15 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
   }
   for (Camera& c : cameras) c.cam_from_world.rotation.normalize();
   result.rig.cameras = cameras;
+  for (int k = 0; k < num_cameras; ++k) result.residuals_px.push_back(tally.ResidualNormsPx(k));
+  std::vector<bool> wand_kept(summary.num_wand_frames, false);
+  for (const Observation& o : observations) wand_kept[o.frame] = wand_kept[o.frame] || o.inlier;
+  for (int w = 0; w < summary.num_wand_frames; ++w) {
+    if (!wand_ok[w] || !wand_kept[w]) continue;
+    for (const double position_m : geometry.marker_positions_m)
+      result.wand_points_m.push_back(wands[w].origin() +
+                                     wands[w].direction() * (position_m - geometry.marker_positions_m[0]));
+  }
   // Wand length, end to end, triangulated from the inlier views with the final rig.
   std::vector<double> lengths;
   for (int w = 0; w < summary.num_wand_frames; ++w) {

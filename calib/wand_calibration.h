@@ -25,6 +25,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "calib/wand_detection.h"
 #include "core/camera_rig.h"
 #include "core/observation.h"
@@ -78,6 +80,11 @@ struct WandCalibrationSummary : StageSummary {
 
 struct WandCalibration {
   CameraRig rig;  // In the first camera's frame; usable only when summary.IsUsable().
+  // For figures, filled when the adjustment ran: the norm of every final-round inlier's reprojection error
+  // per camera of rig (px), and the solved marker positions of every wand frame that kept an inlier, in
+  // rig's frame (metres, one per wand marker and frame).
+  std::vector<std::vector<float>> residuals_px;
+  std::vector<Eigen::Vector3d> wand_points_m;
   WandCalibrationSummary summary;
 };
 
