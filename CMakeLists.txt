@@ -48,6 +48,9 @@ find_package(benchmark REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(tinyxml2 REQUIRED)
+# Figures (apps/plot.h): PLplot's C API; its memcairo device comes from Debian's plplot-driver-cairo, loaded at
+# run time from PLplot's own driver folder.
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 # One library per folder; sources are every .cc in the folder (and core/io).
 function(mocap_library name)
@@ -84,7 +87,7 @@ mocap_library(mocap_sim DIRS sim PUBLIC_DEPS mocap_core PRIVATE_DEPS nlohmann_js
 file(GLOB apps_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cc ${CMAKE_SOURCE_DIR}/bench/*.cc)
 add_executable(mocap ${apps_sources})
 target_link_libraries(mocap PRIVATE mocap_core mocap_calib mocap_reconstruct mocap_ik mocap_similarity mocap_sim
-                      CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS} TBB::tbb)
+                      CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS} TBB::tbb PkgConfig::PLPLOT)
 
 # `cmake --install build --prefix P`: P/bin/mocap and data/ as P/share/mocap, where the binary looks for it
 # (bin/../share/mocap, core/data_dir.h): keep the two folders as they are.
@@ -132,12 +135,14 @@ mocap_tests(reconstruct mocap_reconstruct mocap_sim)
 mocap_tests(ik mocap_ik mocap_sim)
 mocap_tests(similarity mocap_similarity mocap_sim)
 mocap_tests(sim mocap_sim)
-mocap_tests(apps mocap_core)
-# The command tests (tests/apps) run the built binary, and call the exception-to-exit-code mapping directly.
+mocap_tests(apps mocap_core ${OpenCV_LIBS})
+# The command tests (tests/apps) run the built binary, and call the exception-to-exit-code mapping and the
+# figure drawing directly.
 if(TARGET apps_tests)
   add_dependencies(apps_tests mocap)
-  target_sources(apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/exit_status.cc)
-  target_link_libraries(apps_tests PRIVATE CLI11::CLI11)
+  target_sources(apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/exit_status.cc ${CMAKE_SOURCE_DIR}/apps/plot.cc
+                 ${CMAKE_SOURCE_DIR}/apps/histogram.cc)
+  target_link_libraries(apps_tests PRIVATE CLI11::CLI11 PkgConfig::PLPLOT)
 endif()
 
 # The layering rule of the guide, checked with the tests.
