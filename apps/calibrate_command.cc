@@ -6,7 +6,8 @@
 // mocap calibrate --chessboard 9x6 --square 0.025 --images 'cam1/*.png' ['cam2/*.png' ...] --out DIR: the
 //                 same from chessboard images, one glob per camera, images of one index simultaneous
 //                 (calib/chessboard_detection.h); the detected corners go to DIR/observations.csv.
-// Each writes DIR/rig.json and DIR/report.json; exit 1 when the calibration is not usable.
+// Each writes DIR/rig.json and DIR/report.json, and for a usable calibration the figures of
+// apps/calibration_figures.h (unless --no-figures); exit 1 when the calibration is not usable.
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -15,6 +16,7 @@
 
 #include <glob.h>
 
+#include "apps/calibration_figures.h"
 #include "apps/command.h"
 #include "calib/chessboard_detection.h"
 #include "calib/target_calibration.h"
@@ -39,7 +41,7 @@ struct CalibrateArgs {
   std::vector<std::string> images;
   double square_m = 0;
   double fov_deg = 60;
-  bool refine_k3 = false, fix_aspect_ratio = false, fix_k3 = false;
+  bool refine_k3 = false, fix_aspect_ratio = false, fix_k3 = false, no_figures = false;
   int threads = 1;
 };
 
@@ -148,6 +150,17 @@ json TargetCalibrationReport(const TargetCalibrationSummary& s) {
   return report;
 }
 
+// Each camera's name and RMS from a summary's per-camera figures, with its residuals for the histograms.
+template <class Figures>
+std::vector<CameraResiduals> ResidualsPerCamera(const std::vector<Figures>& cameras,
+                                                const std::vector<std::vector<float>>& residuals_px) {
+  std::vector<CameraResiduals> out;
+  for (std::size_t k = 0; k < cameras.size(); ++k)
+    out.push_back({cameras[k].name, cameras[k].rms_reprojection_px,
+                   k < residuals_px.size() ? residuals_px[k] : std::vector<float>{}});
+  return out;
+}
+
 // The sorted files of one shell pattern; a pattern matching nothing is a usage error.
 std::vector<std::string> Glob(const std::string& pattern) {
   glob_t matches{};
@@ -225,8 +238,18 @@ int RunTargetCalibration(const CalibrateArgs& args) {
   fs::create_directories(args.out);
   if (chessboard)
     WriteTargetObservationsCsv((fs::path(args.out) / "observations.csv").string(), observations);
-  if (calibration.summary.IsUsable())
+  if (calibration.summary.IsUsable()) {
     WriteRigJson((fs::path(args.out) / "rig.json").string(), calibration.rig);
+    if (!args.no_figures) {
+      std::vector<Eigen::Vector3d> points;
+      for (const auto& [frame, world_from_target] : calibration.world_from_target)
+        for (const auto& [id, point_in_target] : target.points_in_target)
+          points.push_back(world_from_target * point_in_target);
+      report["figures"] =
+          WriteCalibrationFigures(args.out, calibration.rig, points, "target points",
+                                  ResidualsPerCamera(calibration.summary.cameras, calibration.residuals_px));
+    }
+  }
   WriteJsonFile((fs::path(args.out) / "report.json").string(), report);
   std::cout << calibration.summary.BriefReport();
   if (!calibration.summary.IsUsable()) {
@@ -257,6 +280,7 @@ int RunCalibrate(const CalibrateArgs& args) {
   CameraRig rig = calibration.rig;
   bool usable = calibration.summary.IsUsable();
   std::string world = "the first camera's frame (no --lframe)";
+  Rigid3d world_from_rig;
   if (usable && !args.lframe.empty()) {
     const WorldFrame frame = WorldFrameFromLFrame(rig, ReadTake(args.lframe), WorldFrameOptions{});
     report["world_frame"] = StageSummaryToJson(frame.summary);
@@ -265,6 +289,7 @@ int RunCalibrate(const CalibrateArgs& args) {
     report["world_frame"]["num_clusters"] = frame.summary.num_clusters;
     if (frame.summary.IsUsable()) {
       rig = TransformRig(rig, frame.world_from_rig);
+      world_from_rig = frame.world_from_rig;
       world = "the L-frame's";
     } else {
       usable = false;
@@ -274,6 +299,13 @@ int RunCalibrate(const CalibrateArgs& args) {
   report["world"] = world;
   fs::create_directories(args.out);
   if (usable) WriteRigJson((fs::path(args.out) / "rig.json").string(), rig);
+  if (usable && !args.no_figures) {
+    std::vector<Eigen::Vector3d> sweep;
+    for (const Eigen::Vector3d& p : calibration.wand_points_m) sweep.push_back(world_from_rig * p);
+    report["figures"] =
+        WriteCalibrationFigures(args.out, rig, sweep, "wand sweep",
+                                ResidualsPerCamera(calibration.summary.cameras, calibration.residuals_px));
+  }
   WriteJsonFile((fs::path(args.out) / "report.json").string(), report);
   std::cout << calibration.summary.BriefReport() << "  world frame: " << world << "\n";
   if (!usable) {
@@ -324,6 +356,8 @@ Command CalibrateCommand() {
         app.add_option("--threads", args->threads, "Ceres threads")
             ->check(CLI::PositiveNumber)
             ->capture_default_str();
+        app.add_flag("--no-figures", args->no_figures,
+                     "Do not draw camera_layout.png and reprojection_histograms.png");
         app.add_option("--out", args->out, "Output folder")->required();
         return [args]() { return RunCalibrate(*args); };
       }};

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # mocap calibrate --chessboard on OpenCV's real left chessboard images (13 of 640x480, 9x6, 25 mm): a rig.json
 # that mocap info reads, a report.json with 13 views and an RMS near OpenCV's own 0.41 px; a bad board size is a
-# usage error. Usage: calibrate_chessboard_test.sh MOCAP DATA_DIR SCRATCH_DIR ($MOCAP_TEST_DATA overrides
+# usage error; the figures are drawn unless --no-figures. Usage: calibrate_chessboard_test.sh MOCAP DATA_DIR SCRATCH_DIR ($MOCAP_TEST_DATA overrides
 # DATA_DIR). Exits 77 (skipped) when the real data is absent.
 set -u
 mocap=$1 data=${MOCAP_TEST_DATA:-$2} dir=$3
@@ -23,14 +23,19 @@ rms=$(grep -o '"residual_sigma_px":[0-9.e-]*,"rms_reprojection_px":[0-9.e-]*' <<
 # OpenCV 4.6's calibrateCamera with a fixed aspect ratio gives 0.409 px on these images.
 awk -v r="$rms" 'BEGIN { exit !(r > 0.35 && r < 0.45) }' || { echo "FAIL: RMS $rms px outside [0.35, 0.45]"; status=1; }
 [[ $(wc -l <"$dir/calib/observations.csv") -eq $((13 * 54 + 1)) ]] || { echo "FAIL: observations.csv rows"; status=1; }
+for f in camera_layout.png reprojection_histograms.png; do
+  [[ $(head -c 4 "$dir/calib/$f" 2>/dev/null | tail -c 3) == PNG ]] || { echo "FAIL: no $f"; status=1; }
+done
 # The detected corners through --targets: the same calibration from observations and an object file.
 { echo "point_id,x_m,y_m,z_m"; for r in 0 1 2 3 4 5; do for c in 0 1 2 3 4 5 6 7 8; do
     echo "$((r * 9 + c)),$(awk -v c=$c 'BEGIN { print c * 0.025 }'),$(awk -v r=$r 'BEGIN { print r * 0.025 }'),0"
   done; done; } >"$dir/object.csv"
 if ! out=$("$mocap" calibrate --targets "$dir/calib/observations.csv" --object "$dir/object.csv" \
-             --image-size 640x480 --fix-aspect-ratio --out "$dir/targets" 2>&1); then
+             --image-size 640x480 --fix-aspect-ratio --no-figures --out "$dir/targets" 2>&1); then
   echo "FAIL: calibrate --targets: $out"; status=1
 fi
+ls "$dir/targets"/*.png >/dev/null 2>&1 && { echo "FAIL: --no-figures drew figures"; status=1; }
+grep -q '"figures"' "$dir/targets/report.json" && { echo "FAIL: --no-figures lists figures"; status=1; }
 grep -q "left: 13 views, 702 points, RMS 0.4088 px" <<<"$out" || { echo "FAIL: --targets differs: $out"; status=1; }
 { head -3 "$dir/calib/observations.csv"; echo "0,left,7,12.5"; } >"$dir/truncated.csv"
 err=$("$mocap" calibrate --targets "$dir/truncated.csv" --object "$dir/object.csv" --image-size 640x480 \

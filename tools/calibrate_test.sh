@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # mocap calibrate on a simulated capture: the wand wave and L-frame of a 6-camera lab give a rig.json that
 # mocap info reads, with an RMS reprojection error near the simulated noise; a wave missing its image size is
-# a usage error, and a take folder that does not exist a runtime error. Usage: calibrate_test.sh MOCAP SCRATCH_DIR
+# a usage error, and a take folder that does not exist a runtime error. The figures are PNGs of their sizes,
+# listed in report.json. Usage: calibrate_test.sh MOCAP SCRATCH_DIR
 set -u
 mocap=$1 dir=$2
 rm -rf "$dir"
@@ -20,6 +21,15 @@ grep -q '"termination":"converged"' <<<"$report" || { echo "FAIL: not converged"
 rms=$(grep -o '"residual_sigma_px":[0-9.e-]*,"rms_reprojection_px":[0-9.e-]*' <<<"$report" | sed 's/.*://')
 awk -v r="$rms" 'BEGIN { exit !(r > 0.25 && r < 0.31) }' || { echo "FAIL: RMS $rms px"; status=1; }
 echo "rms $rms px"
+# PNG signature and the IHDR width and height (big-endian, bytes 16-23).
+png_size() { [[ $(head -c 4 "$1" | tail -c 3) == PNG ]] &&
+               od -An -tu1 -j16 -N8 "$1" | awk '{ print $3 * 256 + $4 "x" $7 * 256 + $8 }'; }
+[[ $(png_size "$dir/calib/camera_layout.png") == 1600x800 ]] || { echo "FAIL: camera_layout.png"; status=1; }
+# 6 cameras: a 3 x 2 grid of 400 x 300 px panels.
+[[ $(png_size "$dir/calib/reprojection_histograms.png") == 1200x600 ]] ||
+  { echo "FAIL: reprojection_histograms.png"; status=1; }
+grep -q '"figures":\["camera_layout.png","reprojection_histograms.png"\]' <<<"$report" ||
+  { echo "FAIL: report.json does not list the figures"; status=1; }
 "$mocap" calibrate --wand "$dir/capture/calibration/wand" --out "$dir/x" >/dev/null 2>&1
 [[ $? == 2 ]] || { echo "FAIL: missing image size is not a usage error"; status=1; }
 "$mocap" calibrate --wand "$dir/no-such-take" --image-size 1920x1080 --out "$dir/x" >/dev/null 2>&1
