@@ -6,8 +6,9 @@
 // mocap calibrate --chessboard 9x6 --square 0.025 --images 'cam1/*.png' ['cam2/*.png' ...] --out DIR: the
 //                 same from chessboard images, one glob per camera, images of one index simultaneous
 //                 (calib/chessboard_detection.h); the detected corners go to DIR/observations.csv.
-// Each writes DIR/report.json, and DIR/rig.json when usable; exit 1 without rig.json when the calibration
-// is not usable (for a wand, also when its last adjustment round stopped on --max-iterations).
+// Each writes DIR/report.json, and DIR/rig.json and the figures of apps/calibration_figures.h (unless
+// --no-figures) when usable; exit 1 without rig.json when the calibration is not usable (for a wand, also when
+// its last adjustment round stopped on --max-iterations).
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -16,6 +17,7 @@
 
 #include <glob.h>
 
+#include "apps/calibration_figures.h"
 #include "apps/command.h"
 #include "calib/chessboard_detection.h"
 #include "calib/target_calibration.h"
@@ -40,7 +42,7 @@ struct CalibrateArgs {
   std::vector<std::string> images;
   double square_m = 0;
   double fov_deg = 60;
-  bool refine_k3 = false, fix_aspect_ratio = false, fix_k3 = false;
+  bool refine_k3 = false, fix_aspect_ratio = false, fix_k3 = false, no_figures = false;
   std::vector<std::string> fix, share;  // Wand: intrinsics groups.
   int threads = 1;
   int max_iterations = WandCalibrationOptions{}.max_iterations;
@@ -156,6 +158,17 @@ json TargetCalibrationReport(const TargetCalibrationSummary& s) {
   return report;
 }
 
+// Each camera's name and RMS from a summary's per-camera figures, with its residuals for the histograms.
+template <class Figures>
+std::vector<CameraResiduals> ResidualsPerCamera(const std::vector<Figures>& cameras,
+                                                const std::vector<std::vector<float>>& residuals_px) {
+  std::vector<CameraResiduals> out;
+  for (std::size_t k = 0; k < cameras.size(); ++k)
+    out.push_back({cameras[k].name, cameras[k].rms_reprojection_px,
+                   k < residuals_px.size() ? residuals_px[k] : std::vector<float>{}});
+  return out;
+}
+
 // The sorted files of one shell pattern; a pattern matching nothing is a usage error.
 std::vector<std::string> Glob(const std::string& pattern) {
   glob_t matches{};
@@ -233,8 +246,18 @@ int RunTargetCalibration(const CalibrateArgs& args) {
   fs::create_directories(args.out);
   if (chessboard)
     WriteTargetObservationsCsv((fs::path(args.out) / "observations.csv").string(), observations);
-  if (calibration.summary.IsUsable())
+  if (calibration.summary.IsUsable()) {
     WriteRigJson((fs::path(args.out) / "rig.json").string(), calibration.rig);
+    if (!args.no_figures) {
+      std::vector<Eigen::Vector3d> points;
+      for (const auto& [frame, world_from_target] : calibration.world_from_target)
+        for (const auto& [id, point_in_target] : target.points_in_target)
+          points.push_back(world_from_target * point_in_target);
+      report["figures"] =
+          WriteCalibrationFigures(args.out, calibration.rig, points, "target points",
+                                  ResidualsPerCamera(calibration.summary.cameras, calibration.residuals_px));
+    }
+  }
   WriteJsonFile((fs::path(args.out) / "report.json").string(), report);
   std::cout << calibration.summary.BriefReport();
   if (!calibration.summary.IsUsable()) {
@@ -278,6 +301,7 @@ int RunCalibrate(const CalibrateArgs& args) {
   // A rig that stopped on the iteration limit is reported but not written: exit 1 means no rig.json.
   bool usable = calibration.summary.termination == Termination::kConverged;
   std::string world = "the first camera's frame (no --lframe)";
+  Rigid3d world_from_rig;
   if (usable && !args.lframe.empty()) {
     const WorldFrame frame = WorldFrameFromLFrame(rig, ReadTake(args.lframe), WorldFrameOptions{});
     report["world_frame"] = StageSummaryToJson(frame.summary);
@@ -286,6 +310,7 @@ int RunCalibrate(const CalibrateArgs& args) {
     report["world_frame"]["num_clusters"] = frame.summary.num_clusters;
     if (frame.summary.IsUsable()) {
       rig = TransformRig(rig, frame.world_from_rig);
+      world_from_rig = frame.world_from_rig;
       world = "the L-frame's";
     } else {
       usable = false;
@@ -295,6 +320,13 @@ int RunCalibrate(const CalibrateArgs& args) {
   report["world"] = world;
   fs::create_directories(args.out);
   if (usable) WriteRigJson((fs::path(args.out) / "rig.json").string(), rig);
+  if (usable && !args.no_figures) {
+    std::vector<Eigen::Vector3d> sweep;
+    for (const Eigen::Vector3d& p : calibration.wand_points_m) sweep.push_back(world_from_rig * p);
+    report["figures"] =
+        WriteCalibrationFigures(args.out, rig, sweep, "wand sweep",
+                                ResidualsPerCamera(calibration.summary.cameras, calibration.residuals_px));
+  }
   WriteJsonFile((fs::path(args.out) / "report.json").string(), report);
   std::cout << calibration.summary.BriefReport() << "  world frame: " << world << "\n";
   if (!usable) {
@@ -361,6 +393,8 @@ Command CalibrateCommand() {
         app.add_option("--threads", args->threads, "Ceres threads")
             ->check(CLI::PositiveNumber)
             ->capture_default_str();
+        app.add_flag("--no-figures", args->no_figures,
+                     "Do not draw camera_layout.png and reprojection_histograms.png");
         app.add_option("--out", args->out, "Output folder")->required();
         return [args]() { return RunCalibrate(*args); };
       }};
