@@ -15,6 +15,23 @@ std::optional<TriangulationView> TriangulationViewOf(const Camera& camera, const
   return TriangulationView{camera.cam_from_world, *xy, {camera.fx_px(), camera.fy_px()}};
 }
 
+namespace {
+
+// The null vector of the 2N x 4 DLT system as a point, checked to be finite and in front of every view.
+std::optional<Eigen::Vector3d> SolveDlt(const Eigen::MatrixXd& a, std::span<const TriangulationView> views) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeFullV);
+  const Eigen::Vector4d x = svd.matrixV().col(3);
+  if (!(std::abs(x[3]) > 1e-12 * x.head<3>().norm())) return std::nullopt;
+  const Eigen::Vector3d point = x.head<3>() / x[3];
+  if (!point.allFinite()) return std::nullopt;
+  for (const TriangulationView& v : views) {
+    if ((v.cam_from_world * point).z() <= 0) return std::nullopt;
+  }
+  return point;
+}
+
+}  // namespace
+
 std::optional<Eigen::Vector3d> TriangulateDlt(std::span<const TriangulationView> views) {
   if (views.size() < 2) return std::nullopt;
   Eigen::MatrixXd a(2 * views.size(), 4);
@@ -28,15 +45,19 @@ std::optional<Eigen::Vector3d> TriangulateDlt(std::span<const TriangulationView>
     const double n = a.row(r).norm();
     if (n > 0) a.row(r) /= n;
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeFullV);
-  const Eigen::Vector4d x = svd.matrixV().col(3);
-  if (!(std::abs(x[3]) > 1e-12 * x.head<3>().norm())) return std::nullopt;
-  const Eigen::Vector3d point = x.head<3>() / x[3];
-  if (!point.allFinite()) return std::nullopt;
-  for (const TriangulationView& v : views) {
-    if ((v.cam_from_world * point).z() <= 0) return std::nullopt;
+  return SolveDlt(a, views);
+}
+
+std::optional<Eigen::Vector3d> TriangulateWeightedDlt(std::span<const TriangulationView> views) {
+  if (views.size() < 2) return std::nullopt;
+  Eigen::MatrixXd a(2 * views.size(), 4);
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    const TriangulationView& v = views[i];
+    const Eigen::Matrix<double, 3, 4> p = v.cam_from_world.Matrix3x4();
+    a.row(2 * i) = v.weight * v.pixels_per_unit.x() * (v.normalized_xy.x() * p.row(2) - p.row(0));
+    a.row(2 * i + 1) = v.weight * v.pixels_per_unit.y() * (v.normalized_xy.y() * p.row(2) - p.row(1));
   }
-  return point;
+  return SolveDlt(a, views);
 }
 
 namespace {

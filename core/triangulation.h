@@ -27,6 +27,9 @@ struct TriangulationView {
   // Pixels per normalised unit (the focal length, fx and fy), so that the refinement weighs the views by their
   // error in pixels; 1 weighs them in the normalised plane.
   Eigen::Vector2d pixels_per_unit{1, 1};
+  // A confidence in the view, > 0: TriangulateWeightedDlt scales the view's rows by it. The other functions
+  // ignore it.
+  double weight = 1;
 };
 
 // The view of a pixel of a camera: undistorted, weighted by the focal lengths; std::nullopt when the pixel
@@ -36,6 +39,15 @@ std::optional<TriangulationView> TriangulationViewOf(const Camera& camera, const
 // The DLT point; std::nullopt with fewer than two views, when the system is degenerate (rays parallel
 // within numerical precision: the point at infinity), or when the point is not in front of every camera.
 std::optional<Eigen::Vector3d> TriangulateDlt(std::span<const TriangulationView> views);
+
+// The DLT in pixels with each view's rows scaled by its weight, the confidence-weighted triangulation of
+// markerless pipelines (Pose2Sim, Pagnon et al. 2021, "Pose2Sim: an end-to-end workflow for 3D markerless
+// sports kinematics", Sensors 21(19) 6530): the rows are those of the pixel projection matrix K [R | t],
+// u P3 - P1 and v P3 - P2, which for a pinhole K without skew are pixels_per_unit times the normalised rows,
+// times weight. Unlike TriangulateDlt the rows are not normalised, so the result is the same point that
+// pipeline computes from the same pixels. std::nullopt as TriangulateDlt (fewer than two views, a degenerate
+// system, a point behind a camera).
+std::optional<Eigen::Vector3d> TriangulateWeightedDlt(std::span<const TriangulationView> views);
 
 struct TriangulationRefinementOptions {
   int max_iterations = 10;
