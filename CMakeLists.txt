@@ -128,7 +128,7 @@ endfunction()
 
 mocap_tests(core mocap_core Ceres::ceres ${OpenCV_LIBS})
 mocap_tests(calib mocap_calib mocap_sim ${OpenCV_LIBS})
-mocap_tests(reconstruct mocap_reconstruct mocap_sim)
+mocap_tests(reconstruct mocap_reconstruct mocap_sim mocap_calib)
 mocap_tests(ik mocap_ik mocap_sim)
 mocap_tests(similarity mocap_similarity mocap_sim)
 mocap_tests(sim mocap_sim)
