@@ -33,5 +33,7 @@ Command BenchCommand();
 Command DemoCommand();
 Command ImportCalibCommand();
 Command ExportCalibCommand();
+Command ImportKeypointsCommand();
+Command ReconstructCommand();
 
 }  // namespace mocap::apps

@@ -4,8 +4,9 @@ namespace mocap::apps {
 
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
-      InfoCommand(),    ConvertCommand(), SimulateCommand(), CalibrateCommand(),   CompareCommand(),
-      SelfsimCommand(), BenchCommand(),   DemoCommand(),     ImportCalibCommand(), ExportCalibCommand(),
+      InfoCommand(),        ConvertCommand(),     SimulateCommand(),        CalibrateCommand(),
+      CompareCommand(),     SelfsimCommand(),     BenchCommand(),           DemoCommand(),
+      ImportCalibCommand(), ExportCalibCommand(), ImportKeypointsCommand(), ReconstructCommand(),
   };
   return commands;
 }

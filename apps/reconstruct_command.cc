@@ -1,0 +1,133 @@
+// mocap reconstruct --rig rig.json --obs TAKE --out OUT [options]: 3-D marker trajectories from a take.
+//   --labelled: the take's observations carry labels and confidences (markerless keypoints, on-board
+//     labelling): reconstruct/labelled_triangulation.h, with --min-weight, --max-reprojection-px,
+//     --min-cameras and --no-undistort.
+// Writes OUT/markers.csv, OUT/markers.c3d, OUT/markers.trc and OUT/report.json (the stage summary; per
+// marker: coverage = the share of frames with a sample, mean residual in metres and mean reprojection
+// error in pixels; the time).
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/command.h"
+#include "core/error.h"
+#include "core/io/c3d.h"
+#include "core/io/json_util.h"
+#include "core/io/markers_csv.h"
+#include "core/io/rig_json.h"
+#include "core/io/summary_json.h"
+#include "core/io/take_io.h"
+#include "core/io/trc.h"
+#include "reconstruct/labelled_triangulation.h"
+
+namespace mocap::apps {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ReconstructCommandOptions {
+  std::string rig, obs, output;
+  bool labelled = false;
+  LabelledTriangulationOptions labelled_options;
+  bool no_undistort = false;
+};
+
+void WriteMarkers(const fs::path& out, const MarkerTrajectories& markers) {
+  WriteMarkersCsv((out / "markers.csv").string(), markers);
+  WriteC3d((out / "markers.c3d").string(), C3dFromMarkers(markers));
+  WriteTrc((out / "markers.trc").string(), markers);
+}
+
+int ReconstructLabelled(const ReconstructCommandOptions& o, const CameraRig& rig, const Take& take) {
+  LabelledTriangulationOptions options = o.labelled_options;
+  options.undistort = !o.no_undistort;
+  try {
+    options.Check();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  const LabelledTrajectories r = TriangulateLabelledTake(take, rig, options, o.obs);
+  std::cout << r.summary.BriefReport() << "\n";
+  if (!r.summary.IsUsable()) throw Error(o.obs, "", r.summary.message);
+
+  const fs::path out(o.output);
+  fs::create_directories(out);
+  WriteMarkers(out, r.markers);
+  nlohmann::json report = StageSummaryToJson(r.summary);
+  report["stage"] = "reconstruct";
+  report["mode"] = "labelled";
+  report["num_frames"] = r.summary.num_frames;
+  report["num_points"] = r.summary.num_points;
+  report["num_gaps"] = r.summary.num_gaps;
+  report["num_views_used"] = r.summary.num_views_used;
+  report["num_views_below_min_weight"] = r.summary.num_views_too_weak;
+  report["num_views_excluded_by_reprojection"] = r.summary.num_views_excluded;
+  report["options"] = {{"min_weight", options.min_weight},
+                       {"max_reprojection_px", options.max_reprojection_px},
+                       {"min_num_cameras", options.min_num_cameras},
+                       {"undistort", options.undistort}};
+  nlohmann::json markers = nlohmann::json::array();
+  const int num_markers = r.markers.NumMarkers();
+  for (int m = 0; m < num_markers; ++m) {
+    int present = 0;
+    double sum_residual_m = 0, sum_px = 0;
+    for (int f = 0; f < r.markers.NumFrames(); ++f) {
+      const auto& s = r.markers.At(f, m);
+      if (!s) continue;
+      ++present;
+      sum_residual_m += *s->residual_m;
+      sum_px += r.mean_reprojection_px[static_cast<std::size_t>(f) * num_markers + m];
+    }
+    nlohmann::json entry = {
+        {"name", r.markers.MarkerNames()[m]},
+        {"frames_present", present},
+        {"coverage", r.markers.NumFrames() ? double(present) / r.markers.NumFrames() : 0.0}};
+    if (present) {
+      entry["mean_residual_m"] = sum_residual_m / present;
+      entry["mean_reprojection_px"] = sum_px / present;
+    }
+    markers.push_back(entry);
+  }
+  report["markers"] = markers;
+  report["time_s"] = {{"triangulation", r.summary.elapsed_s}};
+  WriteJsonFile((out / "report.json").string(), report);
+  std::cout << "wrote " << (out / "markers.csv").string() << ", markers.c3d, markers.trc, report.json\n";
+  return kExitSuccess;
+}
+
+int Reconstruct(const ReconstructCommandOptions& o) {
+  const CameraRig rig = ReadRigJson(o.rig);
+  const Take take = ReadTake(o.obs);
+  if (o.labelled) return ReconstructLabelled(o, rig, take);
+  throw UsageError("reconstruct: only --labelled takes are supported by this build");
+}
+
+}  // namespace
+
+Command ReconstructCommand() {
+  return {"reconstruct", "3-D marker trajectories from a take's 2-D observations", [](CLI::App& app) {
+            auto o = std::make_shared<ReconstructCommandOptions>();
+            app.add_option("--rig", o->rig, "rig.json")->required();
+            app.add_option("--obs", o->obs, "Take folder (obs.csv + take.json)")->required();
+            app.add_option("--out", o->output, "Output folder")->required();
+            app.add_flag("--labelled", o->labelled,
+                         "Observations carry labels and confidences: confidence-weighted triangulation");
+            app.add_option("--min-weight", o->labelled_options.min_weight,
+                           "--labelled: least confidence of a view used")
+                ->capture_default_str();
+            app.add_option("--max-reprojection-px", o->labelled_options.max_reprojection_px,
+                           "--labelled: largest mean reprojection error of a point; cameras are excluded "
+                           "until it holds")
+                ->capture_default_str();
+            app.add_option("--min-cameras", o->labelled_options.min_num_cameras,
+                           "--labelled: fewest cameras of a point")
+                ->capture_default_str();
+            app.add_flag("--no-undistort", o->no_undistort,
+                         "--labelled: raw pixels with the pinhole part of each camera (no distortion)");
+            return [o]() { return Reconstruct(*o); };
+          }};
+}
+
+}  // namespace mocap::apps
