@@ -33,5 +33,6 @@ Command BenchCommand();
 Command DemoCommand();
 Command ImportCalibCommand();
 Command ExportCalibCommand();
+Command DetectCommand();
 
 }  // namespace mocap::apps

@@ -6,6 +6,7 @@ const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
       InfoCommand(),    ConvertCommand(), SimulateCommand(), CalibrateCommand(),   CompareCommand(),
       SelfsimCommand(), BenchCommand(),   DemoCommand(),     ImportCalibCommand(), ExportCalibCommand(),
+      DetectCommand(),
   };
   return commands;
 }
