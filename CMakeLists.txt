@@ -177,6 +177,9 @@ set_tests_properties(cli.CalibrateRunsOnASimulatedCapture PROPERTIES LABELS inte
 add_test(NAME cli.CalibrateNamesBrokenWandWaves COMMAND ${CMAKE_SOURCE_DIR}/tools/calibrate_robustness_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/calibrate-robustness)
 set_tests_properties(cli.CalibrateNamesBrokenWandWaves PROPERTIES LABELS integration)
+add_test(NAME cli.DetectFindsSimulatedBlobs COMMAND ${CMAKE_SOURCE_DIR}/tools/detect_test.sh $<TARGET_FILE:mocap>
+         ${CMAKE_BINARY_DIR}/test-scratch/detect)
+set_tests_properties(cli.DetectFindsSimulatedBlobs PROPERTIES LABELS integration)
 add_test(NAME cli.ConvertKeepsCountsOnRealFiles COMMAND ${CMAKE_SOURCE_DIR}/tools/convert_test.sh $<TARGET_FILE:mocap>
          ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/convert)
 set_tests_properties(cli.ConvertKeepsCountsOnRealFiles PROPERTIES SKIP_RETURN_CODE 77)

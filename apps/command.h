@@ -35,5 +35,6 @@ Command ImportCalibCommand();
 Command ExportCalibCommand();
 Command ImportKeypointsCommand();
 Command ReconstructCommand();
+Command DetectCommand();
 
 }  // namespace mocap::apps
