@@ -9,7 +9,7 @@ rm -rf "$dir"
 mkdir -p "$dir"
 cat >"$dir/scenario.json" <<'JSON'
 {"format": "mocap-scenario/1", "name": "detect-test", "seed": 5, "frame_rate_hz": 100,
- "rig": {"num_cameras": 4, "image_size_px": [640, 480], "fx_px": [500, 520]},
+ "rig": {"num_cameras": 4},
  "observation": {"noise_px": 0.2, "ghost_rate": 0.5, "merging": true},
  "wand": {"enabled": false}, "lframe": {"enabled": false},
  "images": {"enabled": true, "max_frames": 3},

@@ -41,7 +41,10 @@ std::vector<Observation2d> ParseOpenPoseFrame(const std::string& source_name, co
   const JsonCursor people = root["people"];
   if (!people.value().is_array()) people.Fail("expected an array of people");
   if (static_cast<int>(people.Size()) <= person) return {};
-  const JsonCursor keypoints = people[static_cast<std::size_t>(person)]["pose_keypoints_2d"];
+  const JsonCursor entry = people[static_cast<std::size_t>(person)];
+  // Pose2Sim's association writes an empty person ({}) where a camera did not see the one it tracks.
+  if (entry.value().is_object() && entry.value().empty()) return {};
+  const JsonCursor keypoints = entry["pose_keypoints_2d"];
   if (!keypoints.value().is_array()) keypoints.Fail("expected an array of x, y, confidence triples");
   if (keypoints.Size() != 3 * static_cast<std::size_t>(num_keypoints)) {
     keypoints.Fail("expected " + std::to_string(3 * num_keypoints) + " numbers (" +

@@ -2,7 +2,8 @@
 //
 // OpenPose writes, per video frame, {"version": ..., "people": [{"person_id": [...], "pose_keypoints_2d":
 // [x0, y0, c0, x1, y1, c1, ...], ...}]}: raw image pixels (OpenCV's convention: pixel centres on integers)
-// and a confidence c in [0, 1] per keypoint; a keypoint it did not find is (0, 0, 0). A camera's folder
+// and a confidence c in [0, 1] per keypoint; a keypoint it did not find is (0, 0, 0), and a person Pose2Sim's
+// association did not find in a camera is an empty object {}. A camera's folder
 // holds one such file per frame; the frames are the folder's *.json files in file-name order (OpenPose
 // numbers them with leading zeros, `<video>_000000000000_keypoints.json`, Pose2Sim `cam01.0000.json`).
 //

@@ -30,7 +30,9 @@ LabelledScene Scene(double noise_px = 0, int num_frames = 5) {
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0, noise_px);
   for (int f = 0; f < num_frames; ++f) {
-    s.truth.push_back({Eigen::Vector3d(0.1 * f, 1.7, -0.2), Eigen::Vector3d(-0.3, 0.05, 0.1 * f)});
+    // Inside the ring (radius 4 m) for any number of frames.
+    s.truth.push_back({Eigen::Vector3d(0.4 * std::sin(0.1 * f), 1.7, -0.2),
+                       Eigen::Vector3d(-0.3, 0.05, 0.4 * std::cos(0.1 * f))});
     for (int c = 0; c < s.rig.NumCameras(); ++c) {
       for (int l = 0; l < 2; ++l) {
         Observation2d o;
