@@ -1,4 +1,6 @@
 // mocap reconstruct --rig rig.json --obs TAKE --out OUT [options]: 3-D marker trajectories from a take.
+//   Without --labelled: unlabelled blobs to unlabelled trajectories (reconstruct/reconstruction.h), one per
+//     track; labelling with a model is not built yet. Exit 1 when no point was reconstructed.
 //   --labelled: the take's observations carry labels and confidences (markerless keypoints, on-board
 //     labelling): reconstruct/labelled_triangulation.h, with --min-weight, --max-reprojection-px,
 //     --min-cameras and --no-undistort.
@@ -20,6 +22,7 @@
 #include "core/io/take_io.h"
 #include "core/io/trc.h"
 #include "reconstruct/labelled_triangulation.h"
+#include "reconstruct/reconstruction.h"
 
 namespace mocap::apps {
 
@@ -31,6 +34,7 @@ struct ReconstructCommandOptions {
   std::string rig, obs, output;
   bool labelled = false;
   LabelledTriangulationOptions labelled_options;
+  ReconstructionOptions options;  // Without --labelled.
   bool no_undistort = false;
 };
 
@@ -38,6 +42,64 @@ void WriteMarkers(const fs::path& out, const MarkerTrajectories& markers) {
   WriteMarkersCsv((out / "markers.csv").string(), markers);
   WriteC3d((out / "markers.c3d").string(), C3dFromMarkers(markers));
   WriteTrc((out / "markers.trc").string(), markers);
+}
+
+// Per marker: frames with a sample, their share, and the mean residual (metres) where known.
+nlohmann::json MarkersJson(const MarkerTrajectories& trajectories) {
+  nlohmann::json markers = nlohmann::json::array();
+  for (int m = 0; m < trajectories.NumMarkers(); ++m) {
+    int present = 0, with_residual = 0;
+    double sum_residual_m = 0;
+    for (int f = 0; f < trajectories.NumFrames(); ++f) {
+      const auto& s = trajectories.At(f, m);
+      if (!s) continue;
+      ++present;
+      if (s->residual_m) sum_residual_m += *s->residual_m, ++with_residual;
+    }
+    nlohmann::json entry = {
+        {"name", trajectories.MarkerNames()[m]},
+        {"frames_present", present},
+        {"coverage", trajectories.NumFrames() ? double(present) / trajectories.NumFrames() : 0.0}};
+    if (with_residual) entry["mean_residual_m"] = sum_residual_m / with_residual;
+    markers.push_back(entry);
+  }
+  return markers;
+}
+
+int ReconstructUnlabelled(const ReconstructCommandOptions& o, const CameraRig& rig, const Take& take) {
+  const Reconstruction r = ReconstructTake(take, rig, o.options);
+  const ReconstructionSummary& s = r.summary;
+  nlohmann::json report = StageSummaryToJson(s);
+  report["stage"] = "reconstruct";
+  report["mode"] = "unlabelled";
+  report["num_frames"] = s.num_frames;
+  report["num_tracks"] = s.num_tracks;
+  report["num_points"] = s.num_points;
+  report["num_tracked_points"] = s.num_tracked_points;
+  report["num_near_parallel"] = s.num_near_parallel;
+  report["num_blobs_not_undistorted"] = s.num_not_undistorted;
+  report["mean_residual_m"] = s.mean_residual_m;
+  report["mean_reprojection_px"] = s.mean_reprojection_px;
+  report["mean_cameras_per_point"] = s.mean_cameras_per_point;
+  nlohmann::json cameras = nlohmann::json::array();
+  for (const ReconstructionCameraFigures& c : s.cameras) {
+    cameras.push_back(
+        {{"name", c.name}, {"blobs", c.blobs}, {"used", c.used}, {"rejected", c.blobs - c.used}});
+  }
+  report["cameras"] = cameras;
+  report["markers"] = MarkersJson(r.trajectories);
+  report["time_s"] = {
+      {"tracked", s.tracked_seconds}, {"new_points", s.new_point_seconds}, {"total", s.elapsed_s}};
+  const fs::path out = o.output;
+  fs::create_directories(out);
+  if (s.IsUsable()) WriteMarkers(out, r.trajectories);
+  WriteJsonFile((out / "report.json").string(), report);
+  std::cout << s.BriefReport();
+  if (!s.IsUsable()) {
+    std::cerr << "mocap reconstruct: " << s.message << "\n";
+    return kExitFailure;
+  }
+  return kExitSuccess;
 }
 
 int ReconstructLabelled(const ReconstructCommandOptions& o, const CameraRig& rig, const Take& take) {
@@ -101,7 +163,12 @@ int Reconstruct(const ReconstructCommandOptions& o) {
   const CameraRig rig = ReadRigJson(o.rig);
   const Take take = ReadTake(o.obs);
   if (o.labelled) return ReconstructLabelled(o, rig, take);
-  throw UsageError("reconstruct: only --labelled takes are supported by this build");
+  try {
+    o.options.Check();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  return ReconstructUnlabelled(o, rig, take);
 }
 
 }  // namespace
@@ -123,6 +190,15 @@ Command ReconstructCommand() {
                 ->capture_default_str();
             app.add_option("--min-cameras", o->labelled_options.min_num_cameras,
                            "--labelled: fewest cameras of a point")
+                ->capture_default_str();
+            app.add_option("--max-view-error-px", o->options.new_points.triangulation.max_reprojection_px,
+                           "Unlabelled: a view beyond this (pixels) is dropped from its point")
+                ->capture_default_str();
+            app.add_option("--min-cameras-new", o->options.new_points.min_cameras,
+                           "Unlabelled: cameras a new marker needs")
+                ->capture_default_str();
+            app.add_option("--max-gap-frames", o->options.max_gap_frames,
+                           "Unlabelled: frames a track may miss before it ends")
                 ->capture_default_str();
             app.add_flag("--no-undistort", o->no_undistort,
                          "--labelled: raw pixels with the pinhole part of each camera (no distortion)");
