@@ -41,6 +41,10 @@ struct MarkerSample {
   // The cameras that contributed (indices into the rig's cameras), when known. C3D stores cameras 0-6 only
   // (core/io/c3d.h); markers.csv stores all (core/io/markers_csv.h).
   std::optional<CameraSet> cameras;
+  // Not measured but computed from other samples (gap filling, reconstruct/gap_filling.h): its residual is
+  // unknown and no camera contributed. C3D stores it as a residual of 0 (core/io/c3d.h), markers.csv in the
+  // `filled` column (core/io/markers_csv.h).
+  bool filled = false;
 };
 
 class MarkerTrajectories {

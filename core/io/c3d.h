@@ -30,7 +30,9 @@
 //   POINT:UNITS (mm, cm or m; anything else is taken as mm with a warning), converted to metres. The fourth
 //   word (an int16, or in float files a float holding the same integer) is negative for a missing sample;
 //   otherwise its low byte x |POINT:SCALE| is the residual and bits 8-14 the camera mask (bit i: camera i+1
-//   saw the point). Axes are kept as stored (C3D is usually Z up; convert explicitly).
+//   saw the point). A residual of exactly 0 means, by the C3D convention, a processed (interpolated,
+//   filled) point rather than a measurement: such a sample reads with `filled` set (its residual_m 0, as
+//   stored). Axes are kept as stored (C3D is usually Z up; convert explicitly).
 // - Analog: value = (raw - ANALOG:OFFSET[c]) x ANALOG:GEN_SCALE x ANALOG:SCALE[c]; raw is unsigned when
 // ANALOG:FORMAT
 //   is "UNSIGNED". Values are in ANALOG:UNITS (kept as text, not converted).
@@ -106,8 +108,10 @@ struct C3dWriteOptions {
   void Check() const;
 };
 
-// Residuals are rounded to the residual unit (|scale|) and clamped to 255 units; of the cameras of a sample,
-// the 7-bit mask keeps cameras 0-6 (kC3dCameraMaskBits).
+// Residuals are rounded to the residual unit (|scale|) and clamped to 1-255 units (0 is reserved for filled
+// samples); a filled sample is written with residual 0 and no cameras, a measured one without a residual
+// with 0 as well (C3D cannot say "measured, residual unknown"); of the cameras of a sample, the 7-bit mask
+// keeps cameras 0-6 (kC3dCameraMaskBits).
 void WriteC3d(const std::string& path, const C3dFile& file, const C3dWriteOptions& options = {});  // Atomic.
 std::string FormatC3d(const C3dFile& file, const C3dWriteOptions& options = {});
 

@@ -409,6 +409,7 @@ class C3dReader {
         sample.position_in_world = xyz * to_m;
         sample.residual_m = (word & 0xff) * abs_scale * to_m;
         sample.cameras = CameraSet::FromMask((word >> 8) & 0x7f);
+        sample.filled = (word & 0xff) == 0;
         file_.points.Set(static_cast<int>(f), static_cast<int>(i), sample);
       }
       for (long long s = 0; s < layout.samples_per_frame; ++s) {

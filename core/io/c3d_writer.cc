@@ -373,11 +373,12 @@ void AppendData(const C3dFile& file, const DataShape& shape, const C3dWriteOptio
         continue;
       }
       const Eigen::Vector3d xyz = s->position_in_world / to_m;
+      // Residual 0 marks a processed point (C3D convention): a measured residual keeps at least one unit.
       const int residual =
-          s->residual_m
-              ? static_cast<int>(std::clamp(std::round(*s->residual_m / to_m * inverse_scale), 0.0, 255.0))
+          s->residual_m && !s->filled
+              ? static_cast<int>(std::clamp(std::round(*s->residual_m / to_m * inverse_scale), 1.0, 255.0))
               : 0;
-      const int mask = s->cameras ? static_cast<int>(s->cameras->Mask(kC3dCameraMaskBits)) : 0;
+      const int mask = s->cameras && !s->filled ? static_cast<int>(s->cameras->Mask(kC3dCameraMaskBits)) : 0;
       const int word = mask << 8 | residual;
       if (options.integer) {
         for (int k = 0; k < 3; ++k) codec.PutI16(*out, static_cast<int>(std::lround(xyz[k] * inverse_scale)));

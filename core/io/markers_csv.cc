@@ -55,6 +55,7 @@ MarkerTrajectories ReadMarkersCsv(const std::string& path, double frame_rate_hz,
   const int c_z = csv.RequireColumn("z_m");
   const auto c_residual = csv.Column("residual_m");
   const auto c_cameras = csv.Column("cameras");
+  const auto c_filled = csv.Column("filled");
   struct Row {
     int frame, marker, line;
     MarkerSample sample;
@@ -83,6 +84,13 @@ MarkerTrajectories ReadMarkersCsv(const std::string& path, double frame_rate_hz,
     row.sample.position_in_world = {csv.Double(c_x), csv.Double(c_y), csv.Double(c_z)};
     if (c_residual) row.sample.residual_m = csv.OptionalDouble(*c_residual);
     if (c_cameras && !csv.IsBlank(*c_cameras)) row.sample.cameras = ParseCameras(csv, *c_cameras);
+    if (c_filled && !csv.IsBlank(*c_filled)) {
+      const std::string_view flag = TrimWhitespace(csv.Field(*c_filled));
+      if (flag != "0" && flag != "1") {
+        csv.Fail(*c_filled, "expected 0, 1 or blank, found '" + std::string(csv.Field(*c_filled)) + "'");
+      }
+      row.sample.filled = flag == "1";
+    }
     max_frame = std::max(max_frame, row.frame);
     rows.push_back(row);
   }
@@ -113,16 +121,17 @@ MarkerTrajectories ReadMarkersCsv(const std::string& path, double frame_rate_hz,
 }
 
 void WriteMarkersCsv(const std::string& path, const MarkerTrajectories& markers) {
-  bool any_residual = false, any_cameras = false;
+  bool any_residual = false, any_cameras = false, any_filled = false;
   for (int f = 0; f < markers.NumFrames(); ++f) {
     for (int m = 0; m < markers.NumMarkers(); ++m) {
       if (!markers.At(f, m)) continue;
       any_residual = any_residual || markers.At(f, m)->residual_m.has_value();
       any_cameras = any_cameras || markers.At(f, m)->cameras.has_value();
+      any_filled = any_filled || markers.At(f, m)->filled;
     }
   }
   std::string text = std::string("frame,marker,x_m,y_m,z_m") + (any_residual ? ",residual_m" : "") +
-                     (any_cameras ? ",cameras" : "") + "\n";
+                     (any_cameras ? ",cameras" : "") + (any_filled ? ",filled" : "") + "\n";
   for (int f = 0; f < markers.NumFrames(); ++f) {
     for (int m = 0; m < markers.NumMarkers(); ++m) {
       const auto& s = markers.At(f, m);
@@ -132,6 +141,7 @@ void WriteMarkersCsv(const std::string& path, const MarkerTrajectories& markers)
               FormatDouble(s->position_in_world.z());
       if (any_residual) text += "," + (s->residual_m ? FormatDouble(*s->residual_m) : std::string());
       if (any_cameras) text += "," + (s->cameras ? FormatCameras(*s->cameras) : std::string());
+      if (any_filled) text += s->filled ? ",1" : ",0";
       text += "\n";
     }
   }

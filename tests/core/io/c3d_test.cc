@@ -17,8 +17,8 @@ constexpr const char* kSample01[] = {"Eb015pi", "Eb015pr", "Eb015vi", "Eb015vr",
 
 std::string Sample01(const std::string& name) { return "c3d/c3dorg-sample01/" + name + ".c3d"; }
 
-// Largest coordinate difference (m) between two decodings; the missing pattern, residuals and camera masks
-// must be identical. max_residual_diff_m < 0: residuals and masks not compared.
+// Largest coordinate difference (m) between two decodings; the missing pattern, residuals, camera masks and
+// filled flags must be identical. max_residual_diff_m < 0: residuals and masks not compared.
 double MaxPointDifferenceM(const MarkerTrajectories& a, const MarkerTrajectories& b,
                            double max_residual_diff_m = 0) {
   EXPECT_EQ(a.MarkerNames(), b.MarkerNames());
@@ -33,6 +33,7 @@ double MaxPointDifferenceM(const MarkerTrajectories& a, const MarkerTrajectories
       if (max_residual_diff_m < 0) continue;
       EXPECT_NEAR(sa->residual_m.value_or(-1), sb->residual_m.value_or(-1), max_residual_diff_m);
       EXPECT_EQ(sa->cameras, sb->cameras);
+      EXPECT_EQ(sa->filled, sb->filled);
     }
   }
   return max_m;
@@ -174,11 +175,12 @@ TEST(C3d, IntegerRoundTripIsWithinTheScale) {
   EXPECT_FALSE(same_scale.float_storage);
   const double scale_mm = std::abs(original.point_scale);
   EXPECT_LT(MaxPointDifferenceM(original.points, same_scale.points), 1e-4 * 1e-3);
-  // A coarser scale: rounding moves each coordinate by at most half a count; residuals round to the new unit.
+  // A coarser scale: rounding moves each coordinate by at most half a count; residuals round to the new unit,
+  // and a measured residual below half a unit keeps one unit (0 would mark it filled): within one unit.
   constexpr double kScaleMm = 0.5;
   const C3dFile coarse = ParseC3d("int.c3d", FormatC3d(original, {.integer = true, .scale = kScaleMm}));
   EXPECT_NEAR(coarse.point_scale, kScaleMm, 1e-7);
-  const double d = MaxPointDifferenceM(original.points, coarse.points, kScaleMm * 1e-3 / 2 + 1e-12);
+  const double d = MaxPointDifferenceM(original.points, coarse.points, kScaleMm * 1e-3 + 1e-12);
   EXPECT_LE(d, kScaleMm * 1e-3 / 2 + 1e-9);
   EXPECT_GT(d, 0);
   // Analog data: integer counts with the file's own conversion come back exactly.
@@ -221,6 +223,24 @@ TEST(C3d, WritesMarkerTrajectories) {
   EXPECT_EQ(*file.points.At(0, 0)->cameras, (CameraSet{0, 2}));
   EXPECT_EQ(*file.points.At(0, 1)->residual_m, 0);  // C3D always stores a residual: unknown becomes 0.
   EXPECT_TRUE(file.points.At(0, 1)->cameras->Empty());
+}
+
+// C3D marks processed points with a residual of 0: a filled sample is written so and read back as filled; a
+// measured residual far below the residual unit still keeps one unit, so it does not read as filled.
+TEST(C3d, FilledSamplesHaveResidualZero) {
+  MarkerTrajectories markers({"A", "B"}, 1, 100);
+  MarkerSample filled{Eigen::Vector3d(0.1, 0.2, 0.3), std::nullopt, CameraSet{}};
+  filled.filled = true;
+  markers.Set(0, 0, filled);
+  markers.Set(0, 1, {Eigen::Vector3d(0.1, 0.2, 0.4), 1e-9, CameraSet{1}});
+  const std::string out = (testing::ScratchDir("c3d") / "filled.c3d").string();
+  WriteC3d(out, C3dFromMarkers(markers));
+  const C3dFile file = ReadC3d(out);
+  EXPECT_TRUE(file.points.At(0, 0)->filled);
+  EXPECT_EQ(*file.points.At(0, 0)->residual_m, 0);
+  EXPECT_TRUE(file.points.At(0, 0)->cameras->Empty());
+  EXPECT_FALSE(file.points.At(0, 1)->filled);
+  EXPECT_GT(*file.points.At(0, 1)->residual_m, 0);
 }
 
 // A 20-camera lab: C3D's 7-bit mask keeps cameras 0-6 of a sample, markers.csv keeps them all

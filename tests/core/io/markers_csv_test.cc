@@ -51,6 +51,33 @@ TEST(MarkersCsv, CamerasOfATwentyCameraLabRoundTrip) {
   EXPECT_EQ(back.At(2, 1)->cameras->Indices(), (std::vector<int>{1, 70}));
 }
 
+// Gap-filled samples carry the `filled` column; measured ones 0; a bad flag is an error naming the line.
+TEST(MarkersCsv, FilledFlagRoundTrips) {
+  MarkerTrajectories markers({"A", "B"}, 2, 100);
+  markers.Set(0, 0, {{0.1, 0.9, -0.2}, 0.001, CameraSet{1, 2}});
+  MarkerSample filled{{0.2, 0.9, -0.2}, std::nullopt, CameraSet{}};
+  filled.filled = true;
+  markers.Set(1, 0, filled);
+  markers.Set(1, 1, {{0.3, 0.9, -0.2}, std::nullopt, std::nullopt});
+  const std::string path = (testing::ScratchDir("filled") / "markers.csv").string();
+  WriteMarkersCsv(path, markers);
+  const std::string text = ReadFileToString(path);
+  EXPECT_THAT(text, HasSubstr("frame,marker,x_m,y_m,z_m,residual_m,cameras,filled\n"));
+  EXPECT_THAT(text, HasSubstr("1,A,0.2,0.9,-0.2,,none,1\n"));
+  const MarkerTrajectories back = ReadMarkersCsv(path, 100);
+  EXPECT_FALSE(back.At(0, 0)->filled);
+  EXPECT_TRUE(back.At(1, 0)->filled);
+  EXPECT_FALSE(back.At(1, 1)->filled);
+  WriteFileAtomically(path, "frame,marker,x_m,y_m,z_m,filled\n0,A,1,2,3,yes\n");
+  try {
+    ReadMarkersCsv(path, 100);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("line 2"));
+    EXPECT_THAT(e.what(), HasSubstr("expected 0, 1 or blank"));
+  }
+}
+
 TEST(MarkersCsv, FileWithoutCamerasColumnReads) {
   MarkerTrajectories markers({"A"}, 1, 100);
   markers.Set(0, 0, {{0.1, 0.9, -0.2}, std::nullopt, std::nullopt});
