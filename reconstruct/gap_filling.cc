@@ -20,10 +20,10 @@ struct Gap {
   int first = 0, last = 0;  // Inclusive frames.
 };
 
-// Runs of missing frames of one marker.
-std::vector<Gap> FindGaps(const MarkerTrajectories& t, int marker) {
+// Runs of missing frames of one marker within frames [first, last].
+std::vector<Gap> FindGaps(const MarkerTrajectories& t, int marker, int first, int last) {
   std::vector<Gap> gaps;
-  for (int f = 0; f < t.NumFrames(); ++f) {
+  for (int f = first; f <= last; ++f) {
     if (t.At(f, marker)) continue;
     if (!gaps.empty() && gaps.back().last == f - 1) {
       gaps.back().last = f;
@@ -234,7 +234,7 @@ GapFillingSummary FillGaps(MarkerTrajectories& trajectories, const GapFillingOpt
   for (int m = 0; m < t.NumMarkers(); ++m) {
     MarkerGapFigures figures;
     figures.marker = t.MarkerNames()[m];
-    const std::vector<Gap> gaps = FindGaps(t, m);
+    const std::vector<Gap> gaps = FindGaps(t, m, 0, t.NumFrames() - 1);
     figures.gaps_found = static_cast<int>(gaps.size());
     for (const Gap& gap : gaps) {
       std::fill(method.begin() + gap.first, method.begin() + gap.last + 1, FillMethod::kNone);
@@ -244,8 +244,7 @@ GapFillingSummary FillGaps(MarkerTrajectories& trajectories, const GapFillingOpt
         RigidFill(t, input, m, rigid_partners[m], gap, options, method);
       }
       // What the rigid fill left: sub-gaps for the spline.
-      for (const Gap& rest : FindGaps(t, m)) {
-        if (rest.last < gap.first || rest.first > gap.last) continue;
+      for (const Gap& rest : FindGaps(t, m, gap.first, gap.last)) {
         const bool at_end = rest.first == 0 || rest.last == t.NumFrames() - 1;
         if (!at_end && rest.last - rest.first + 1 <= options.max_spline_gap_frames) {
           SplineFill(t, m, rest, options, method);

@@ -133,7 +133,7 @@ TrajectoryFilterSummary FilterTrajectories(MarkerTrajectories& trajectories,
   summary.pass_cutoff_hz = PassCutoffHz(options, rate);
   const std::vector<Section> sections = Design(options, rate);
   const int pad = PaddingFrames(options, rate);
-  std::vector<double> axis, padded;
+  std::vector<double> axes[3], padded;
   for (int m = 0; m < trajectories.NumMarkers(); ++m) {
     for (int first = 0; first < trajectories.NumFrames();) {
       if (!trajectories.At(first, m)) {
@@ -146,11 +146,16 @@ TrajectoryFilterSummary FilterTrajectories(MarkerTrajectories& trajectories,
       if (n < options.min_run_frames) {
         ++summary.runs_too_short;
       } else {
-        for (int k = 0; k < 3; ++k) {
-          axis.resize(n);
-          for (int f = first; f < end; ++f) axis[f - first] = trajectories.At(f, m)->position_in_world[k];
-          FiltFiltRun(sections, pad, axis, padded);
-          for (int f = first; f < end; ++f) trajectories.At(f, m)->position_in_world[k] = axis[f - first];
+        // One strided pass over the frame-major samples each way; the filter runs on contiguous axes.
+        for (auto& a : axes) a.resize(n);
+        for (int f = first; f < end; ++f) {
+          const Eigen::Vector3d& p = trajectories.At(f, m)->position_in_world;
+          for (int k = 0; k < 3; ++k) axes[k][f - first] = p[k];
+        }
+        for (auto& a : axes) FiltFiltRun(sections, pad, a, padded);
+        for (int f = first; f < end; ++f) {
+          Eigen::Vector3d& p = trajectories.At(f, m)->position_in_world;
+          for (int k = 0; k < 3; ++k) p[k] = axes[k][f - first];
         }
         ++summary.runs_filtered;
         summary.samples_filtered += n;
