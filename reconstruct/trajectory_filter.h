@@ -19,9 +19,9 @@
 // Edges: each run is extended at both ends by odd reflection about its end sample (x[-k] = 2 x[0] - x[k]),
 // of min(run length - 1, pad) samples with pad = ceil(2 fs / cutoff_hz) (two periods of the cutoff, 40
 // frames for 6 Hz at 120 Hz: PaddingFrames), and each pass starts in the steady state of its first input
-// sample.
-// A run that starts or ends at rest or in uniform motion is thus filtered without an edge transient, as in
-// SciPy's filtfilt with padtype "odd".
+// sample (as SciPy's filtfilt with padtype "odd"). A run that starts or ends at rest is thus filtered with
+// no edge transient at all; in uniform motion the reflection continues the line and the start transient
+// decays within the padding.
 #pragma once
 
 #include <string>
@@ -34,8 +34,7 @@ namespace mocap {
 struct ButterworthFilterOptions {
   double cutoff_hz = 6;  // -3 dB point of the zero-lag result; 6 Hz is Winter's common choice for walking.
   int order = 2;         // Of each pass (the result has twice this order); 1 to 8.
-  // Runs shorter than this are left as they are (too short for the filter to mean anything): 3 samples
-  // reflect into a padded run at least.
+  // Runs shorter than this are left as they are and counted (at least 2: the reflection needs two samples).
   int min_run_frames = 3;
   void Check() const;  // Throws std::invalid_argument naming the bad field.
 };
