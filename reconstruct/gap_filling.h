@@ -24,6 +24,13 @@
 //
 // Every filled sample has `filled` set, no residual and an empty camera set (core/marker_trajectories.h).
 // Samples present on input are never changed.
+//
+// Use after labelling, before an optional filter (reconstruct/trajectory_filter.h):
+//   GapFillingOptions options;
+//   options.rigid_groups = RigidGroupsFromModel(model);  // Without a model: spline fill only.
+//   const GapFillingSummary summary = FillGaps(trajectories, options);
+// On the full-body model only head, thorax and pelvis carry four markers (three others to place one from);
+// forearms and ankles carry three, so their markers are spline-filled.
 #pragma once
 
 #include <string>

@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "reconstruct/trajectory_filter.h"
 #include "tests/testing/model_builders.h"
 
 namespace mocap {
@@ -176,6 +177,19 @@ TEST(GapFilling, RigidGroupsComeFromTheModelsSegments) {
   EXPECT_EQ(groups[0].marker_names, (std::vector<std::string>{"p1", "p2"}));
   EXPECT_EQ(groups[1].name, "thorax");
   EXPECT_EQ(groups[1].marker_names, (std::vector<std::string>{"t1", "t2"}));
+}
+
+// Filled samples keep their flag through the filter, and the filter neither fills nor opens gaps.
+TEST(GapFilling, FlagsSurviveTheFilter) {
+  MarkerTrajectories t = Line(200);
+  Remove(t, 0, 50, 55);
+  Remove(t, 0, 120, 139);  // Too long: stays a gap.
+  FillGaps(t, {});
+  FilterTrajectories(t, {});
+  for (int f = 0; f < 200; ++f) {
+    EXPECT_EQ(t.At(f, 0).has_value(), f < 120 || f >= 140) << "frame " << f;
+    if (t.At(f, 0)) EXPECT_EQ(t.At(f, 0)->filled, f >= 50 && f <= 55) << "frame " << f;
+  }
 }
 
 TEST(GapFilling, RejectsBadOptions) {
