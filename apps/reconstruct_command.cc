@@ -1,6 +1,7 @@
 // mocap reconstruct --rig rig.json --obs TAKE --out OUT [options]: 3-D marker trajectories from a take.
 //   Without --labelled: unlabelled blobs to unlabelled trajectories (reconstruct/reconstruction.h), one per
-//     track; labelling with a model is not built yet. Exit 1 when no point was reconstructed.
+//     track, gaps inside a track filled by spline (reconstruct/gap_filling.h); labelling with a model is
+//     not built yet. Exit 1 when no point was reconstructed.
 //   --labelled: the take's observations carry labels and confidences (markerless keypoints, on-board
 //     labelling): reconstruct/labelled_triangulation.h, with --min-weight, --max-reprojection-px,
 //     --min-cameras and --no-undistort.
@@ -21,6 +22,7 @@
 #include "core/io/summary_json.h"
 #include "core/io/take_io.h"
 #include "core/io/trc.h"
+#include "reconstruct/gap_filling.h"
 #include "reconstruct/labelled_triangulation.h"
 #include "reconstruct/reconstruction.h"
 
@@ -67,7 +69,12 @@ nlohmann::json MarkersJson(const MarkerTrajectories& trajectories) {
 }
 
 int ReconstructUnlabelled(const ReconstructCommandOptions& o, const CameraRig& rig, const Take& take) {
-  const Reconstruction r = ReconstructTake(take, rig, o.options);
+  Reconstruction r = ReconstructTake(take, rig, o.options);
+  // Gaps inside a track (a marker missed for up to --max-gap-frames) by spline; without labels there are
+  // no segments for the rigid fill.
+  GapFillingOptions fill;
+  fill.max_spline_gap_frames = o.options.max_gap_frames;
+  const GapFillingSummary filled = FillGaps(r.trajectories, fill);
   const ReconstructionSummary& s = r.summary;
   nlohmann::json report = StageSummaryToJson(s);
   report["stage"] = "reconstruct";
@@ -88,8 +95,15 @@ int ReconstructUnlabelled(const ReconstructCommandOptions& o, const CameraRig& r
   }
   report["cameras"] = cameras;
   report["markers"] = MarkersJson(r.trajectories);
-  report["time_s"] = {
-      {"tracked", s.tracked_seconds}, {"new_points", s.new_point_seconds}, {"total", s.elapsed_s}};
+  report["gaps"] = {{"found", filled.total.gaps_found},
+                    {"filled", filled.total.gaps_filled_spline},
+                    {"samples_filled", filled.total.samples_filled_spline},
+                    {"left_too_long", filled.total.gaps_left_too_long},
+                    {"left_at_ends", filled.total.gaps_left_at_ends}};
+  report["time_s"] = {{"tracked", s.tracked_seconds},
+                      {"new_points", s.new_point_seconds},
+                      {"reconstruction", s.elapsed_s},
+                      {"gap_filling", filled.elapsed_s}};
   const fs::path out = o.output;
   fs::create_directories(out);
   if (s.IsUsable()) WriteMarkers(out, r.trajectories);

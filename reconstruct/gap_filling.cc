@@ -64,7 +64,8 @@ class InputMask {
 std::optional<Eigen::Vector3d> RigidPlacement(const MarkerTrajectories& t, const InputMask& input, int marker,
                                               const std::vector<int>& others, int reference, int frame,
                                               int min_markers) {
-  Eigen::Matrix3Xd from(3, others.size()), to(3, others.size());
+  // Dynamic rows: Eigen::umeyama on 3 x N blocks trips a GCC 12 -Warray-bounds false positive.
+  Eigen::MatrixXd from(3, others.size()), to(3, others.size());
   int n = 0;
   for (int o : others) {
     if (!input(reference, o) || !input(frame, o)) continue;

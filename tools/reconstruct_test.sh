@@ -23,6 +23,7 @@ for f in markers.csv markers.c3d markers.trc report.json; do
   [[ -s $dir/out/$f ]] || { echo "FAIL: no $f"; status=1; }
 done
 grep -q '"mode": "unlabelled"' "$dir/out/report.json" || { echo "FAIL: report mode"; status=1; }
+grep -q '"gaps": {' "$dir/out/report.json" || { echo "FAIL: no gap figures"; status=1; }
 tracks=$(grep -o '"num_tracks": [0-9]*' "$dir/out/report.json" | grep -o '[0-9]*$')
 [[ ${tracks:-0} -gt 0 ]] || { echo "FAIL: no tracks"; status=1; }
 "$mocap" info "$dir/out/markers.c3d" >/dev/null || { echo "FAIL: markers.c3d unreadable"; status=1; }

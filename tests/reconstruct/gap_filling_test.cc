@@ -188,7 +188,9 @@ TEST(GapFilling, FlagsSurviveTheFilter) {
   FilterTrajectories(t, {});
   for (int f = 0; f < 200; ++f) {
     EXPECT_EQ(t.At(f, 0).has_value(), f < 120 || f >= 140) << "frame " << f;
-    if (t.At(f, 0)) EXPECT_EQ(t.At(f, 0)->filled, f >= 50 && f <= 55) << "frame " << f;
+    if (t.At(f, 0)) {
+      EXPECT_EQ(t.At(f, 0)->filled, f >= 50 && f <= 55) << "frame " << f;
+    }
   }
 }
 

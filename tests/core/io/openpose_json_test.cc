@@ -47,6 +47,8 @@ TEST(OpenPoseJson, FrameGivesLabelledWeightedObservationsWithoutTheMissingOnes) 
   EXPECT_EQ(obs[0].pixel_px, Eigen::Vector2d(1010, 20.5));
   EXPECT_FLOAT_EQ(obs[0].weight, 0.04f);
   EXPECT_TRUE(ParseOpenPoseFrame("f.json", Frame(0), 25, 1, 0).empty());  // No second person.
+  // Pose2Sim's association marks a camera that did not see the person with an empty object.
+  EXPECT_TRUE(ParseOpenPoseFrame("f.json", "{\"people\": [{}]}", 25, 0, 0).empty());
 }
 
 TEST(OpenPoseJson, BadFramesNameTheFileAndField) {
@@ -61,7 +63,7 @@ TEST(OpenPoseJson, BadFramesNameTheFileAndField) {
   EXPECT_THAT(message("{\"people\": [{\"pose_keypoints_2d\": [1, 2"), HasSubstr("cam1/f.json:line 1"));
   EXPECT_THAT(message("{\"version\": 1}"), HasSubstr("people"));
   EXPECT_THAT(message("{\"people\": 3}"), HasSubstr("cam1/f.json"));
-  EXPECT_THAT(message("{\"people\": [{}]}"), HasSubstr("pose_keypoints_2d"));
+  EXPECT_THAT(message("{\"people\": [{\"person_id\": [-1]}]}"), HasSubstr("pose_keypoints_2d"));
   EXPECT_THAT(message("{\"people\": [{\"pose_keypoints_2d\": [1, 2, 0.5]}]}"),
               HasSubstr("expected 75 numbers"));
   std::string bad = Frame(0);
