@@ -161,6 +161,7 @@ add_test(NAME cli.MissingFileExitsOne COMMAND ${expect_exit} 1 "no_such_file.jso
 add_test(NAME cli.CompareMissingFileExitsOne COMMAND ${expect_exit} 1 "no_such_take.bvh" $<TARGET_FILE:mocap> compare no_such_take.bvh no_such_take.bvh --out compare_out)
 add_test(NAME cli.BenchQuickPrintsJson COMMAND ${expect_exit} 0 "\"rate_per_s\"" $<TARGET_FILE:mocap> bench similarity --json --quick)
 add_test(NAME cli.BenchCalibQuickComparesTheSolvers COMMAND ${expect_exit} 0 "same rig: yes" $<TARGET_FILE:mocap> bench calib --json --quick)
+add_test(NAME cli.BenchReconstructQuickRuns COMMAND ${expect_exit} 0 "tracked_share" $<TARGET_FILE:mocap> bench reconstruct --json --quick)
 add_test(NAME cli.DemoRunsTheChain COMMAND ${expect_exit} 0 "demo: outputs in" $<TARGET_FILE:mocap> demo
          --out ${CMAKE_BINARY_DIR}/test-scratch/demo)
 set_tests_properties(cli.DemoRunsTheChain PROPERTIES LABELS integration)

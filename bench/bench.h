@@ -49,8 +49,9 @@ std::string Format(const char* format, double a, double b = 0, double c = 0);
 // Best wall time of `run` over repetitions (at least min_runs, until min_seconds have passed), seconds.
 double BestTimeS(const std::function<void()>& run, int min_runs = 5, double min_seconds = 0.5);
 
-std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& options);  // bench/similarity_bench.cc
-std::vector<BenchFigure> RunCoreBench(const BenchOptions& options);        // bench/core_bench.cc
-std::vector<BenchFigure> RunCalibBench(const BenchOptions& options);       // bench/calib_bench.cc
+std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& options);   // bench/similarity_bench.cc
+std::vector<BenchFigure> RunCoreBench(const BenchOptions& options);         // bench/core_bench.cc
+std::vector<BenchFigure> RunReconstructBench(const BenchOptions& options);  // bench/reconstruct_bench.cc
+std::vector<BenchFigure> RunCalibBench(const BenchOptions& options);        // bench/calib_bench.cc
 
 }  // namespace mocap::bench

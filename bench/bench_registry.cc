@@ -13,6 +13,9 @@ const std::vector<BenchStage>& BenchStages() {
       {"calib", "wand calibration of the default scenario (600 and 2000 frames): Schur against plain sparse",
        RunCalibBench},
       {"similarity", "cost matrices (d^p, d^q) and DTW against plain references", RunSimilarityBench},
+      {"reconstruct",
+       "unlabelled blobs to 3-D trajectories, 12-40 cameras x 40-160 markers: tracked against search only",
+       RunReconstructBench},
   };
   return stages;
 }

@@ -1,6 +1,6 @@
 #include "reconstruct/frame_blobs.h"
 
-#include "reconstruct/robust_triangulation.h"
+#include <algorithm>
 
 namespace mocap {
 
@@ -8,6 +8,10 @@ FrameBlobs MakeFrameBlobs(std::span<const Observation2d> frame_observations, std
                           const CameraRig& rig, std::span<const int> rig_from_take) {
   FrameBlobs out;
   out.by_camera.resize(rig.NumCameras());
+  for (const Camera& c : rig.cameras) {
+    out.cameras.push_back(
+        {c.cam_from_world.rotation.toRotationMatrix(), c.cam_from_world.translation, {c.fx_px(), c.fy_px()}});
+  }
   out.blobs.reserve(frame_observations.size());
   for (std::size_t i = 0; i < frame_observations.size(); ++i) {
     const Observation2d& o = frame_observations[i];
@@ -21,6 +25,11 @@ FrameBlobs MakeFrameBlobs(std::span<const Observation2d> frame_observations, std
     out.by_camera[camera].push_back(static_cast<int>(out.blobs.size()));
     out.blobs.push_back({camera, first_observation + i, *view, true});
   }
+  for (std::vector<int>& order : out.by_camera) {
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return out.blobs[a].view.normalized_xy.x() < out.blobs[b].view.normalized_xy.x();
+    });
+  }
   return out;
 }
 
@@ -28,12 +37,9 @@ int NearestFreeBlob(const FrameBlobs& frame, int camera, const Eigen::Vector3d& 
                     double gate_px) {
   int best = -1;
   double best_px = gate_px;
-  for (int i : frame.by_camera[camera]) {
-    const FrameBlob& b = frame.blobs[i];
-    if (!b.free) continue;
-    const double e = ReprojectionErrorPx(b.view, point_in_world);
-    if (e < best_px) best = i, best_px = e;
-  }
+  ForEachBlobNear(frame, camera, point_in_world, gate_px, [&](int i, double e) {
+    if (frame.blobs[i].free && e < best_px) best = i, best_px = e;
+  });
   return best;
 }
 

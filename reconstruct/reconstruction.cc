@@ -96,11 +96,11 @@ Reconstruction ReconstructTake(const Take& take, const CameraRig& rig, const Rec
     const Stopwatch tracked_stopwatch;
     std::vector<Eigen::Vector3d> predictions(live.size());
     pairs.clear();
-    for (std::size_t t = 0; t < live.size(); ++t) {
+    for (std::size_t t = 0; t < live.size() && options.use_tracking; ++t) {
       predictions[t] = live[t].Predict(frame);
-      for (std::size_t i = 0; i < blobs.blobs.size(); ++i) {
-        const double e = ReprojectionErrorPx(blobs.blobs[i].view, predictions[t]);
-        if (e < options.track_gate_px) pairs.emplace_back(e, static_cast<int>(t), static_cast<int>(i));
+      for (int c = 0; c < rig.NumCameras(); ++c) {
+        ForEachBlobNear(blobs, c, predictions[t], options.track_gate_px,
+                        [&](int i, double e) { pairs.emplace_back(e, static_cast<int>(t), i); });
       }
     }
     std::sort(pairs.begin(), pairs.end());
@@ -172,7 +172,8 @@ Reconstruction ReconstructTake(const Take& take, const CameraRig& rig, const Rec
       double nearest_m = options.max_speed_m_s / take.frame_rate_hz;
       for (Track& t : live) {
         const double d = (t.last - p.triangulation.point_in_world).norm();
-        if (t.previous_frame < 0 && t.last_frame == frame - 1 && d < nearest_m) young = &t, nearest_m = d;
+        const bool unpredicted = t.previous_frame < 0 || !options.use_tracking;
+        if (unpredicted && t.last_frame == frame - 1 && d < nearest_m) young = &t, nearest_m = d;
       }
       if (young) {
         record(young->id, p.triangulation, p.blobs);

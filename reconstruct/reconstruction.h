@@ -36,6 +36,9 @@ struct ReconstructionOptions {
   double max_prediction_error_m = 0.02;
   int max_gap_frames = 10;
   double max_speed_m_s = 8;  // Of a marker: how far a new track's second sample may be from its first.
+  // Off: no prediction; every frame from the new-point search alone, each point continuing the nearest track
+  // of the frame before within max_speed_m_s (the plain reference of mocap bench reconstruct).
+  bool use_tracking = true;
   void Check() const;
 };
 

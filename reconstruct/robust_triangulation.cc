@@ -32,8 +32,13 @@ std::optional<RobustTriangulation> TriangulateRobustly(std::span<const Triangula
   for (std::size_t i = 0; i < views.size(); ++i) kept[i] = static_cast<int>(i);
   std::vector<TriangulationView> subset(views.begin(), views.end());
   std::optional<Eigen::Vector3d> point;
+  std::optional<Eigen::Vector3d> previous;
   while (static_cast<int>(kept.size()) >= options.min_views) {
-    point = start && kept.size() == views.size() ? RefineTriangulation(subset, *start) : Triangulate(subset);
+    // After a view is dropped, the last point (without its worst view's pull) is a good start.
+    point = previous ? RefineTriangulation(subset, *previous)
+            : start  ? RefineTriangulation(subset, *start)
+                     : Triangulate(subset);
+    if (!point && (previous || start)) point = Triangulate(subset);  // The start was behind a camera.
     if (!point) return std::nullopt;
     int worst = -1;
     double worst_px = options.max_reprojection_px;
@@ -44,6 +49,7 @@ std::optional<RobustTriangulation> TriangulateRobustly(std::span<const Triangula
     if (worst < 0) break;
     kept.erase(kept.begin() + worst);
     subset.erase(subset.begin() + worst);
+    previous = point;
     point.reset();
   }
   if (!point) return std::nullopt;
