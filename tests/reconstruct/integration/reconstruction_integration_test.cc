@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "calib/wand_calibration.h"
+#include "calib/world_frame.h"
 #include "reconstruct/reconstruction.h"
 #include "sim/scenario.h"
 #include "tests/reconstruct/reconstruction_truth.h"
@@ -40,6 +42,47 @@ TEST(Reconstruction, FastWalkWithTheTrueRigMatchesTheTruth) {
   EXPECT_LT(s.GhostFraction(), 1e-3);
   EXPECT_EQ(s.swaps, 0);
   // Marker-frames that two or more cameras saw in blobs of their own: before gap filling and labelling.
+  EXPECT_GT(s.RecoveredFraction(), 0.995);
+}
+
+}  // namespace
+}  // namespace mocap
+
+namespace mocap {
+namespace {
+
+// The same walk with the rig that the wand calibration (nominal intrinsics, L-frame world) gives from the
+// same session's calibration captures: the acceptance's calibrated-rig bound.
+TEST(Reconstruction, FastWalkWithTheCalibratedRigMatchesTheTruth) {
+  constexpr double kNoisePx = 0.15;
+  sim::Scenario scenario = sim::BuiltinScenario("walk-two-speeds");
+  scenario.observation.noise_px = kNoisePx;
+  std::erase_if(scenario.takes, [](const sim::TakeSpec& t) { return t.name != "walk_fast"; });
+  sim::SimulationOptions quiet;
+  quiet.show_progress = false;
+  const sim::SimulatedSession session = sim::SimulateSession(scenario, quiet);
+  CameraRig nominal;
+  for (const Camera& c : session.rig.cameras)
+    nominal.cameras.push_back(NominalCamera(c.name, c.width_px, c.height_px, 60));
+  const WandCalibration calibration =
+      CalibrateWithWand(session.wand->observed.take, nominal, WandCalibrationOptions{});
+  ASSERT_TRUE(calibration.summary.IsUsable()) << calibration.summary.message;
+  const WorldFrame frame =
+      WorldFrameFromLFrame(calibration.rig, session.lframe->observed.take, WorldFrameOptions{});
+  ASSERT_TRUE(frame.summary.IsUsable()) << frame.summary.message;
+  const CameraRig rig = TransformRig(calibration.rig, frame.world_from_rig);
+  const sim::SimulatedCapture& capture = session.takes[0].capture;
+  const Reconstruction r = ReconstructTake(capture.observed.take, rig, ReconstructionOptions{});
+  ASSERT_TRUE(r.summary.IsUsable()) << r.summary.message;
+  const testing::ReconstructionScore s = testing::ScoreReconstruction(r, capture, session.rig, kNoisePx);
+  std::printf(
+      "calibrated rig: %lld samples, %lld ghosts, %lld swaps, RMS %.4f mm (true-rig bound %.4f), max %.3f "
+      "mm, recovered %.5f\n",
+      s.samples, s.ghost_samples, s.swaps, s.rms_error_m * 1e3, s.predicted_rms_error_m * 1e3,
+      s.max_error_m * 1e3, s.RecoveredFraction());
+  EXPECT_LT(s.rms_error_m, 1e-3);  // The acceptance's bound with a calibrated rig.
+  EXPECT_LT(s.GhostFraction(), 1e-3);
+  EXPECT_EQ(s.swaps, 0);
   EXPECT_GT(s.RecoveredFraction(), 0.995);
 }
 
