@@ -144,27 +144,15 @@ int ReconstructLabelled(const ReconstructCommandOptions& o, const CameraRig& rig
                        {"max_reprojection_px", options.max_reprojection_px},
                        {"min_num_cameras", options.min_num_cameras},
                        {"undistort", options.undistort}};
-  nlohmann::json markers = nlohmann::json::array();
+  nlohmann::json markers = MarkersJson(r.markers);
   const int num_markers = r.markers.NumMarkers();
   for (int m = 0; m < num_markers; ++m) {
-    int present = 0;
-    double sum_residual_m = 0, sum_px = 0;
+    double sum_px = 0;
     for (int f = 0; f < r.markers.NumFrames(); ++f) {
-      const auto& s = r.markers.At(f, m);
-      if (!s) continue;
-      ++present;
-      sum_residual_m += *s->residual_m;
-      sum_px += r.mean_reprojection_px[static_cast<std::size_t>(f) * num_markers + m];
+      if (r.markers.At(f, m)) sum_px += r.mean_reprojection_px[static_cast<std::size_t>(f) * num_markers + m];
     }
-    nlohmann::json entry = {
-        {"name", r.markers.MarkerNames()[m]},
-        {"frames_present", present},
-        {"coverage", r.markers.NumFrames() ? double(present) / r.markers.NumFrames() : 0.0}};
-    if (present) {
-      entry["mean_residual_m"] = sum_residual_m / present;
-      entry["mean_reprojection_px"] = sum_px / present;
-    }
-    markers.push_back(entry);
+    const int present = markers[m]["frames_present"];
+    if (present) markers[m]["mean_reprojection_px"] = sum_px / present;
   }
   report["markers"] = markers;
   report["time_s"] = {{"triangulation", r.summary.elapsed_s}};

@@ -17,7 +17,7 @@ namespace {
 
 struct Blob {
   Eigen::Vector2d pixel_px;
-  Eigen::Vector2d xy;  // Undistorted, normalised.
+  TriangulationView view;  // Undistorted, weighted by the focal lengths.
 };
 
 struct Cluster {
@@ -48,17 +48,13 @@ std::vector<Eigen::Vector3d> FramePoints(const CameraRig& rig, const std::vector
     for (int b = a + 1; b < n; ++b) {
       for (const Blob& ba : blobs[a]) {
         for (const Blob& bb : blobs[b]) {
-          const TriangulationView pair[] = {{rig.cameras[a].cam_from_world, ba.xy},
-                                            {rig.cameras[b].cam_from_world, bb.xy}};
+          const TriangulationView pair[] = {ba.view, bb.view};
           const auto x = TriangulateDlt(pair);
           if (!x || nearest(a, *x) < 0 || nearest(b, *x) < 0) continue;
           std::vector<TriangulationView> views;
           for (int c = 0; c < n; ++c) {
             const int i = nearest(c, *x);
-            if (i >= 0) {
-              const Camera& camera = rig.cameras[c];
-              views.push_back({camera.cam_from_world, blobs[c][i].xy, {camera.fx_px(), camera.fy_px()}});
-            }
+            if (i >= 0) views.push_back(blobs[c][i].view);
           }
           if (static_cast<int>(views.size()) < options.min_cameras) continue;
           const auto refined = Triangulate(views);
@@ -124,7 +120,8 @@ WorldFrame WorldFrameFromLFrame(const CameraRig& rig, const Take& take, const Wo
     std::vector<std::vector<Blob>> blobs(rig.NumCameras());
     for (const Observation2d& o : obs) {
       const int k = mapping.rig_from_take[o.camera];
-      if (const auto xy = rig.cameras[k].UndistortPixel(o.pixel_px)) blobs[k].push_back({o.pixel_px, *xy});
+      if (const auto view = TriangulationViewOf(rig.cameras[k], o.pixel_px))
+        blobs[k].push_back({o.pixel_px, *view});
     }
     for (const Eigen::Vector3d& p : FramePoints(rig, blobs, options)) {
       auto it = std::find_if(clusters.begin(), clusters.end(), [&](const Cluster& c) {

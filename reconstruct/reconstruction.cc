@@ -76,6 +76,7 @@ Reconstruction ReconstructTake(const Take& take, const CameraRig& rig, const Rec
   const int num_indexed = std::min(take.num_frames, take.observations.NumIndexedFrames());
   std::vector<std::tuple<double, int, int>> pairs;  // (error px, live track, blob).
   std::vector<TriangulationView> views;
+  std::vector<char> track_has_camera;  // Reused from frame to frame.
   for (int frame = 0; frame < num_indexed; ++frame) {
     const auto observations = take.observations.Frame(frame);
     FrameBlobs blobs =
@@ -104,13 +105,13 @@ Reconstruction ReconstructTake(const Take& take, const CameraRig& rig, const Rec
       }
     }
     std::sort(pairs.begin(), pairs.end());
-    std::vector<std::vector<int>> claimed(live.size());  // Blobs per live track.
-    std::vector<std::vector<bool>> track_has_camera(live.size(), std::vector<bool>(rig.NumCameras(), false));
+    std::vector<std::vector<int>> claimed(live.size());              // Blobs per live track.
+    track_has_camera.assign(live.size() * rig.NumCameras(), false);  // [track * cameras + camera].
     for (const auto& [e, t, i] : pairs) {
       FrameBlob& b = blobs.blobs[i];
-      if (!b.free || track_has_camera[t][b.camera]) continue;
+      if (!b.free || track_has_camera[t * rig.NumCameras() + b.camera]) continue;
       b.free = false;
-      track_has_camera[t][b.camera] = true;
+      track_has_camera[t * rig.NumCameras() + b.camera] = true;
       claimed[t].push_back(i);
     }
     for (std::size_t t = 0; t < live.size(); ++t) {
