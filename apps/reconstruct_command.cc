@@ -1,13 +1,20 @@
 // mocap reconstruct --rig rig.json --obs TAKE --out OUT [options]: 3-D marker trajectories from a take.
 //   Without --labelled: unlabelled blobs to unlabelled trajectories (reconstruct/reconstruction.h), one per
-//     track, gaps inside a track filled by spline (reconstruct/gap_filling.h); labelling with a model is
-//     not built yet. Exit 1 when no point was reconstructed.
+//     track, gaps inside a track filled by spline (reconstruct/gap_filling.h). Exit 1 when no point was
+//     reconstructed.
+//   --model MODEL --static STATIC_TAKE: the same reconstruction of both takes; the model's template is fitted
+//     to the static's cloud (reconstruct/template_fit.h: pose, segment scales, marker places), the take's
+//     tracks are named from it (reconstruct/track_labelling.h), and the named trajectories' gaps filled
+//     (rigid from the segment's other markers, else spline). Also writes OUT/subject.json, the subject's
+//     labelling template (the model scaled, markers where the static saw them). Exit 1 naming the markers
+//     the static could not place, or when the static take's frame rate differs from the take's.
 //   --labelled: the take's observations carry labels and confidences (markerless keypoints, on-board
 //     labelling): reconstruct/labelled_triangulation.h, with --min-weight, --max-reprojection-px,
 //     --min-cameras and --no-undistort.
 // Writes OUT/markers.csv, OUT/markers.c3d, OUT/markers.trc and OUT/report.json (the stage summary; per
 // marker: coverage = the share of frames with a sample, mean residual in metres and mean reprojection
 // error in pixels; the time).
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -18,6 +25,8 @@
 #include "core/io/c3d.h"
 #include "core/io/json_util.h"
 #include "core/io/markers_csv.h"
+#include "core/io/model_json.h"
+#include "core/io/number_format.h"
 #include "core/io/rig_json.h"
 #include "core/io/summary_json.h"
 #include "core/io/take_io.h"
@@ -25,6 +34,8 @@
 #include "reconstruct/gap_filling.h"
 #include "reconstruct/labelled_triangulation.h"
 #include "reconstruct/reconstruction.h"
+#include "reconstruct/template_fit.h"
+#include "reconstruct/track_labelling.h"
 
 namespace mocap::apps {
 
@@ -34,6 +45,7 @@ namespace fs = std::filesystem;
 
 struct ReconstructCommandOptions {
   std::string rig, obs, output;
+  std::string model, static_take;  // Labelling with a model.
   bool labelled = false;
   LabelledTriangulationOptions labelled_options;
   ReconstructionOptions options;  // Without --labelled.
@@ -161,15 +173,122 @@ int ReconstructLabelled(const ReconstructCommandOptions& o, const CameraRig& rig
   return kExitSuccess;
 }
 
+// The static take's template fit, or an error naming the markers it could not place.
+struct StaticTemplate {
+  KinematicModel subject;
+  TemplateFit fit;
+  int num_points = 0;
+  double seconds = 0;
+};
+
+StaticTemplate FitStatic(const ReconstructCommandOptions& o, const CameraRig& rig, const Take& take,
+                         const KinematicModel& model) {
+  const Take standing = ReadTake(o.static_take);
+  if (standing.frame_rate_hz != take.frame_rate_hz) {
+    throw Error(o.static_take, "take.json",
+                "frame rate " + FormatDouble(standing.frame_rate_hz) + " Hz differs from the take's " +
+                    FormatDouble(take.frame_rate_hz) + " Hz (" + o.obs + ")");
+  }
+  const Reconstruction r = ReconstructTake(standing, rig, o.options);
+  if (!r.summary.IsUsable()) throw Error(o.static_take, "", "static take: " + r.summary.message);
+  const StaticCloud cloud = StaticCloudFromTracks(r.trajectories);
+  TemplateFitOptions options;
+  options.fit_segment_scales = true;
+  StaticTemplate out{model, FitTemplateToCloud(model, cloud.points, {}, options),
+                     static_cast<int>(cloud.points.size()), r.summary.elapsed_s};
+  if (!out.fit.unplaced.empty()) {
+    std::string names;
+    for (const std::string& n : out.fit.unplaced) names += (names.empty() ? "" : ", ") + n;
+    throw Error(o.static_take, "",
+                "the model's template cannot be fitted: no point within " +
+                    std::to_string(std::lround(options.max_marker_distance_m * 1e3)) + " mm for " +
+                    std::to_string(out.fit.unplaced.size()) + " of " + std::to_string(model.NumMarkers()) +
+                    " markers: " + names);
+  }
+  out.subject = SubjectTemplate(model, cloud.points, out.fit);
+  return out;
+}
+
+int ReconstructWithModel(const ReconstructCommandOptions& o, const CameraRig& rig, const Take& take) {
+  const KinematicModel model = ReadModelJson(o.model);
+  const StaticTemplate fitted = FitStatic(o, rig, take, model);
+  std::cout << "static: " << fitted.num_points << " points, template fitted to " << fitted.fit.rms_m * 1e3
+            << " mm RMS\n";
+  const Reconstruction r = ReconstructTake(take, rig, o.options);
+  std::cout << r.summary.BriefReport();
+  if (!r.summary.IsUsable()) throw Error(o.obs, "", r.summary.message);
+  TrackLabelling l = LabelTracks(r.trajectories, fitted.subject, fitted.fit.q, {});
+  std::cout << l.summary.BriefReport("labelling") << ": " << l.summary.num_named_tracks << " of "
+            << l.summary.num_tracks << " tracks named\n";
+  if (!l.summary.IsUsable()) throw Error(o.obs, "", l.summary.message);
+  GapFillingOptions fill;
+  fill.rigid_groups = RigidGroupsFromModel(model);
+  const GapFillingSummary filled = FillGaps(l.markers, fill);
+
+  nlohmann::json report = StageSummaryToJson(l.summary);
+  report["stage"] = "reconstruct";
+  report["mode"] = "model";
+  report["model"] = o.model;
+  report["static"] = {{"take", o.static_take},
+                      {"points", fitted.num_points},
+                      {"template_rms_m", fitted.fit.rms_m},
+                      {"segment_scale", nlohmann::json::object()}};
+  for (int j = 0; j < model.NumJoints(); ++j)
+    report["static"]["segment_scale"][model.joint(j).name] = fitted.fit.segment_scale[j];
+  report["num_frames"] = r.summary.num_frames;
+  report["num_tracks"] = l.summary.num_tracks;
+  report["num_named_tracks"] = l.summary.num_named_tracks;
+  report["num_track_samples"] = l.summary.num_samples;
+  report["num_unnamed_samples"] = l.summary.num_unnamed_samples;
+  report["never_named"] = l.summary.never_named;
+  report["mean_residual_m"] = r.summary.mean_residual_m;
+  report["mean_reprojection_px"] = r.summary.mean_reprojection_px;
+  nlohmann::json cameras = nlohmann::json::array();
+  for (const ReconstructionCameraFigures& c : r.summary.cameras)
+    cameras.push_back(
+        {{"name", c.name}, {"blobs", c.blobs}, {"used", c.used}, {"rejected", c.blobs - c.used}});
+  report["cameras"] = cameras;
+  report["markers"] = MarkersJson(l.markers);
+  for (std::size_t m = 0; m < filled.markers.size(); ++m) {
+    const MarkerGapFigures& g = filled.markers[m];
+    report["markers"][m]["gaps"] = {{"found", g.gaps_found},
+                                    {"filled_rigid", g.gaps_filled_rigid},
+                                    {"filled_spline", g.gaps_filled_spline},
+                                    {"filled_mixed", g.gaps_filled_mixed},
+                                    {"samples_filled", g.samples_filled_rigid + g.samples_filled_spline},
+                                    {"samples_left", g.samples_left}};
+  }
+  report["gaps"] = {{"found", filled.total.gaps_found},
+                    {"filled_rigid", filled.total.gaps_filled_rigid},
+                    {"filled_spline", filled.total.gaps_filled_spline},
+                    {"filled_mixed", filled.total.gaps_filled_mixed},
+                    {"samples_left", filled.total.samples_left}};
+  report["time_s"] = {{"static", fitted.seconds},
+                      {"reconstruction", r.summary.elapsed_s},
+                      {"labelling", l.summary.elapsed_s},
+                      {"gap_filling", filled.elapsed_s}};
+  const fs::path out = o.output;
+  fs::create_directories(out);
+  WriteMarkers(out, l.markers);
+  WriteModelJson((out / "subject.json").string(), fitted.subject);
+  WriteJsonFile((out / "report.json").string(), report);
+  std::cout << "wrote " << (out / "markers.csv").string()
+            << ", markers.c3d, markers.trc, subject.json, report.json\n";
+  return kExitSuccess;
+}
+
 int Reconstruct(const ReconstructCommandOptions& o) {
   const CameraRig rig = ReadRigJson(o.rig);
   const Take take = ReadTake(o.obs);
+  if (o.labelled && !o.model.empty()) throw UsageError("--labelled takes no --model: its points are named");
   if (o.labelled) return ReconstructLabelled(o, rig, take);
   try {
     o.options.Check();
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+  if (o.model.empty() != o.static_take.empty()) throw UsageError("--model and --static go together");
+  if (!o.model.empty()) return ReconstructWithModel(o, rig, take);
   return ReconstructUnlabelled(o, rig, take);
 }
 
@@ -181,6 +300,9 @@ Command ReconstructCommand() {
             app.add_option("--rig", o->rig, "rig.json")->required();
             app.add_option("--obs", o->obs, "Take folder (obs.csv + take.json)")->required();
             app.add_option("--out", o->output, "Output folder")->required();
+            app.add_option("--model", o->model,
+                           "Model (mocap-model/1) whose markers name the trajectories; with --static");
+            app.add_option("--static", o->static_take, "Static take of the subject (obs.csv + take.json)");
             app.add_flag("--labelled", o->labelled,
                          "Observations carry labels and confidences: confidence-weighted triangulation");
             app.add_option("--min-weight", o->labelled_options.min_weight,
