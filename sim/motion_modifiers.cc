@@ -165,7 +165,10 @@ Motion RangeOfMotion(const KinematicModel& model, const Motion& base, const Rang
   }
   for (int j = 0; j < model.NumJoints(); ++j) motion.LocalRotation(f, j) = base.LocalRotation(0, j);
   motion.RootPositionInWorld(f) = base.RootPositionInWorld(0);
-  PlaceOnFloor(model, &motion);
+  // Vertically only: the pelvis stays where the base pose has it while a leg swings. Planting the feet
+  // would move the body by half the stance width within the frames in which one foot rises 3 cm (the
+  // support point jumps from between the feet to the standing foot), 9 cm in a frame at 120 Hz.
+  PlaceOnFloor(model, &motion, {}, /*plant_feet=*/false);
   return motion;
 }
 

@@ -52,7 +52,8 @@ Motion HoldFrame(const Motion& motion, int frame, double duration_s);
 // non-root, non-fixed joints when the list is empty) is exercised about each of its axes in turn (ball: the
 // x, y and z rotation-vector components; hinge and universal: their axes), one smooth excursion per axis
 // lasting seconds_per_axis: 0 -> fraction * upper limit -> fraction * lower limit -> 0. Joints without
-// limits use +-default_limit_deg. The result is put on the floor (PlaceOnFloor). An unknown joint name, or
+// limits use +-default_limit_deg. The result is put on the floor (PlaceOnFloor, vertically: the pelvis stays
+// in place, as a subject standing on one leg holds it). An unknown joint name, or
 // the root, throws std::invalid_argument naming it.
 struct RangeOfMotionOptions {
   std::vector<std::string> joints;

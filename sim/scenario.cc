@@ -421,7 +421,7 @@ const Builtin kBuiltins[] = {
      "the default session: wand, L-frame, static, range of motion, a fast and a slow walk (five steps each)",
      R"({"takes": [
           {"name": "static", "motion": {"type": "static", "duration_s": 2}},
-          {"name": "rom", "motion": {"type": "rom", "seconds_per_axis": 0.6,
+          {"name": "rom", "motion": {"type": "rom", "seconds_per_axis": 1.5,
              "joints": ["l_hip", "r_hip", "l_knee", "r_knee", "l_shoulder", "r_shoulder", "l_elbow", "r_elbow",
                         "lumbar", "neck"]}},
           {"name": "walk_fast", "motion": {"type": "walk", "speed_m_s": 1.6, "cadence_steps_per_min": 125,

@@ -89,7 +89,7 @@ void ExpectAcceptance(const std::vector<LabelledTake>& takes, std::size_t num_ta
 }
 
 TEST(Labelling, WalkTakesAreNamedWithTheStaticTemplate) {
-  ExpectAcceptance(LabelScenario("walk-two-speeds", {"walk_fast", "walk_slow"}, 0.15), 2);
+  ExpectAcceptance(LabelScenario("walk-two-speeds", {"rom", "walk_fast", "walk_slow"}, 0.15), 3);
 }
 
 // Jumping jacks, squats and knee-to-elbow: hands and knees come close.
