@@ -20,6 +20,22 @@ void ReconstructionOptions::Check() const {
   MOCAP_CHECK(max_prediction_error_m > 0, "max_prediction_error_m must be positive");
   MOCAP_CHECK(max_gap_frames >= 0, "max_gap_frames must be >= 0");
   MOCAP_CHECK(max_speed_m_s > 0, "max_speed_m_s must be positive");
+  MOCAP_CHECK(marker_diameter_m > 0, "marker_diameter_m must be positive");
+  MOCAP_CHECK(merged_diameter_factor > 1, "merged_diameter_factor must be above 1");
+}
+
+const char* ObservationUseName(ObservationUse use) {
+  switch (use) {
+    case ObservationUse::kUnused:
+      return "unused";
+    case ObservationUse::kUsed:
+      return "used";
+    case ObservationUse::kMergedLeftOut:
+      return "merged_left_out";
+    case ObservationUse::kMergedUsed:
+      return "merged_used";
+  }
+  return "?";
 }
 
 std::string ReconstructionSummary::BriefReport() const {
@@ -29,8 +45,12 @@ std::string ReconstructionSummary::BriefReport() const {
       << " tracks, " << num_points << " points (" << num_tracked_points << " tracked), "
       << mean_cameras_per_point << " cameras per point, residual " << mean_residual_m * 1000 << " mm, "
       << mean_reprojection_px << " px\n";
+  if (num_merged_left_out + num_merged_used > 0)
+    out << "  merged blobs flagged: " << num_merged_left_out << " left out of their point, "
+        << num_merged_used << " kept (too few views without)\n";
   for (const ReconstructionCameraFigures& c : cameras)
-    out << "  " << c.name << ": " << c.used << " of " << c.blobs << " blobs used\n";
+    out << "  " << c.name << ": " << c.used << " of " << c.blobs << " blobs used, " << c.merged
+        << " flagged merged\n";
   for (const std::string& w : warnings) out << "  warning: " << w << "\n";
   return out.str();
 }
@@ -67,6 +87,7 @@ Reconstruction ReconstructTake(const Take& take, const CameraRig& rig, const Rec
   summary.cameras.resize(rig.NumCameras());
   for (int k = 0; k < rig.NumCameras(); ++k) summary.cameras[k].name = rig.cameras[k].name;
   result.track_of_observation.assign(take.observations.size(), -1);
+  result.use_of_observation.assign(take.observations.size(), ObservationUse::kUnused);
 
   std::vector<Track> live;
   std::vector<Sample> samples;
@@ -82,14 +103,56 @@ Reconstruction ReconstructTake(const Take& take, const CameraRig& rig, const Rec
     FrameBlobs blobs =
         MakeFrameBlobs(observations, take.observations.FrameBegin(frame), rig, mapping.rig_from_take);
     summary.num_not_undistorted += blobs.num_not_undistorted;
-    for (const FrameBlob& b : blobs.blobs) ++summary.cameras[b.camera].blobs;
-    auto record = [&](int track, const RobustTriangulation& point, const std::vector<int>& used) {
+    for (const FrameBlob& b : blobs.blobs)
+      ++summary.cameras[b.camera].blobs, ++summary.cameras[b.camera].rejected;
+    // Flags the merged blobs among a point's blobs (`used`) and solves the point again without them when
+    // min_views views are left; returns the flagged blobs, in or out of the solve as `used` then says.
+    auto set_merged_aside = [&](RobustTriangulation& point, std::vector<int>& used,
+                                const RobustTriangulationOptions& triangulation) {
+      std::vector<int> merged, kept;
+      for (int i : used) {
+        const FrameBlob& b = blobs.blobs[i];
+        const std::optional<double> diameter_px = take.observations[b.observation].DiameterPx();
+        const CameraProjection& c = blobs.cameras[b.camera];
+        const double depth_m = (c.rotation * point.point_in_world + c.translation).z();
+        const double expected_px = c.pixels_per_unit.x() * options.marker_diameter_m / depth_m;
+        const bool is_merged =
+            diameter_px && depth_m > 0 && *diameter_px > options.merged_diameter_factor * expected_px;
+        (is_merged ? merged : kept).push_back(i);
+      }
+      if (merged.empty() || static_cast<int>(kept.size()) < triangulation.min_views) return merged;
+      views.clear();
+      for (int i : kept) views.push_back(blobs.blobs[i].view);
+      const auto again = TriangulateRobustly(views, triangulation, point.point_in_world);
+      if (!again) return merged;
+      for (int i : kept) blobs.blobs[i].free = true;
+      used.clear();
+      for (int v : again->views) used.push_back(kept[v]);
+      for (int i : used) blobs.blobs[i].free = false;
+      point = *again;
+      return merged;
+    };
+    auto record = [&](int track, const RobustTriangulation& point, const std::vector<int>& used,
+                      const std::vector<int>& merged) {
       Sample s{frame, track, point, {}};
       for (int i : used) {
         s.cameras.Insert(blobs.blobs[i].camera);
         result.track_of_observation[blobs.blobs[i].observation] = track;
+        result.use_of_observation[blobs.blobs[i].observation] = ObservationUse::kUsed;
         ++summary.cameras[blobs.blobs[i].camera].used;
       }
+      for (int i : merged) {
+        const std::size_t o = blobs.blobs[i].observation;
+        const bool in_solve = result.use_of_observation[o] == ObservationUse::kUsed;
+        result.track_of_observation[o] = track;
+        result.use_of_observation[o] =
+            in_solve ? ObservationUse::kMergedUsed : ObservationUse::kMergedLeftOut;
+        blobs.blobs[i].free = false;
+        ++summary.cameras[blobs.blobs[i].camera].merged;
+        ++(in_solve ? summary.num_merged_used : summary.num_merged_left_out);
+        if (!in_solve) --summary.cameras[blobs.blobs[i].camera].rejected;
+      }
+      for (int i : used) --summary.cameras[blobs.blobs[i].camera].rejected;
       samples.push_back(std::move(s));
     };
 
@@ -156,7 +219,8 @@ Reconstruction ReconstructTake(const Take& take, const CameraRig& rig, const Rec
           point = more;
         }
       }
-      record(live[t].id, *point, used);
+      const std::vector<int> merged = set_merged_aside(*point, used, triangulation);
+      record(live[t].id, *point, used, merged);
       ++summary.num_tracked_points;
       Track& track = live[t];
       track.previous = track.last, track.previous_frame = track.last_frame;
@@ -166,7 +230,10 @@ Reconstruction ReconstructTake(const Take& take, const CameraRig& rig, const Rec
 
     // 2. New markers.
     const Stopwatch new_stopwatch;
-    for (const FoundPoint& p : FindNewPoints(blobs, epipolar, options.new_points)) {
+    RobustTriangulationOptions new_triangulation = options.new_points.triangulation;
+    new_triangulation.min_views = std::max(new_triangulation.min_views, options.new_points.min_cameras);
+    for (FoundPoint& p : FindNewPoints(blobs, epipolar, options.new_points)) {
+      const std::vector<int> merged = set_merged_aside(p.triangulation, p.blobs, new_triangulation);
       // A track of one sample from the frame before has no velocity to predict with: the nearest within
       // what max_speed_m_s allows in one frame takes the point as its second sample.
       Track* young = nullptr;
@@ -177,7 +244,7 @@ Reconstruction ReconstructTake(const Take& take, const CameraRig& rig, const Rec
         if (unpredicted && t.last_frame == frame - 1 && d < nearest_m) young = &t, nearest_m = d;
       }
       if (young) {
-        record(young->id, p.triangulation, p.blobs);
+        record(young->id, p.triangulation, p.blobs, merged);
         young->previous = young->last, young->previous_frame = young->last_frame;
         young->last = p.triangulation.point_in_world, young->last_frame = frame;
         continue;
@@ -185,7 +252,7 @@ Reconstruction ReconstructTake(const Take& take, const CameraRig& rig, const Rec
       Track track;
       track.id = num_tracks++;
       track.last = p.triangulation.point_in_world, track.last_frame = frame;
-      record(track.id, p.triangulation, p.blobs);
+      record(track.id, p.triangulation, p.blobs, merged);
       live.push_back(track);
     }
     summary.new_point_seconds += new_stopwatch.ElapsedS();

@@ -1,5 +1,7 @@
 #include "reconstruct/reconstruction.h"
 
+#include <array>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -84,6 +86,118 @@ TEST(Reconstruction, TracksEveryMarkerAndLeavesGhostsAndHiddenFramesOut) {
     }
     EXPECT_EQ(present, f >= 20 && f <= 24 ? 2 : 3) << "frame " << f;
   }
+}
+
+// Two markers of 14 mm that camera 0 sees one behind the other, 0.3 m apart in depth and 1.2 px apart in its
+// image, for every frame; no noise. Camera 0 records them as one blob by the simulator's merge rule
+// (sim/observation_synthesis.h: area-weighted centroid, diameter the root of the sum of squares); the other
+// seven cameras see both apart. Every blob carries its diameter.
+struct MergedScene {
+  CameraRig rig = testing::RingRig(8);
+  Take take;
+  std::vector<std::array<Eigen::Vector3d, 2>> truth;  // [frame][marker]
+  std::vector<int> marker_of_observation;             // -1 for the merged blob.
+};
+
+MergedScene MakeMergedScene() {
+  constexpr double kDiameterM = 0.014, kBehindM = 0.3, kImageGapPx = 1.2;
+  MergedScene s;
+  constexpr int kFrames = 30;
+  s.take.frame_rate_hz = 100;
+  s.take.num_frames = kFrames;
+  for (const Camera& c : s.rig.cameras) s.take.cameras.push_back(c.name);
+  const Camera& cam0 = s.rig.cameras[0];
+  const Eigen::Vector3d centre0 = cam0.cam_from_world.Inverse().translation;
+  for (int f = 0; f < kFrames; ++f) {
+    const double a = 0.01 * f;
+    const Eigen::Vector3d p(0.3 * std::cos(a), 1.2 + 0.1 * a, 0.3 * std::sin(a));
+    // Behind p along camera 0's ray, moved sideways by kImageGapPx in its image.
+    const Eigen::Vector3d ray = (p - centre0).normalized();
+    const Eigen::Vector3d side = ray.cross(Eigen::Vector3d::UnitY()).normalized();
+    const double depth_m = (p - centre0).norm() + kBehindM;
+    s.truth.push_back({p, centre0 + ray * depth_m + side * kImageGapPx * depth_m / cam0.fx_px()});
+    for (int c = 0; c < s.rig.NumCameras(); ++c) {
+      const Camera& cam = s.rig.cameras[c];
+      Eigen::Vector2d pixels[2];
+      double diameters[2];
+      for (int m = 0; m < 2; ++m) {
+        pixels[m] = *cam.Project(s.truth[f][m]);
+        diameters[m] = cam.fx_px() * kDiameterM / (cam.cam_from_world * s.truth[f][m]).z();
+      }
+      Observation2d o;
+      o.camera = static_cast<std::uint16_t>(c);
+      if (c == 0) {
+        const double w0 = diameters[0] * diameters[0], w1 = diameters[1] * diameters[1];
+        o.pixel_px = (w0 * pixels[0] + w1 * pixels[1]) / (w0 + w1);
+        o.SetDiameterPx(std::sqrt(w0 + w1));
+        s.take.observations.Add(f, o);
+        s.marker_of_observation.push_back(-1);
+        continue;
+      }
+      for (int m = 0; m < 2; ++m) {
+        o.pixel_px = pixels[m];
+        o.SetDiameterPx(diameters[m]);
+        s.take.observations.Add(f, o);
+        s.marker_of_observation.push_back(m);
+      }
+    }
+  }
+  return s;
+}
+
+// Per frame, the largest distance of a true marker from the nearest output sample.
+double WorstMarkerErrorM(const MergedScene& s, const Reconstruction& r) {
+  double worst = 0;
+  for (int f = 0; f < s.take.num_frames; ++f) {
+    for (const Eigen::Vector3d& p : s.truth[f]) {
+      double nearest = 1e9;
+      for (int t = 0; t < r.trajectories.NumMarkers(); ++t) {
+        if (const auto& sample = r.trajectories.At(f, t))
+          nearest = std::min(nearest, (sample->position_in_world - p).norm());
+      }
+      worst = std::max(worst, nearest);
+    }
+  }
+  return worst;
+}
+
+TEST(Reconstruction, FlagsAMergedBlobAndSolvesWithoutIt) {
+  const MergedScene s = MakeMergedScene();
+  const Reconstruction r = ReconstructTake(s.take, s.rig, ReconstructionOptions{});
+  ASSERT_TRUE(r.summary.IsUsable()) << r.summary.message;
+  ASSERT_EQ(r.trajectories.NumMarkers(), 2) << r.summary.BriefReport();
+  for (std::size_t i = 0; i < s.marker_of_observation.size(); ++i) {
+    // The merged blob is 1.36x the nearer marker's diameter (sqrt(1 + (3.7 / 4.0)^2)): flagged, and left
+    // out since seven views remain; a single marker's blob is 1.0x: used.
+    const ObservationUse expected =
+        s.marker_of_observation[i] < 0 ? ObservationUse::kMergedLeftOut : ObservationUse::kUsed;
+    EXPECT_EQ(r.use_of_observation[i], expected) << "observation " << i;
+  }
+  EXPECT_EQ(r.summary.num_merged_left_out, s.take.num_frames);
+  EXPECT_EQ(r.summary.cameras[0].merged, s.take.num_frames);
+  EXPECT_EQ(r.summary.cameras[0].used, 0);
+  // Noise-free views: the solve reaches machine precision.
+  constexpr double kMaxExactErrorM = 1e-12;
+  const double worst_m = WorstMarkerErrorM(s, r);
+  std::printf("worst marker error with the merged blob left out: %.3g m\n", worst_m);
+  EXPECT_LT(worst_m, kMaxExactErrorM);
+}
+
+TEST(Reconstruction, AnUnflaggedMergedBlobPullsItsPoint) {
+  const MergedScene s = MakeMergedScene();
+  ReconstructionOptions options;
+  options.merged_diameter_factor = 1e6;  // Never flags.
+  const Reconstruction r = ReconstructTake(s.take, s.rig, options);
+  ASSERT_TRUE(r.summary.IsUsable()) << r.summary.message;
+  EXPECT_EQ(r.summary.num_merged_left_out + r.summary.num_merged_used, 0);
+  // The merged centroid is 0.55 px from the nearer marker (1.2 px times the farther one's area share, 0.46),
+  // inside the 1 px view threshold: it stays in the nearer marker's solve. One view of eight off by 0.55 px
+  // moves the point by at least 1/8 of it in that view, 0.07 px = 0.2 mm at 4 m and 1400 px: 20 um is far
+  // below that and far above the exact solve's error.
+  constexpr double kMinPullM = 20e-6;
+  const double worst_m = WorstMarkerErrorM(s, r);
+  std::printf("worst marker error with the merged blob in the solve: %.3g m\n", worst_m);
+  EXPECT_GT(worst_m, kMinPullM);
 }
 
 TEST(Reconstruction, UnknownCameraIsNamed) {
