@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
+#include "core/camera_mapping.h"
 #include "core/error.h"
 #include "core/io/c3d.h"
 #include "core/io/json_util.h"
@@ -69,6 +70,8 @@ nlohmann::json MarkersJson(const MarkerTrajectories& trajectories) {
 }
 
 int ReconstructUnlabelled(const ReconstructCommandOptions& o, const CameraRig& rig, const Take& take) {
+  // A camera the rig lacks is named with the file that lists it (ReconstructTake can only say "take").
+  MapTakeOntoRig(take.cameras, rig, (fs::path(o.obs) / "take.json").string(), MissingRigCameras::kAllow);
   Reconstruction r = ReconstructTake(take, rig, o.options);
   // Gaps inside a track (a marker missed for up to --max-gap-frames) by spline; without labels there are
   // no segments for the rigid fill.
@@ -88,12 +91,23 @@ int ReconstructUnlabelled(const ReconstructCommandOptions& o, const CameraRig& r
   report["mean_residual_m"] = s.mean_residual_m;
   report["mean_reprojection_px"] = s.mean_reprojection_px;
   report["mean_cameras_per_point"] = s.mean_cameras_per_point;
+  // Per camera: blobs in a point's solve, flagged merged (in a solve or not), rejected (claimed by no point:
+  // ghosts, reflections, markers too few cameras saw).
   nlohmann::json cameras = nlohmann::json::array();
+  long long blobs = 0, rejected = 0;
   for (const ReconstructionCameraFigures& c : s.cameras) {
-    cameras.push_back(
-        {{"name", c.name}, {"blobs", c.blobs}, {"used", c.used}, {"rejected", c.blobs - c.used}});
+    cameras.push_back({{"name", c.name},
+                       {"blobs", c.blobs},
+                       {"used", c.used},
+                       {"merged", c.merged},
+                       {"rejected", c.rejected}});
+    blobs += c.blobs, rejected += c.rejected;
   }
   report["cameras"] = cameras;
+  report["blobs"] = {{"total", blobs},
+                     {"rejected", rejected},
+                     {"merged_left_out", s.num_merged_left_out},
+                     {"merged_used", s.num_merged_used}};
   report["markers"] = MarkersJson(r.trajectories);
   report["gaps"] = {{"found", filled.total.gaps_found},
                     {"filled", filled.total.gaps_filled_spline},

@@ -293,7 +293,10 @@ Reconstruction ReconstructTake(const Take& take, const CameraRig& rig, const Rec
   summary.termination = Termination::kConverged;
   if (samples.empty()) {
     summary.termination = Termination::kFailed;
-    summary.message = "no 3-D point was reconstructed";
+    summary.message = take.num_frames == 0 ? "no 3-D point was reconstructed: the take has no frames"
+                      : take.observations.empty()
+                          ? "no 3-D point was reconstructed: the take has no observations"
+                          : "no 3-D point was reconstructed";
   }
   summary.elapsed_s = stopwatch.ElapsedS();
   return result;

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # reconstruct_test.sh MOCAP DIR: mocap reconstruct on a simulated walk (6 cameras, ghosts on) with the true
-# rig: exit 0, trajectories written and accounted for in report.json; a take with a camera the rig lacks and
-# an empty take exit 1 with a message naming the problem.
+# rig: exit 0, trajectories written and accounted for in report.json (per camera the blobs used, flagged
+# merged and rejected, adding up); a take with a camera the rig lacks exits 1 naming the camera and the file;
+# an empty take (no observations, or zero frames) exits 1 with a message naming the problem and writes no
+# markers.
 set -u
 mocap=$1 dir=$2
 here=$(dirname "$0")
@@ -24,16 +26,30 @@ for f in markers.csv markers.c3d markers.trc report.json; do
 done
 grep -q '"mode": "unlabelled"' "$dir/out/report.json" || { echo "FAIL: report mode"; status=1; }
 grep -q '"gaps": {' "$dir/out/report.json" || { echo "FAIL: no gap figures"; status=1; }
+# Per camera the blobs used, flagged merged and rejected, and the totals; ghosts are on: some are rejected.
+grep -q '"merged": [0-9]' "$dir/out/report.json" || { echo "FAIL: no merged figure per camera"; status=1; }
+totals=$(sed -n '/"blobs": {/,/}/p' "$dir/out/report.json")
+rejected=$(grep -o '"rejected": [0-9]*' <<<"$totals" | grep -o '[0-9]*$')
+total=$(grep -o '"total": [0-9]*' <<<"$totals" | grep -o '[0-9]*$')
+[[ ${rejected:-0} -gt 0 && ${rejected:-0} -lt ${total:-0} ]] ||
+  { echo "FAIL: blob totals (rejected ${rejected:-none} of ${total:-none})"; status=1; }
 tracks=$(grep -o '"num_tracks": [0-9]*' "$dir/out/report.json" | grep -o '[0-9]*$')
 [[ ${tracks:-0} -gt 0 ]] || { echo "FAIL: no tracks"; status=1; }
 "$mocap" info "$dir/out/markers.c3d" >/dev/null || { echo "FAIL: markers.c3d unreadable"; status=1; }
 # A camera the rig lacks.
 mkdir -p "$dir/bad" && sed "s/,cam01,/,camZZ,/" "$take/obs.csv" >"$dir/bad/obs.csv" && sed 's/"cam01"/"camZZ"/' "$take/take.json" >"$dir/bad/take.json"
-"$here/expect_exit.sh" 1 "camZZ" "$mocap" reconstruct --rig "$rig" --obs "$dir/bad" --out "$dir/x" >/dev/null ||
+"$here/expect_exit.sh" 1 "bad/take.json.*camZZ" "$mocap" reconstruct --rig "$rig" --obs "$dir/bad" --out "$dir/x" >/dev/null ||
   { echo "FAIL: unknown camera not named"; status=1; }
 # An empty take.
 mkdir -p "$dir/empty" && head -1 "$take/obs.csv" >"$dir/empty/obs.csv" && cp "$take/take.json" "$dir/empty/"
-"$here/expect_exit.sh" 1 "no 3-D point" "$mocap" reconstruct --rig "$rig" --obs "$dir/empty" --out "$dir/y" >/dev/null ||
+"$here/expect_exit.sh" 1 "no 3-D point.*no observations" "$mocap" reconstruct --rig "$rig" --obs "$dir/empty" --out "$dir/y" >/dev/null ||
   { echo "FAIL: empty take"; status=1; }
 [[ ! -e $dir/y/markers.csv ]] || { echo "FAIL: markers.csv written for an empty take"; status=1; }
+# A take of zero frames.
+mkdir -p "$dir/zero" && head -1 "$take/obs.csv" >"$dir/zero/obs.csv" &&
+  sed -E 's/"num_frames": *[0-9]+/"num_frames": 0/' "$take/take.json" >"$dir/zero/take.json"
+grep -q '"num_frames": 0' "$dir/zero/take.json" || { echo "FAIL: zero-frame take not made"; status=1; }
+"$here/expect_exit.sh" 1 "no 3-D point.*no frames" "$mocap" reconstruct --rig "$rig" --obs "$dir/zero" --out "$dir/z" >/dev/null ||
+  { echo "FAIL: zero-frame take"; status=1; }
+[[ ! -e $dir/z/markers.csv ]] || { echo "FAIL: markers.csv written for a zero-frame take"; status=1; }
 exit $status

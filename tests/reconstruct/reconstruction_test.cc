@@ -216,7 +216,17 @@ TEST(Reconstruction, EmptyTakeFailsWithAMessage) {
   s.take.observations = ObservationsByFrame();
   const Reconstruction r = ReconstructTake(s.take, s.rig, ReconstructionOptions{});
   EXPECT_EQ(r.summary.termination, Termination::kFailed);
-  EXPECT_FALSE(r.summary.message.empty());
+  EXPECT_NE(r.summary.message.find("no observations"), std::string::npos) << r.summary.message;
+}
+
+TEST(Reconstruction, TakeOfZeroFramesFailsWithAMessage) {
+  Scene s = MakeScene(0);
+  s.take.observations = ObservationsByFrame();
+  s.take.num_frames = 0;
+  const Reconstruction r = ReconstructTake(s.take, s.rig, ReconstructionOptions{});
+  EXPECT_EQ(r.summary.termination, Termination::kFailed);
+  EXPECT_NE(r.summary.message.find("no frames"), std::string::npos) << r.summary.message;
+  EXPECT_EQ(r.trajectories.NumFrames(), 0);
 }
 
 }  // namespace
