@@ -213,6 +213,12 @@ Command ReconstructCommand() {
             app.add_option("--min-cameras-new", o->options.new_points.min_cameras,
                            "Unlabelled: cameras a new marker needs")
                 ->capture_default_str();
+            app.add_option("--marker-diameter-m", o->options.marker_diameter_m,
+                           "Unlabelled: marker diameter (metres), against which blobs are flagged merged")
+                ->capture_default_str();
+            app.add_option("--merged-diameter-factor", o->options.merged_diameter_factor,
+                           "Unlabelled: a blob this many times a marker's projected diameter is merged")
+                ->capture_default_str();
             app.add_option("--max-gap-frames", o->options.max_gap_frames,
                            "Unlabelled: frames a track may miss before it ends")
                 ->capture_default_str();

@@ -86,6 +86,26 @@ TEST(Reconstruction, TracksEveryMarkerAndLeavesGhostsAndHiddenFramesOut) {
     }
     EXPECT_EQ(present, f >= 20 && f <= 24 ? 2 : 3) << "frame " << f;
   }
+  // Where marker 2 was seen by camera 0 alone, no sample anywhere near it: a gap, not a guess.
+  constexpr double kNoGuessWithinM = 0.1;
+  for (int f = 20; f <= 24; ++f) {
+    for (int t = 0; t < r.trajectories.NumMarkers(); ++t) {
+      if (const auto& sample = r.trajectories.At(f, t))
+        EXPECT_GT((sample->position_in_world - s.truth[f][2]).norm(), kNoGuessWithinM) << "frame " << f;
+    }
+  }
+  // Its camera-0 blobs of those frames (one per frame) are claimed by no point.
+  int alone = 0;
+  for (std::size_t i = 0; i < s.is_ghost.size(); ++i) {
+    const int f = s.take.observations.FrameOf(i);
+    const Observation2d& o = s.take.observations[i];
+    if (f < 20 || f > 24 || s.is_ghost[i] || o.camera != 0) continue;
+    const Eigen::Vector2d p2 = *s.rig.cameras[0].Project(s.truth[f][2]);
+    if ((o.pixel_px - p2).norm() > 1) continue;
+    ++alone;
+    EXPECT_EQ(r.use_of_observation[i], ObservationUse::kUnused) << "frame " << f;
+  }
+  EXPECT_EQ(alone, 5);
 }
 
 // Two markers of 14 mm that camera 0 sees one behind the other, 0.3 m apart in depth and 1.2 px apart in its
