@@ -40,6 +40,9 @@ tracks=$(grep -o '"num_tracks": [0-9]*' "$dir/out/report.json" | grep -o '[0-9]*
 mkdir -p "$dir/bad" && sed "s/,cam01,/,camZZ,/" "$take/obs.csv" >"$dir/bad/obs.csv" && sed 's/"cam01"/"camZZ"/' "$take/take.json" >"$dir/bad/take.json"
 "$here/expect_exit.sh" 1 "bad/take.json.*camZZ" "$mocap" reconstruct --rig "$rig" --obs "$dir/bad" --out "$dir/x" >/dev/null ||
   { echo "FAIL: unknown camera not named"; status=1; }
+# A merged-blob factor that would flag every blob is a usage error.
+"$here/expect_exit.sh" 2 "merged_diameter_factor" "$mocap" reconstruct --rig "$rig" --obs "$take" --out "$dir/w" \
+  --merged-diameter-factor 0.5 >/dev/null || { echo "FAIL: bad merged factor accepted"; status=1; }
 # An empty take.
 mkdir -p "$dir/empty" && head -1 "$take/obs.csv" >"$dir/empty/obs.csv" && cp "$take/take.json" "$dir/empty/"
 "$here/expect_exit.sh" 1 "no 3-D point.*no observations" "$mocap" reconstruct --rig "$rig" --obs "$dir/empty" --out "$dir/y" >/dev/null ||
