@@ -184,6 +184,9 @@ set_tests_properties(cli.DetectFindsSimulatedBlobs PROPERTIES LABELS integration
 add_test(NAME cli.ReconstructWritesTrajectoriesAndNamesBadTakes COMMAND ${CMAKE_SOURCE_DIR}/tools/reconstruct_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/reconstruct)
 set_tests_properties(cli.ReconstructWritesTrajectoriesAndNamesBadTakes PROPERTIES LABELS integration)
+add_test(NAME cli.CalibrateSubjectAndIkWriteTheirOutputs COMMAND ${CMAKE_SOURCE_DIR}/tools/ik_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/ik)
+set_tests_properties(cli.CalibrateSubjectAndIkWriteTheirOutputs PROPERTIES LABELS integration)
 add_test(NAME cli.ReconstructNamesMarkersWithAModel COMMAND ${CMAKE_SOURCE_DIR}/tools/reconstruct_labelling_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/reconstruct-labelling)
 set_tests_properties(cli.ReconstructNamesMarkersWithAModel PROPERTIES LABELS integration)

@@ -36,5 +36,7 @@ Command ExportCalibCommand();
 Command ImportKeypointsCommand();
 Command ReconstructCommand();
 Command DetectCommand();
+Command CalibrateSubjectCommand();
+Command IkCommand();
 
 }  // namespace mocap::apps

@@ -4,10 +4,21 @@ namespace mocap::apps {
 
 const std::vector<Command>& Commands() {
   static const std::vector<Command> commands = {
-      InfoCommand(),        ConvertCommand(),     SimulateCommand(),        CalibrateCommand(),
-      CompareCommand(),     SelfsimCommand(),     BenchCommand(),           DemoCommand(),
-      ImportCalibCommand(), ExportCalibCommand(), ImportKeypointsCommand(), ReconstructCommand(),
+      InfoCommand(),
+      ConvertCommand(),
+      SimulateCommand(),
+      CalibrateCommand(),
+      CompareCommand(),
+      SelfsimCommand(),
+      BenchCommand(),
+      DemoCommand(),
+      ImportCalibCommand(),
+      ExportCalibCommand(),
+      ImportKeypointsCommand(),
+      ReconstructCommand(),
       DetectCommand(),
+      CalibrateSubjectCommand(),
+      IkCommand(),
   };
   return commands;
 }

@@ -1,0 +1,122 @@
+// mocap ik --model SUBJECT --markers FILE [--rate HZ] [--threads N] --out OUT: joint angles for every frame
+// of a labelled marker file (ik/inverse_kinematics.h). Writes OUT/motion.bvh (centimetres), angles.csv +
+// root.csv (the guide's joint-motion contract), model_markers.csv (the model's markers at the solved poses,
+// in the markers-CSV contract) and report.json: per frame the RMS and largest marker error and the worst
+// marker (as OpenSim's IK reports them), the totals, what was left out, the time. coordinates.mot is not
+// written: the core model has no named coordinates yet (an OpenSim model's arrive with its importer).
+// Exit 1 when no frame could be solved.
+#include <filesystem>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/command.h"
+#include "apps/marker_file.h"
+#include "core/error.h"
+#include "core/io/bvh.h"
+#include "core/io/json_util.h"
+#include "core/io/markers_csv.h"
+#include "core/io/model_json.h"
+#include "core/io/motion_csv.h"
+#include "core/io/summary_json.h"
+#include "ik/inverse_kinematics.h"
+
+namespace mocap::apps {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct IkCommandOptions {
+  std::string model, markers, output;
+  double rate_hz = 0;
+  InverseKinematicsOptions options;
+};
+
+int IkRun(const IkCommandOptions& o) {
+  try {
+    o.options.Check();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  const KinematicModel model = ReadModelJson(o.model);
+  const MarkerTrajectories markers = ReadMarkerFile(o.markers, o.rate_hz);
+  const InverseKinematics ik = SolveInverseKinematics(model, markers, o.options);
+  const InverseKinematicsSummary& s = ik.summary;
+  std::cout << s.BriefReport();
+  for (const std::string& w : s.warnings) std::cerr << o.markers << ": warning: " << w << "\n";
+  if (!s.IsUsable()) throw Error(o.markers, "", s.message);
+
+  MarkerTrajectories model_markers(model.MarkerNames(), markers.NumFrames(), markers.FrameRateHz());
+  nlohmann::json frames = nlohmann::json::array();
+  for (int f = 0; f < markers.NumFrames(); ++f) {
+    const FrameIkFigures& fr = ik.frames[f];
+    if (fr.solved) {
+      const std::vector<Eigen::Vector3d> x = ModelMarkerPositions(model, ik.q[f]);
+      for (int i = 0; i < model.NumMarkers(); ++i) {
+        MarkerSample sample;
+        sample.position_in_world = x[i];
+        model_markers.Set(f, i, sample);
+      }
+    }
+    nlohmann::json entry = {{"frame", f}, {"solved", fr.solved}, {"markers", fr.num_targets}};
+    if (fr.solved) {
+      entry["rms_m"] = fr.rms_m;
+      entry["max_m"] = fr.max_m;
+      entry["worst_marker"] = fr.worst_marker >= 0 ? model.marker(fr.worst_marker).name : "";
+      entry["iterations"] = fr.iterations;
+      if (fr.reinitialised) entry["reinitialised"] = true;
+      if (fr.num_dropped) entry["left_out"] = fr.num_dropped;
+    }
+    frames.push_back(entry);
+  }
+  nlohmann::json report = StageSummaryToJson(s);
+  report["stage"] = "ik";
+  report["model"] = o.model;
+  report["markers_file"] = o.markers;
+  report["num_frames"] = s.num_frames;
+  report["num_solved"] = s.num_solved;
+  report["marker_rms_m"] = s.rms_m;
+  report["marker_max_m"] = s.max_m;
+  report["mean_iterations"] = s.mean_iterations;
+  report["num_reinitialised"] = s.num_reinitialised;
+  report["num_root_fallbacks"] = s.num_root_fallbacks;
+  report["num_jumps_left_out"] = s.num_jumps_left_out;
+  report["num_far_left_out"] = s.num_far_left_out;
+  report["num_unused_file_markers"] = s.num_unused_take_markers;
+  report["model_markers_missing"] = s.markers_missing;
+  report["frames"] = frames;
+  report["time_s"] = {{"ik", s.elapsed_s}};
+  const fs::path out(o.output);
+  fs::create_directories(out);
+  WriteBvh((out / "motion.bvh").string(), model, ik.motion, {.length_to_m = 0.01});
+  WriteMotionCsv((out / "angles.csv").string(), (out / "root.csv").string(), ik.motion);
+  WriteMarkersCsv((out / "model_markers.csv").string(), model_markers);
+  WriteJsonFile((out / "report.json").string(), report);
+  std::cout << "wrote " << (out / "motion.bvh").string()
+            << ", angles.csv, root.csv, model_markers.csv, report.json\n";
+  return kExitSuccess;
+}
+
+}  // namespace
+
+Command IkCommand() {
+  return {
+      "ik", "Joint angles for every frame of a labelled marker file (inverse kinematics)", [](CLI::App& app) {
+        auto o = std::make_shared<IkCommandOptions>();
+        app.add_option("--model", o->model, "Subject model (mocap-model/1), e.g. from calibrate-subject")
+            ->required();
+        app.add_option("--markers", o->markers, "Labelled markers: .c3d, .trc or markers.csv")->required();
+        app.add_option("--rate", o->rate_hz, "Frame rate of a markers.csv input, Hz");
+        app.add_option("--out", o->output, "Output folder")->required();
+        app.add_option("--threads", o->options.num_threads, "Threads (0: all cores)")->capture_default_str();
+        app.add_option("--robust-scale", o->options.solver.robust_scale_m, "Cauchy loss scale, metres")
+            ->capture_default_str();
+        app.add_option("--max-jump", o->options.max_marker_jump_m,
+                       "A sample this far (metres) off both sides' extrapolations is left out; 0: off")
+            ->capture_default_str();
+        return [o]() { return IkRun(*o); };
+      }};
+}
+
+}  // namespace mocap::apps

@@ -1,0 +1,15 @@
+// apps/marker_file.h — a labelled marker file of any format the project reads, by extension: C3D, TRC or
+// markers.csv (which stores no frame rate: rate_hz must be given for it). Warnings of the readers go to
+// stderr, prefixed with the file.
+#pragma once
+
+#include <string>
+
+#include "core/marker_trajectories.h"
+
+namespace mocap::apps {
+
+// Throws UsageError for an unknown extension or a markers.csv without a rate; the readers' errors otherwise.
+MarkerTrajectories ReadMarkerFile(const std::string& path, double rate_hz);
+
+}  // namespace mocap::apps

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# ik_test.sh MOCAP DIR: mocap calibrate-subject and mocap ik on a simulated session's true markers (static,
+# a short range of motion, a walk): exit 0, subject.json and the IK outputs written and accounted for in
+# report.json; a static trial in which the subject walks exits 1 naming the markers; a markers.csv without
+# --rate and a file of another kind exit 2.
+set -u
+mocap=$1 dir=$2
+here=$(dirname "$0")
+model=$(dirname "$here")/data/models/fullbody.json
+rm -rf "$dir"
+mkdir -p "$dir"
+cat >"$dir/scenario.json" <<'JSON'
+{"format": "mocap-scenario/1", "name": "ik-test", "seed": 5,
+ "rig": {"num_cameras": 4},
+ "wand": {"enabled": false}, "lframe": {"enabled": false},
+ "takes": [{"name": "static", "motion": {"type": "static", "duration_s": 1}},
+           {"name": "rom", "motion": {"type": "rom", "seconds_per_axis": 1.0, "joints": ["l_knee", "r_knee", "l_elbow", "r_elbow"]}},
+           {"name": "walk", "motion": {"type": "walk", "num_steps": 2}}]}
+JSON
+"$mocap" simulate --scenario "$dir/scenario.json" --out "$dir/session" >/dev/null || { echo "FAIL: simulate"; exit 1; }
+takes=$dir/session/takes
+status=0
+out=$("$mocap" calibrate-subject --model "$model" --static "$takes/static/truth/markers.c3d" \
+  --rom "$takes/rom/truth/markers.c3d" --out "$dir/subject" 2>&1) || { echo "FAIL: calibrate-subject: $out"; exit 1; }
+echo "$out" | head -2
+grep -q '"scale_factors"' "$dir/subject/report.json" || { echo "FAIL: no scale_factors"; status=1; }
+grep -q '"mocap-model/1"' "$dir/subject/subject.json" || { echo "FAIL: subject.json is not a model"; status=1; }
+out=$("$mocap" ik --model "$dir/subject/subject.json" --markers "$takes/walk/truth/markers.c3d" --out "$dir/ik" 2>&1) ||
+  { echo "FAIL: ik: $out"; exit 1; }
+echo "$out" | head -2
+for f in motion.bvh angles.csv root.csv model_markers.csv report.json; do
+  [[ -s $dir/ik/$f ]] || { echo "FAIL: no $f"; status=1; }
+done
+grep -q '"worst_marker"' "$dir/ik/report.json" || { echo "FAIL: no per-frame errors"; status=1; }
+"$mocap" info "$dir/ik/motion.bvh" >/dev/null || { echo "FAIL: motion.bvh unreadable"; status=1; }
+# Exact truth markers: the fit is to a fraction of a millimetre (the report's marker RMS, metres).
+rms=$(grep -o '"marker_rms_m": [0-9.e-]*' "$dir/ik/report.json" | head -1 | grep -o '[0-9.e-]*$')
+awk -v r="$rms" 'BEGIN { exit !(r < 0.002) }' || { echo "FAIL: marker RMS $rms m"; status=1; }
+"$here/expect_exit.sh" 1 "subject moves: .*LHEE" "$mocap" calibrate-subject --model "$model" --static "$takes/walk/truth/markers.c3d" --out "$dir/x" >/dev/null ||
+  { echo "FAIL: a moving static"; status=1; }
+"$here/expect_exit.sh" 2 "rate" "$mocap" ik --model "$dir/subject/subject.json" --markers "$takes/walk/truth/markers.csv" --out "$dir/y" >/dev/null ||
+  { echo "FAIL: markers.csv without --rate"; status=1; }
+"$here/expect_exit.sh" 2 "not a marker file" "$mocap" ik --model "$dir/subject/subject.json" --markers "$dir/scenario.json" --out "$dir/z" >/dev/null ||
+  { echo "FAIL: not a marker file"; status=1; }
+exit $status
