@@ -53,5 +53,6 @@ std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& options);   // b
 std::vector<BenchFigure> RunCoreBench(const BenchOptions& options);         // bench/core_bench.cc
 std::vector<BenchFigure> RunReconstructBench(const BenchOptions& options);  // bench/reconstruct_bench.cc
 std::vector<BenchFigure> RunCalibBench(const BenchOptions& options);        // bench/calib_bench.cc
+std::vector<BenchFigure> RunIkBench(const BenchOptions& options);           // bench/ik_bench.cc
 
 }  // namespace mocap::bench

@@ -16,6 +16,8 @@ const std::vector<BenchStage>& BenchStages() {
       {"reconstruct",
        "unlabelled blobs to 3-D trajectories, 12-40 cameras x 40-160 markers: tracked against search only",
        RunReconstructBench},
+      {"ik", "inverse kinematics of a full-body walk: analytic Levenberg-Marquardt against Ceres per frame",
+       RunIkBench},
   };
   return stages;
 }
