@@ -90,8 +90,9 @@ TEST(Reconstruction, TracksEveryMarkerAndLeavesGhostsAndHiddenFramesOut) {
   constexpr double kNoGuessWithinM = 0.1;
   for (int f = 20; f <= 24; ++f) {
     for (int t = 0; t < r.trajectories.NumMarkers(); ++t) {
-      if (const auto& sample = r.trajectories.At(f, t))
+      if (const auto& sample = r.trajectories.At(f, t)) {
         EXPECT_GT((sample->position_in_world - s.truth[f][2]).norm(), kNoGuessWithinM) << "frame " << f;
+      }
     }
   }
   // Its camera-0 blobs of those frames (one per frame) are claimed by no point.
