@@ -31,29 +31,33 @@ struct MarkerInFrame {
   Eigen::Vector3d target;
   double sqrt_weight;
 
+  // Blocks: the q blocks of the chain's joints that have coordinates, then one scale per chain joint, then
+  // one joint offset (3) per chain joint but the root, then the marker's offset (3).
   template <typename T>
   bool operator()(T const* const* p, T* residual) const {
     using Vector3 = Eigen::Matrix<T, 3, 1>;
+    const int n = static_cast<int>(chain.size());
     int block = 0;
-    std::vector<const T*> q_of(chain.size(), nullptr);
-    for (std::size_t c = 0; c < chain.size(); ++c)
+    std::vector<const T*> q_of(n, nullptr);
+    for (int c = 0; c < n; ++c)
       if (ConfigurationSize(model->joint(chain[c]).type) > 0) q_of[c] = p[block++];
-    const T* s = p[block];
-    const T* d = p[block + 1];
-    const T* e = p[block + 2];
+    const T* const* scale = p + block;             // scale[c][0]: the scale of chain joint c's segment.
+    const T* const* joint_offset = p + block + n;  // joint_offset[c - 1]: chain joint c's offset change.
+    const T* e = p[block + 2 * n - 1];
     Rigid3<T> world_from_segment;
-    for (std::size_t c = 0; c < chain.size(); ++c) {
-      const int j = chain[c];
-      const Joint& joint = model->joint(j);
-      const T scale = joint.parent < 0 ? T(1) : s[joint.parent];
-      const Vector3 offset =
-          joint.offset_in_parent.cast<T>() * scale + Vector3(d[3 * j], d[3 * j + 1], d[3 * j + 2]);
+    for (int c = 0; c < n; ++c) {
+      const Joint& joint = model->joint(chain[c]);
+      Vector3 offset = joint.offset_in_parent.cast<T>();
+      if (c > 0) {
+        const T* d = joint_offset[c - 1];
+        offset = offset * scale[c - 1][0] + Vector3(d[0], d[1], d[2]);
+      }
       const Rigid3<T> parent_from_joint = ParentFromJoint<T>(joint, offset, q_of[c]);
       world_from_segment = c == 0 ? parent_from_joint : world_from_segment * parent_from_joint;
     }
     const Marker& m = model->marker(marker);
     const Vector3 x =
-        world_from_segment * (m.offset_in_segment.cast<T>() * s[m.segment] + Vector3(e[0], e[1], e[2]));
+        world_from_segment * (m.offset_in_segment.cast<T>() * scale[n - 1][0] + Vector3(e[0], e[1], e[2]));
     for (int k = 0; k < 3; ++k) residual[k] = T(sqrt_weight) * (x[k] - T(target[k]));
     return true;
   }
@@ -268,10 +272,14 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
         cost->AddParameterBlock(nq);
         blocks.push_back(q[k].data() + model.ConfigurationOffset(j));
       }
-      cost->AddParameterBlock(num_joints);
-      blocks.push_back(s.data());
-      cost->AddParameterBlock(3 * num_joints);
-      blocks.push_back(d.data());
+      for (const int j : chain_of_marker[i]) {
+        cost->AddParameterBlock(1);
+        blocks.push_back(&s[j]);
+      }
+      for (std::size_t c = 1; c < chain_of_marker[i].size(); ++c) {
+        cost->AddParameterBlock(3);
+        blocks.push_back(d.data() + 3 * chain_of_marker[i][c]);
+      }
       cost->AddParameterBlock(3);
       blocks.push_back(e[i].data());
       cost->SetNumResiduals(3);
@@ -298,14 +306,19 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
       }
     }
   const double sigma = options.marker_noise_m;
-  problem.AddResidualBlock(
-      new Prior(Eigen::VectorXd::Constant(num_joints, s0),
-                Eigen::VectorXd::Constant(num_joints, sigma / (options.scale_prior_sd * s0))),
-      nullptr, s.data());
-  problem.AddResidualBlock(
-      new Prior(Eigen::VectorXd::Zero(3 * num_joints),
-                Eigen::VectorXd::Constant(3 * num_joints, sigma / options.joint_offset_prior_sd_m)),
-      nullptr, d.data());
+  for (int j = 0; j < num_joints; ++j) {
+    if (problem.HasParameterBlock(&s[j])) {
+      problem.AddResidualBlock(new Prior(Eigen::VectorXd::Constant(1, s0),
+                                         Eigen::VectorXd::Constant(1, sigma / (options.scale_prior_sd * s0))),
+                               nullptr, &s[j]);
+      problem.SetParameterLowerBound(&s[j], 0, 0.3 * s0);
+    }
+    if (problem.HasParameterBlock(d.data() + 3 * j))
+      problem.AddResidualBlock(
+          new Prior(Eigen::VectorXd::Zero(3),
+                    Eigen::VectorXd::Constant(3, sigma / options.joint_offset_prior_sd_m)),
+          nullptr, d.data() + 3 * j);
+  }
   for (int i = 0; i < model.NumMarkers(); ++i)
     if (problem.HasParameterBlock(e[i].data()))
       problem.AddResidualBlock(
@@ -333,11 +346,6 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
       }
     }
   }
-  // A free root's offset is not used; a fixed base's is not the subject's to change.
-  for (int k = 0; k < 3; ++k)
-    problem.SetParameterLowerBound(d.data(), k, -1e-12), problem.SetParameterUpperBound(d.data(), k, 1e-12);
-  for (int j = 0; j < num_joints; ++j) problem.SetParameterLowerBound(s.data(), j, 0.3 * s0);
-
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
   solver_options.max_num_iterations = options.max_iterations;
