@@ -162,7 +162,7 @@ add_test(NAME cli.CompareMissingFileExitsOne COMMAND ${expect_exit} 1 "no_such_t
 add_test(NAME cli.BenchQuickPrintsJson COMMAND ${expect_exit} 0 "\"rate_per_s\"" $<TARGET_FILE:mocap> bench similarity --json --quick)
 add_test(NAME cli.BenchCalibQuickComparesTheSolvers COMMAND ${expect_exit} 0 "same rig: yes" $<TARGET_FILE:mocap> bench calib --json --quick)
 add_test(NAME cli.BenchReconstructQuickRuns COMMAND ${expect_exit} 0 "tracked_share" $<TARGET_FILE:mocap> bench reconstruct --json --quick)
-add_test(NAME cli.DemoRunsTheChain COMMAND ${expect_exit} 0 "demo: outputs in" $<TARGET_FILE:mocap> demo
+add_test(NAME cli.DemoRunsTheChain COMMAND ${expect_exit} 0 "pipeline: [0-9]+ stages, 0 failed" $<TARGET_FILE:mocap> demo
          --out ${CMAKE_BINARY_DIR}/test-scratch/demo)
 set_tests_properties(cli.DemoRunsTheChain PROPERTIES LABELS integration)
 # Installed into a temporary prefix and run from another folder, the binary finds data/ in PREFIX/share/mocap.
@@ -184,6 +184,9 @@ set_tests_properties(cli.DetectFindsSimulatedBlobs PROPERTIES LABELS integration
 add_test(NAME cli.ReconstructWritesTrajectoriesAndNamesBadTakes COMMAND ${CMAKE_SOURCE_DIR}/tools/reconstruct_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/reconstruct)
 set_tests_properties(cli.ReconstructWritesTrajectoriesAndNamesBadTakes PROPERTIES LABELS integration)
+add_test(NAME cli.PipelineRunsASessionAndNamesFailedStages COMMAND ${CMAKE_SOURCE_DIR}/tools/pipeline_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/pipeline)
+set_tests_properties(cli.PipelineRunsASessionAndNamesFailedStages PROPERTIES LABELS integration)
 add_test(NAME cli.CalibrateSubjectAndIkWriteTheirOutputs COMMAND ${CMAKE_SOURCE_DIR}/tools/ik_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/ik)
 set_tests_properties(cli.CalibrateSubjectAndIkWriteTheirOutputs PROPERTIES LABELS integration)

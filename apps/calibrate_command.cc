@@ -1,6 +1,7 @@
 // mocap calibrate --wand TAKE [--wand-geometry 0,0.2,0.5] [--lframe TAKE] [--intrinsics rig.json]
 //                 [--image-size WxH] --out DIR: every camera of a rig from a wand wave, in the world an
-//                 L-frame defines (calib/wand_calibration.h, calib/world_frame.h).
+//                 L-frame defines (calib/wand_calibration.h, calib/world_frame.h). Without --intrinsics and
+//                 --image-size, nominal intrinsics from the image sizes the wand take.json records.
 // mocap calibrate --targets OBS.csv --object POINTS.csv (--image-size WxH | --intrinsics rig.json) --out DIR:
 //                 from views of a target with identified points (calib/target_calibration.h).
 // mocap calibrate --chessboard 9x6 --square 0.025 --images 'cam1/*.png' ['cam2/*.png' ...] --out DIR: the
@@ -78,7 +79,7 @@ std::pair<int, int> ParseSize(const std::string& option, const std::string& text
 }
 
 CameraRig InitialRig(const CalibrateArgs& args, const std::vector<std::string>& cameras,
-                     const std::string& what) {
+                     const std::string& what, const Take* take = nullptr) {
   CameraRig rig;
   if (!args.intrinsics.empty()) {
     const CameraRig given = ReadRigJson(args.intrinsics);
@@ -86,6 +87,16 @@ CameraRig InitialRig(const CalibrateArgs& args, const std::vector<std::string>& 
       const auto k = given.IndexOf(name);
       if (!k) throw Error(args.intrinsics, "cameras", "no camera '" + name + "' (" + what + " has it)");
       rig.cameras.push_back(given.cameras[*k]);
+    }
+    return rig;
+  }
+  if (args.image_size.empty() && take) {  // Nominal intrinsics from the sizes take.json records.
+    for (int k = 0; k < static_cast<int>(cameras.size()); ++k) {
+      const std::optional<ImageSize> size = take->ImageSizeOf(k);
+      if (!size)
+        throw std::invalid_argument("give --image-size WxH or --intrinsics rig.json: " + what +
+                                    "'s take.json has no image size for camera '" + cameras[k] + "'");
+      rig.cameras.push_back(NominalCamera(cameras[k], size->width_px, size->height_px, args.fov_deg));
     }
     return rig;
   }
@@ -272,8 +283,8 @@ int RunCalibrate(const CalibrateArgs& args) {
   const int modes = !args.wand.empty() + !args.targets.empty() + !args.chessboard.empty();
   if (modes != 1) throw std::invalid_argument("give exactly one of --wand, --targets and --chessboard");
   if (args.wand.empty()) return RunTargetCalibration(args);
-  if (args.intrinsics.empty() == args.image_size.empty())
-    throw std::invalid_argument("give exactly one of --intrinsics rig.json and --image-size WxH");
+  if (!args.intrinsics.empty() && !args.image_size.empty())
+    throw std::invalid_argument("give at most one of --intrinsics rig.json and --image-size WxH");
   WandCalibrationOptions options;
   options.wand.marker_positions_m = ParseNumbers("--wand-geometry", args.wand_geometry);
   options.nominal_horizontal_fov_deg = args.fov_deg;
@@ -295,7 +306,7 @@ int RunCalibrate(const CalibrateArgs& args) {
   options.Check();
   const Take wand = ReadTake(args.wand);
   const WandCalibration calibration =
-      CalibrateWithWand(wand, InitialRig(args, wand.cameras, "the wand take"), options);
+      CalibrateWithWand(wand, InitialRig(args, wand.cameras, "the wand take", &wand), options);
   json report = CalibrationReport(calibration.summary);
   CameraRig rig = calibration.rig;
   // A rig that stopped on the iteration limit is reported but not written: exit 1 means no rig.json.

@@ -38,5 +38,6 @@ Command ReconstructCommand();
 Command DetectCommand();
 Command CalibrateSubjectCommand();
 Command IkCommand();
+Command PipelineCommand();
 
 }  // namespace mocap::apps

@@ -19,6 +19,7 @@ const std::vector<Command>& Commands() {
       DetectCommand(),
       CalibrateSubjectCommand(),
       IkCommand(),
+      PipelineCommand(),
   };
   return commands;
 }

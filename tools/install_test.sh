@@ -26,6 +26,6 @@ grep -qF "$scratch/empty/models/fullbody.json" <<<"$output" || fail "the error d
 output=$("$mocap" simulate --scenario hops --out sim 2>&1) || fail "simulate: $output"
 [[ -s sim/takes/hops/obs.csv && -s sim/truth/model.json ]] || fail "simulate wrote no take"
 output=$("$mocap" demo --out demo 2>&1) || fail "demo: $output"
-grep -q "demo: outputs in" <<<"$output" || fail "demo: $output"
-[[ -s demo/compare_quat/cost.png ]] || fail "demo wrote no cost.png"
+grep -qE "pipeline: [0-9]+ stages, 0 failed" <<<"$output" || fail "demo: $output"
+[[ -s demo/compare/walk_fast__walk_slow_quat/cost.png ]] || fail "demo wrote no cost.png"
 echo "ok"
