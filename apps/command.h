@@ -39,5 +39,6 @@ Command DetectCommand();
 Command CalibrateSubjectCommand();
 Command IkCommand();
 Command PipelineCommand();
+Command ValidateCommand();
 
 }  // namespace mocap::apps

@@ -20,6 +20,7 @@ const std::vector<Command>& Commands() {
       CalibrateSubjectCommand(),
       IkCommand(),
       PipelineCommand(),
+      ValidateCommand(),
   };
   return commands;
 }

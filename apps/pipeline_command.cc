@@ -13,7 +13,8 @@
 // A stage that fails is recorded (stage, take, message) and the stages and takes that do not need it go on;
 // the exit code is then 1. OUT/report.json lists every stage's command line, exit code, message and time, and
 // the console ends with the same as a table.
-// Not yet (the pipeline issue): validation against truth, the HTML report, takes in parallel.
+//   6. a simulated session (with truth/): mocap validate --truth DIR --results OUT (OUT/validation.json)
+// Not yet (the pipeline issue): the HTML report, takes in parallel, validation of comparisons against warps.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -176,6 +177,10 @@ int RunPipeline(const PipelineOptions& o) {
     p.Run("selfsim", motions[a],
           {"selfsim", bvh_of(motions[a]), "--out", (out / "takes" / motions[a] / "selfsim").string()});
   }
+
+  // 6. Validation against the truth of a simulated session.
+  if (fs::is_directory(session / "truth"))
+    p.Run("validate", "", {"validate", "--truth", session.string(), "--results", out.string()});
 
   // Report and summary.
   nlohmann::json stages = nlohmann::json::array();

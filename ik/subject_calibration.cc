@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -236,127 +237,175 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
           frames.Set(k, i, *s);
   // Starting poses: inverse kinematics of each whole take with the s0-scaled template, warm-started frame to
   // frame, so that a range of motion's far poses are reached by following the motion, not from rest.
-  const KinematicModel scaled = Scaled(model, s0);
-  InverseKinematicsOptions ik_options;
-  ik_options.num_threads = 1;
-  ik_options.chunk_frames = 1 << 20;
-  const InverseKinematics static_ik = SolveInverseKinematics(scaled, static_trial, ik_options);
-  const InverseKinematics rom_ik =
-      rom && options.rom_frames > 0 ? SolveInverseKinematics(scaled, *rom, ik_options) : InverseKinematics{};
-  std::vector<Eigen::VectorXd> start_q;
-  for (const Sampled& x : sampled) start_q.push_back(x.is_static ? static_ik.q[x.frame] : rom_ik.q[x.frame]);
-
-  // The problem.
+  // With a range of motion, the static alone first: its subject starts the joint solve (the range of motion's
+  // far poses are found with the subject's own marker places, not the template's, which a forearm rotated
+  // by its markers' misplacement would otherwise keep).
+  std::optional<SubjectCalibration> static_only;
+  if (rom && options.rom_frames > 0) {
+    static_only = CalibrateSubject(template_model, static_trial, nullptr, options, static_name);
+    if (!static_only->summary.IsUsable()) static_only.reset();
+  }
+  // The joint solve from a start; with a range of motion, from both starts (the template's and the static
+  // subject's), keeping the lower final cost: the objective decides, not the start.
+  struct Solved {
+    std::vector<Eigen::VectorXd> q;
+    std::vector<double> s, d;
+    std::vector<Eigen::Vector3d> e;
+    ceres::Solver::Summary summary;
+  };
   const int num_joints = model.NumJoints(), num_frames = static_cast<int>(sampled.size());
-  std::vector<Eigen::VectorXd> q = start_q;
-  std::vector<double> s(num_joints, s0), d(3 * num_joints, 0.0);
-  std::vector<Eigen::Vector3d> e(model.NumMarkers(), Eigen::Vector3d::Zero());
-  ceres::Problem problem;
-  std::vector<std::vector<int>> chain_of_marker;
-  for (const Marker& m : model.markers()) {
-    std::vector<int> chain;
-    for (int j = m.segment; j >= 0; j = model.joint(j).parent) chain.insert(chain.begin(), j);
-    chain_of_marker.push_back(chain);
-  }
-  for (int k = 0; k < num_frames; ++k) {
-    for (int i = 0; i < model.NumMarkers(); ++i) {
-      const auto& target = frames.At(k, i);
-      if (!target) continue;
-      auto* functor = new MarkerInFrame{&model, chain_of_marker[i], i, target->position_in_world,
-                                        std::sqrt(model.marker(i).weight)};
-      auto* cost = new ceres::DynamicAutoDiffCostFunction<MarkerInFrame, kStride>(functor);
-      std::vector<double*> blocks;
-      for (const int j : chain_of_marker[i]) {
-        const int nq = ConfigurationSize(model.joint(j).type);
-        if (nq == 0) continue;
-        cost->AddParameterBlock(nq);
-        blocks.push_back(q[k].data() + model.ConfigurationOffset(j));
-      }
-      for (const int j : chain_of_marker[i]) {
-        cost->AddParameterBlock(1);
-        blocks.push_back(&s[j]);
-      }
-      for (std::size_t c = 1; c < chain_of_marker[i].size(); ++c) {
-        cost->AddParameterBlock(3);
-        blocks.push_back(d.data() + 3 * chain_of_marker[i][c]);
-      }
-      cost->AddParameterBlock(3);
-      blocks.push_back(e[i].data());
-      cost->SetNumResiduals(3);
-      problem.AddResidualBlock(cost, new ceres::CauchyLoss(options.robust_scale_m), blocks);
+  auto solve_from = [&](bool from_static) {
+    Solved solved;
+    const KinematicModel scaled = from_static ? static_only->model : Scaled(model, s0);
+    InverseKinematicsOptions ik_options;
+    ik_options.num_threads = 1;
+    ik_options.chunk_frames = 1 << 20;
+    const InverseKinematics static_ik = SolveInverseKinematics(scaled, static_trial, ik_options);
+    const InverseKinematics rom_ik = rom && options.rom_frames > 0
+                                         ? SolveInverseKinematics(scaled, *rom, ik_options)
+                                         : InverseKinematics{};
+    std::vector<Eigen::VectorXd> start_q;
+    for (const Sampled& x : sampled)
+      start_q.push_back(x.is_static ? static_ik.q[x.frame] : rom_ik.q[x.frame]);
+
+    // The problem.
+    std::vector<Eigen::VectorXd> q = start_q;
+    std::vector<double> s(num_joints, s0), d(3 * num_joints, 0.0);
+    std::vector<Eigen::Vector3d> e(model.NumMarkers(), Eigen::Vector3d::Zero());
+    if (from_static) {  // The static solve's parameters, read back from its model.
+      s = static_only->summary.segment_scale;
+      for (int j = 1; j < num_joints; ++j)
+        Eigen::Map<Eigen::Vector3d>(d.data() + 3 * j) =
+            static_only->model.joint(j).offset_in_parent -
+            model.joint(j).offset_in_parent * s[model.joint(j).parent];
+      for (int i = 0; i < model.NumMarkers(); ++i)
+        e[i] = static_only->model.marker(i).offset_in_segment -
+               model.marker(i).offset_in_segment * s[model.marker(i).segment];
     }
-  }
-  // Manifolds and limits of the pose blocks that entered the problem.
-  for (int k = 0; k < num_frames; ++k)
-    for (int j = 0; j < num_joints; ++j) {
-      double* block = q[k].data() + model.ConfigurationOffset(j);
-      const Joint& joint = model.joint(j);
-      if (ConfigurationSize(joint.type) == 0 || !problem.HasParameterBlock(block)) continue;
-      if (joint.type == JointType::kFree) {
-        problem.SetManifold(
-            block, new ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::EigenQuaternionManifold>());
-      } else if (joint.type == JointType::kBall) {
-        problem.SetManifold(block, new ceres::EigenQuaternionManifold());
-      } else {
-        for (std::size_t a = 0; a < joint.limits_rad.size(); ++a) {
-          block[a] = std::clamp(block[a], joint.limits_rad[a].first, joint.limits_rad[a].second);
-          problem.SetParameterLowerBound(block, static_cast<int>(a), joint.limits_rad[a].first);
-          problem.SetParameterUpperBound(block, static_cast<int>(a), joint.limits_rad[a].second);
-        }
-      }
+    ceres::Problem problem;
+    std::vector<std::vector<int>> chain_of_marker;
+    for (const Marker& m : model.markers()) {
+      std::vector<int> chain;
+      for (int j = m.segment; j >= 0; j = model.joint(j).parent) chain.insert(chain.begin(), j);
+      chain_of_marker.push_back(chain);
     }
-  const double sigma = options.marker_noise_m;
-  for (int j = 0; j < num_joints; ++j) {
-    if (problem.HasParameterBlock(&s[j])) {
-      problem.AddResidualBlock(new Prior(Eigen::VectorXd::Constant(1, s0),
-                                         Eigen::VectorXd::Constant(1, sigma / (options.scale_prior_sd * s0))),
-                               nullptr, &s[j]);
-      problem.SetParameterLowerBound(&s[j], 0, 0.3 * s0);
-    }
-    if (problem.HasParameterBlock(d.data() + 3 * j))
-      problem.AddResidualBlock(
-          new Prior(Eigen::VectorXd::Zero(3),
-                    Eigen::VectorXd::Constant(3, sigma / options.joint_offset_prior_sd_m)),
-          nullptr, d.data() + 3 * j);
-  }
-  for (int i = 0; i < model.NumMarkers(); ++i)
-    if (problem.HasParameterBlock(e[i].data()))
-      problem.AddResidualBlock(
-          new Prior(Eigen::VectorXd::Zero(3),
-                    Eigen::VectorXd::Constant(3, sigma / options.marker_offset_prior_sd_m)),
-          nullptr, e[i].data());
-  // The static posture: every non-root joint of a static frame near rest.
-  if (options.static_pose_prior_fraction > 0) {
     for (int k = 0; k < num_frames; ++k) {
-      if (!sampled[k].is_static) continue;
-      for (int j = 1; j < num_joints; ++j) {
-        const Joint& joint = model.joint(j);
-        double* block = q[k].data() + model.ConfigurationOffset(j);
-        if (ConfigurationSize(joint.type) == 0 || !problem.HasParameterBlock(block)) continue;
-        Eigen::VectorXd weight(TangentSize(joint.type));
-        for (int a = 0; a < weight.size(); ++a) {
-          const bool limited = static_cast<int>(joint.limits_rad.size()) > a;
-          const double half_range =
-              limited ? 0.5 * (joint.limits_rad[a].second - joint.limits_rad[a].first) : 0.0;
-          const double sd = half_range > 0 ? options.static_pose_prior_fraction * half_range
-                                           : options.static_pose_prior_sd_rad;
-          weight[a] = sigma / sd;
+      for (int i = 0; i < model.NumMarkers(); ++i) {
+        const auto& target = frames.At(k, i);
+        if (!target) continue;
+        auto* functor = new MarkerInFrame{&model, chain_of_marker[i], i, target->position_in_world,
+                                          std::sqrt(model.marker(i).weight)};
+        auto* cost = new ceres::DynamicAutoDiffCostFunction<MarkerInFrame, kStride>(functor);
+        std::vector<double*> blocks;
+        for (const int j : chain_of_marker[i]) {
+          const int nq = ConfigurationSize(model.joint(j).type);
+          if (nq == 0) continue;
+          cost->AddParameterBlock(nq);
+          blocks.push_back(q[k].data() + model.ConfigurationOffset(j));
         }
-        problem.AddResidualBlock(new RestPosePrior(joint, weight), nullptr, block);
+        for (const int j : chain_of_marker[i]) {
+          cost->AddParameterBlock(1);
+          blocks.push_back(&s[j]);
+        }
+        for (std::size_t c = 1; c < chain_of_marker[i].size(); ++c) {
+          cost->AddParameterBlock(3);
+          blocks.push_back(d.data() + 3 * chain_of_marker[i][c]);
+        }
+        cost->AddParameterBlock(3);
+        blocks.push_back(e[i].data());
+        cost->SetNumResiduals(3);
+        problem.AddResidualBlock(cost, new ceres::CauchyLoss(options.robust_scale_m), blocks);
       }
     }
+    // Manifolds and limits of the pose blocks that entered the problem.
+    for (int k = 0; k < num_frames; ++k)
+      for (int j = 0; j < num_joints; ++j) {
+        double* block = q[k].data() + model.ConfigurationOffset(j);
+        const Joint& joint = model.joint(j);
+        if (ConfigurationSize(joint.type) == 0 || !problem.HasParameterBlock(block)) continue;
+        if (joint.type == JointType::kFree) {
+          problem.SetManifold(
+              block,
+              new ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::EigenQuaternionManifold>());
+        } else if (joint.type == JointType::kBall) {
+          problem.SetManifold(block, new ceres::EigenQuaternionManifold());
+        } else {
+          for (std::size_t a = 0; a < joint.limits_rad.size(); ++a) {
+            block[a] = std::clamp(block[a], joint.limits_rad[a].first, joint.limits_rad[a].second);
+            problem.SetParameterLowerBound(block, static_cast<int>(a), joint.limits_rad[a].first);
+            problem.SetParameterUpperBound(block, static_cast<int>(a), joint.limits_rad[a].second);
+          }
+        }
+      }
+    const double sigma = options.marker_noise_m;
+    for (int j = 0; j < num_joints; ++j) {
+      if (problem.HasParameterBlock(&s[j])) {
+        problem.AddResidualBlock(
+            new Prior(Eigen::VectorXd::Constant(1, s0),
+                      Eigen::VectorXd::Constant(1, sigma / (options.scale_prior_sd * s0))),
+            nullptr, &s[j]);
+        problem.SetParameterLowerBound(&s[j], 0, 0.3 * s0);
+      }
+      if (problem.HasParameterBlock(d.data() + 3 * j))
+        problem.AddResidualBlock(
+            new Prior(Eigen::VectorXd::Zero(3),
+                      Eigen::VectorXd::Constant(3, sigma / options.joint_offset_prior_sd_m)),
+            nullptr, d.data() + 3 * j);
+    }
+    for (int i = 0; i < model.NumMarkers(); ++i)
+      if (problem.HasParameterBlock(e[i].data()))
+        problem.AddResidualBlock(
+            new Prior(Eigen::VectorXd::Zero(3),
+                      Eigen::VectorXd::Constant(3, sigma / options.marker_offset_prior_sd_m)),
+            nullptr, e[i].data());
+    // The static posture: every non-root joint of a static frame near rest.
+    if (options.static_pose_prior_fraction > 0) {
+      for (int k = 0; k < num_frames; ++k) {
+        if (!sampled[k].is_static) continue;
+        for (int j = 1; j < num_joints; ++j) {
+          const Joint& joint = model.joint(j);
+          double* block = q[k].data() + model.ConfigurationOffset(j);
+          if (ConfigurationSize(joint.type) == 0 || !problem.HasParameterBlock(block)) continue;
+          Eigen::VectorXd weight(TangentSize(joint.type));
+          for (int a = 0; a < weight.size(); ++a) {
+            const bool limited = static_cast<int>(joint.limits_rad.size()) > a;
+            const double half_range =
+                limited ? 0.5 * (joint.limits_rad[a].second - joint.limits_rad[a].first) : 0.0;
+            const double sd = half_range > 0 ? options.static_pose_prior_fraction * half_range
+                                             : options.static_pose_prior_sd_rad;
+            weight[a] = sigma / sd;
+          }
+          problem.AddResidualBlock(new RestPosePrior(joint, weight), nullptr, block);
+        }
+      }
+    }
+    ceres::Solver::Options solver_options;
+    solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    solver_options.max_num_iterations = options.max_iterations;
+    // The priors are what pins the directions the markers cannot see (a joint centre no motion turns about):
+    // their pull is weak, so the solve must not stop on a small relative decrease of the whole cost.
+    solver_options.function_tolerance = 1e-12;
+    solver_options.parameter_tolerance = 1e-12;
+    solver_options.num_threads = 1;  // Deterministic.
+    solver_options.logging_type = ceres::SILENT;
+    ceres::Solve(solver_options, &problem, &solved.summary);
+    solved.q = q;
+    solved.s = s;
+    solved.d = d;
+    solved.e = e;
+    return solved;
+  };
+  Solved best = solve_from(false);
+  if (static_only) {
+    Solved other = solve_from(true);
+    if (other.summary.IsSolutionUsable() && other.summary.final_cost < best.summary.final_cost)
+      best = std::move(other);
   }
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  solver_options.max_num_iterations = options.max_iterations;
-  // The priors are what pins the directions the markers cannot see (a joint centre no motion turns about):
-  // their pull is weak, so the solve must not stop on a small relative decrease of the whole cost.
-  solver_options.function_tolerance = 1e-12;
-  solver_options.parameter_tolerance = 1e-12;
-  solver_options.num_threads = 1;  // Deterministic.
-  solver_options.logging_type = ceres::SILENT;
-  ceres::Solver::Summary ceres_summary;
-  ceres::Solve(solver_options, &problem, &ceres_summary);
+  std::vector<Eigen::VectorXd>& q = best.q;
+  std::vector<double>& s = best.s;
+  std::vector<double>& d = best.d;
+  std::vector<Eigen::Vector3d>& e = best.e;
+  const ceres::Solver::Summary& ceres_summary = best.summary;
   summary.ceres_iterations = static_cast<int>(ceres_summary.iterations.size());
 
   // The calibrated model.

@@ -25,7 +25,9 @@
 // joint centres) and the marker offsets.
 //
 // Start: s0 = the static markers' vertical extent over the template's at rest; the poses of the sampled frames
-// by inverse kinematics of the s0-scaled template (ik/inverse_kinematics.h).
+// by inverse kinematics (ik/inverse_kinematics.h) of each whole take, warm-started frame to frame, with the
+// s0-scaled template, or, with a range of motion, with the subject the static trial alone gives (whose
+// parameters also start the joint solve).
 #pragma once
 
 #include <string>
