@@ -30,7 +30,12 @@ png_size() { [[ $(head -c 4 "$1" | tail -c 3) == PNG ]] &&
   { echo "FAIL: reprojection_histograms.png"; status=1; }
 grep -q '"figures":\["camera_layout.png","reprojection_histograms.png"\]' <<<"$report" ||
   { echo "FAIL: report.json does not list the figures"; status=1; }
-"$mocap" calibrate --wand "$dir/capture/calibration/wand" --out "$dir/x" >/dev/null 2>&1
+# Without --image-size and --intrinsics the sizes come from take.json; a take.json without them is a usage error.
+mkdir -p "$dir/nosize" && cp "$dir/capture/calibration/wand/obs.csv" "$dir/nosize/"
+awk '/"image_size_px"/ { skip = 1 } !skip { print } skip && /^  }/ { skip = 0 }' \
+  "$dir/capture/calibration/wand/take.json" >"$dir/nosize/take.json"
+if grep -q image_size_px "$dir/nosize/take.json"; then echo "FAIL: could not strip the image sizes"; status=1; fi
+"$mocap" calibrate --wand "$dir/nosize" --out "$dir/x" >/dev/null 2>&1
 [[ $? == 2 ]] || { echo "FAIL: missing image size is not a usage error"; status=1; }
 "$mocap" calibrate --wand "$dir/no-such-take" --image-size 1920x1080 --out "$dir/x" >/dev/null 2>&1
 [[ $? == 1 ]] || { echo "FAIL: a missing take is not a runtime error"; status=1; }
