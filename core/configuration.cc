@@ -114,8 +114,12 @@ Eigen::VectorXd Difference(const KinematicModel& model, const Eigen::VectorXd& q
 Eigen::VectorXd Neutral(const KinematicModel& model) {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nq());
   for (int j = 0; j < model.NumJoints(); ++j) {
-    const JointType type = model.joint(j).type;
-    if (HasQuaternion(type)) q[model.ConfigurationOffset(j) + QuaternionStart(type) + 3] = 1;  // w.
+    const Joint& joint = model.joint(j);
+    if (HasQuaternion(joint.type))
+      q[model.ConfigurationOffset(j) + QuaternionStart(joint.type) + 3] = 1;  // w.
+    for (std::size_t i = 0; i < joint.coordinates.size(); ++i) {
+      q[model.ConfigurationOffset(j) + static_cast<int>(i)] = joint.coordinates[i].default_value;
+    }
   }
   return q;
 }
@@ -142,6 +146,11 @@ void MotionFrameFromConfiguration(const KinematicModel& model, const Eigen::Vect
         LocalRotationFromConfiguration(model.joint(j), q.data() + model.ConfigurationOffset(j));
   }
   const Joint& root = model.joint(0);
+  if (root.type == JointType::kCoordinate) {
+    motion->RootPositionInWorld(frame) =
+        ParentFromJoint<double>(root, root.offset_in_parent, q.data()).translation;
+    return;
+  }
   motion->RootPositionInWorld(frame) =
       root.type == JointType::kFree ? Eigen::Vector3d(q.head<3>()) : root.offset_in_parent;
 }
@@ -180,6 +189,10 @@ ConfigurationFromMotion ConfigurationFromMotionFrame(const KinematicModel& model
       }
       case JointType::kFixed:
         break;
+      case JointType::kCoordinate:
+        MOCAP_CHECK(false, "joint '" << joint.name
+                                     << "': a coordinate joint's coordinates cannot be projected "
+                                        "from a motion frame");
     }
     out.residual_angle_rad[j] = AngleBetween(LocalRotationFromConfiguration(joint, qj), rotation);
   }

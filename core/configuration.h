@@ -9,18 +9,18 @@
 //   kHinge      the angle's increment (1)
 //   kUniversal  the two angles' increments (2)
 //   kFixed      none
+//   kCoordinate the coordinates' increments (N)
 // Integrate(q, v) = q ⊕ v per joint, with exp from core/rotation_vector.h:
 //   free       position + linear, quaternion * exp(angular): R^3 x SO(3), not SE(3), so the position moves
 //              in the world whatever the root's rotation
 //   ball       quaternion * exp(angular): a right (local) perturbation, as Pinocchio's SO(3)
-//   hinge, universal  angles + increments: angles are coordinates in R, never wrapped
+//   hinge, universal, coordinate  coordinates + increments: coordinates in R, never wrapped
 // Difference(q0, q1) = q1 ⊖ q0 is its inverse: Integrate(q0, Difference(q0, q1)) is q1 (as rotations: a
 // quaternion and its negative are the same rotation), and Difference(q0, Integrate(q0, v)) is v while every
 // rotation in v is shorter than pi (Difference takes the shorter way round).
 //
-// A coordinate-driven joint (ordered rotations and translations, each a function of a coordinate) adds a case
-// to ParentFromJoint (kinematic_model.h) and is a hinge here: its coordinates are in R, its tangent their
-// increments.
+// A coordinate joint's size is its own (its number of coordinates), so the per-joint forms over a JointType
+// throw std::invalid_argument for it; the forms over a Joint serve every type.
 //
 // In Ceres: the manifolds named in kinematic_model.h parametrise the same set of configurations but with
 // their own tangent: ceres::EigenQuaternionManifold's Plus(x, d) is exp(2 d) * x (a left, parent-frame
@@ -33,6 +33,7 @@
 // throw std::invalid_argument.
 #pragma once
 
+#include <stdexcept>
 #include <vector>
 
 #include <Eigen/Core>
@@ -72,6 +73,8 @@ void IntegrateJoint(JointType type, const T* q, const T* v, T* q_plus_v) {
       return;
     case JointType::kFixed:
       return;
+    case JointType::kCoordinate:
+      throw std::invalid_argument("IntegrateJoint: a coordinate joint needs the Joint, not its type");
   }
 }
 
@@ -98,7 +101,22 @@ void DifferenceJoint(JointType type, const T* q0, const T* q1, T* v) {
       return;
     case JointType::kFixed:
       return;
+    case JointType::kCoordinate:
+      throw std::invalid_argument("DifferenceJoint: a coordinate joint needs the Joint, not its type");
   }
+}
+
+// The same for a joint of any type (a coordinate joint's blocks hold ConfigurationSize(joint) numbers).
+template <typename T>
+void IntegrateJoint(const Joint& joint, const T* q, const T* v, T* q_plus_v) {
+  if (joint.type != JointType::kCoordinate) return IntegrateJoint(joint.type, q, v, q_plus_v);
+  for (std::size_t i = 0; i < joint.coordinates.size(); ++i) q_plus_v[i] = q[i] + v[i];
+}
+
+template <typename T>
+void DifferenceJoint(const Joint& joint, const T* q0, const T* q1, T* v) {
+  if (joint.type != JointType::kCoordinate) return DifferenceJoint(joint.type, q0, q1, v);
+  for (std::size_t i = 0; i < joint.coordinates.size(); ++i) v[i] = q1[i] - q0[i];
 }
 
 // The whole model's q ⊕ v and q1 ⊖ q0 on raw arrays (nq and nv numbers); q_plus_v may be q.
@@ -106,7 +124,7 @@ template <typename T>
 void Integrate(const KinematicModel& model, const T* q, const T* v, T* q_plus_v) {
   for (int j = 0; j < model.NumJoints(); ++j) {
     const int iq = model.ConfigurationOffset(j);
-    IntegrateJoint(model.joint(j).type, q + iq, v + model.TangentOffset(j), q_plus_v + iq);
+    IntegrateJoint(model.joint(j), q + iq, v + model.TangentOffset(j), q_plus_v + iq);
   }
 }
 
@@ -114,7 +132,7 @@ template <typename T>
 void Difference(const KinematicModel& model, const T* q0, const T* q1, T* v) {
   for (int j = 0; j < model.NumJoints(); ++j) {
     const int iq = model.ConfigurationOffset(j);
-    DifferenceJoint(model.joint(j).type, q0 + iq, q1 + iq, v + model.TangentOffset(j));
+    DifferenceJoint(model.joint(j), q0 + iq, q1 + iq, v + model.TangentOffset(j));
   }
 }
 
@@ -122,8 +140,9 @@ void Difference(const KinematicModel& model, const T* q0, const T* q1, T* v) {
 Eigen::VectorXd Integrate(const KinematicModel& model, const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 Eigen::VectorXd Difference(const KinematicModel& model, const Eigen::VectorXd& q0, const Eigen::VectorXd& q1);
 
-// The rest pose: a free root at the world origin, every quaternion the identity (0, 0, 0, 1), every angle 0.
-// It is the pose of a Motion frame at rest (Motion's constructor), so both give the same forward kinematics.
+// The rest pose: a free root at the world origin, every quaternion the identity (0, 0, 0, 1), every angle 0,
+// and every coordinate of a coordinate joint at its default value. Without coordinate joints it is the pose
+// of a Motion frame at rest (Motion's constructor), so both give the same forward kinematics.
 Eigen::VectorXd Neutral(const KinematicModel& model);
 
 // Divides every quaternion of q by its norm (solvers and files drift off the unit sphere); other entries are
@@ -133,8 +152,10 @@ void Normalize(const KinematicModel& model, Eigen::VectorXd* q);
 
 // Writes the pose q into frame `frame` of motion (whose joints must be the model's, in order: checked): every
 // joint's local rotation (LocalRotationFromConfiguration, a fixed joint's the identity) and the root position
-// (a free root's from q; a fixed-base root's is its offset_in_parent, see kinematic_model.h). Forward
-// kinematics of the motion frame then equals forward kinematics of q.
+// (a free root's from q; a coordinate root's from its transform; a fixed-base root's is its
+// offset_in_parent, see kinematic_model.h). Forward kinematics of the motion frame then equals forward
+// kinematics of q, except for the q-dependent translations of non-root coordinate joints, which a Motion
+// frame cannot hold (their segments sit at offset_in_parent).
 void MotionFrameFromConfiguration(const KinematicModel& model, const Eigen::VectorXd& q, int frame,
                                   Motion* motion);
 
@@ -143,7 +164,9 @@ struct ConfigurationFromMotion {
   Eigen::VectorXd q;  // Size nq; quaternions normalised, angles in [-pi, pi] (std::remainder).
   // Per joint, the angle (radians, in [0, pi]) of the rotation from the projected local rotation to the
   // motion's: 0 for free and ball joints (they take any rotation); for a hinge or universal joint the part of
-  // the rotation about other axes, which q cannot hold; for a fixed joint the whole rotation's angle.
+  // the rotation about other axes, which q cannot hold; for a fixed joint the whole rotation's angle. A model
+  // with coordinate joints is not projected: std::invalid_argument naming the joint (the nearest coordinates
+  // are an inverse-kinematics problem).
   std::vector<double> residual_angle_rad;
   // Distance (metres) of the motion's root position from a fixed-base root's offset_in_parent; 0 for a free
   // root.

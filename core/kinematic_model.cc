@@ -19,13 +19,15 @@ const char* JointTypeName(JointType type) {
       return "universal";
     case JointType::kFixed:
       return "fixed";
+    case JointType::kCoordinate:
+      return "coordinate";
   }
   return "?";
 }
 
 std::optional<JointType> JointTypeFromName(const std::string& name) {
-  for (JointType t :
-       {JointType::kFree, JointType::kBall, JointType::kHinge, JointType::kUniversal, JointType::kFixed}) {
+  for (JointType t : {JointType::kFree, JointType::kBall, JointType::kHinge, JointType::kUniversal,
+                      JointType::kFixed, JointType::kCoordinate}) {
     if (name == JointTypeName(t)) return t;
   }
   return std::nullopt;
@@ -37,12 +39,56 @@ int NumAxes(JointType type) { return type == JointType::kHinge ? 1 : type == Joi
 
 int NumLimitedAngles(JointType type) { return type == JointType::kBall ? 3 : NumAxes(type); }
 
+void CheckCoordinateJoint(const std::string& model_name, const Joint& j,
+                          std::set<std::string>* coordinate_names) {
+  const std::string where = "model '" + model_name + "': joint '" + j.name + "'";
+  if (j.type != JointType::kCoordinate) {
+    MOCAP_CHECK(j.coordinates.empty() && j.transform.empty(),
+                where << " of type " << JointTypeName(j.type) << " has coordinates or a spatial transform");
+    return;
+  }
+  MOCAP_CHECK(j.transform.size() == 6, where << " needs 6 transform axes, has " << j.transform.size());
+  for (const Coordinate& c : j.coordinates) {
+    MOCAP_CHECK(!c.name.empty(), where << " has a coordinate without a name");
+    MOCAP_CHECK(coordinate_names->insert(c.name).second,
+                where << ": coordinate name '" << c.name << "' used twice");
+    MOCAP_CHECK(
+        std::isfinite(c.default_value) && std::isfinite(c.range.first) && std::isfinite(c.range.second) &&
+            c.range.first <= c.range.second,
+        where << ": coordinate '" << c.name << "' needs a finite default and range with lower <= upper");
+  }
+  for (std::size_t k = 0; k < j.transform.size(); ++k) {
+    const TransformAxis& t = j.transform[k];
+    MOCAP_CHECK(t.axis.allFinite() && std::abs(t.axis.norm() - 1) < 1e-9,
+                where << ": transform axis " << k << " must be a unit vector");
+    const int c = t.function.coordinate();
+    MOCAP_CHECK(
+        t.function.type() == CoordinateFunctionType::kConstant ||
+            (c >= 0 && c < static_cast<int>(j.coordinates.size())),
+        where << ": transform axis " << k << " uses coordinate " << c << " of " << j.coordinates.size());
+  }
+  MOCAP_CHECK(j.segment_from_child_frame.translation.allFinite() &&
+                  j.segment_from_child_frame.rotation.coeffs().allFinite() &&
+                  std::abs(j.segment_from_child_frame.rotation.norm() - 1) < 1e-9,
+              where << " needs a finite child frame with a unit rotation");
+}
+
 }  // namespace
+
+int ConfigurationSize(const Joint& joint) {
+  return joint.type == JointType::kCoordinate ? static_cast<int>(joint.coordinates.size())
+                                              : ConfigurationSize(joint.type);
+}
+
+int TangentSize(const Joint& joint) {
+  return joint.type == JointType::kCoordinate ? static_cast<int>(joint.coordinates.size())
+                                              : TangentSize(joint.type);
+}
 
 KinematicModel::KinematicModel(std::string name, std::vector<Joint> joints, std::vector<Marker> markers)
     : name_(std::move(name)), joints_(std::move(joints)), markers_(std::move(markers)) {
   MOCAP_CHECK(!joints_.empty(), "model '" << name_ << "': no joints");
-  std::set<std::string> names;
+  std::set<std::string> names, coordinate_names;
   children_.assign(joints_.size(), {});
   for (int i = 0; i < NumJoints(); ++i) {
     const Joint& j = joints_[i];
@@ -81,10 +127,11 @@ KinematicModel::KinematicModel(std::string name, std::vector<Joint> joints, std:
                       std::isfinite(j.capsule->radius_m) && j.capsule->radius_m >= 0,
                   "model '" << name_ << "': joint '" << j.name << "' has an invalid capsule");
     }
+    CheckCoordinateJoint(name_, j, &coordinate_names);
     q_offsets_.push_back(nq_);
     v_offsets_.push_back(nv_);
-    nq_ += ConfigurationSize(j.type);
-    nv_ += TangentSize(j.type);
+    nq_ += ConfigurationSize(j);
+    nv_ += TangentSize(j);
   }
   std::set<std::string> marker_names;
   for (const Marker& m : markers_) {
@@ -126,7 +173,40 @@ std::vector<std::string> KinematicModel::MarkerNames() const {
 }
 
 KinematicModel KinematicModel::WithMarkers(std::vector<Marker> markers) const {
-  return KinematicModel(name_, joints_, std::move(markers));
+  KinematicModel model(name_, joints_, std::move(markers));
+  model.coordinate_tasks_ = coordinate_tasks_;
+  return model;
+}
+
+std::optional<KinematicModel::CoordinateRef> KinematicModel::FindCoordinate(const std::string& name) const {
+  for (int j = 0; j < NumJoints(); ++j) {
+    const std::vector<Coordinate>& coordinates = joints_[j].coordinates;
+    for (int i = 0; i < static_cast<int>(coordinates.size()); ++i) {
+      if (coordinates[i].name == name) return CoordinateRef{j, i, q_offsets_[j] + i};
+    }
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> KinematicModel::CoordinateNames() const {
+  std::vector<std::string> names;
+  for (const Joint& j : joints_) {
+    for (const Coordinate& c : j.coordinates) names.push_back(c.name);
+  }
+  return names;
+}
+
+KinematicModel KinematicModel::WithCoordinateTasks(std::vector<CoordinateTask> tasks) const {
+  for (const CoordinateTask& task : tasks) {
+    MOCAP_CHECK(FindCoordinate(task.coordinate).has_value(),
+                "model '" << name_ << "': coordinate task names coordinate '" << task.coordinate
+                          << "', which the model lacks");
+    MOCAP_CHECK(std::isfinite(task.weight) && task.weight >= 0 && std::isfinite(task.value),
+                "model '" << name_ << "': coordinate task '" << task.coordinate << "' has invalid numbers");
+  }
+  KinematicModel model = *this;
+  model.coordinate_tasks_ = std::move(tasks);
+  return model;
 }
 
 }  // namespace mocap

@@ -9,6 +9,125 @@
 
 namespace mocap {
 
+namespace {
+
+CoordinateFunction FunctionFromJson(const JsonCursor& f, const std::vector<Coordinate>& coordinates) {
+  const std::string type = f["type"].String();
+  if (type == "constant") return CoordinateFunction::Constant(f["value"].Double());
+  if (type != "linear" && type != "spline") f["type"].Fail("expected constant, linear or spline");
+  const std::string name = f["coordinate"].String();
+  int coordinate = -1;
+  for (std::size_t i = 0; i < coordinates.size(); ++i) {
+    if (coordinates[i].name == name) coordinate = static_cast<int>(i);
+  }
+  if (coordinate < 0) f["coordinate"].Fail("'" + name + "' is not a coordinate of this joint");
+  if (type == "linear")
+    return CoordinateFunction::Linear(coordinate, f["slope"].Double(), f["intercept"].Double());
+  const std::string end = f.StringOr("end", "simm");
+  if (end != "simm" && end != "natural") f["end"].Fail("expected simm or natural");
+  const Eigen::VectorXd x = f["x"].Vector(), y = f["y"].Vector();
+  try {
+    return CoordinateFunction::Spline(
+        coordinate, std::vector<double>(x.begin(), x.end()), std::vector<double>(y.begin(), y.end()),
+        end == "simm" ? SplineEndCondition::kSimm : SplineEndCondition::kNatural);
+  } catch (const std::invalid_argument& e) {
+    f.Fail(e.what());
+  }
+}
+
+void ReadCoordinateJoint(const JsonCursor& j, Joint* joint) {
+  const JsonCursor cs = j["coordinates"];
+  for (std::size_t i = 0; i < cs.Size(); ++i) {
+    const JsonCursor c = cs[i];
+    Coordinate coordinate;
+    coordinate.name = c["name"].String();
+    const std::string kind = c["kind"].String();
+    if (kind != "rotational" && kind != "translational")
+      c["kind"].Fail("expected rotational or translational");
+    coordinate.kind = kind == "rotational" ? CoordinateKind::kRotational : CoordinateKind::kTranslational;
+    coordinate.default_value = c.DoubleOr("default", 0);
+    const Eigen::VectorXd range = c["range"].Vector(2);
+    coordinate.range = {range[0], range[1]};
+    coordinate.clamped = c.Has("clamped") && c["clamped"].Bool();
+    coordinate.locked = c.Has("locked") && c["locked"].Bool();
+    joint->coordinates.push_back(coordinate);
+  }
+  const JsonCursor ts = j["transform"];
+  if (ts.Size() != 6) ts.Fail("expected 6 transform axes (3 rotations, then 3 translations)");
+  for (std::size_t k = 0; k < 6; ++k) {
+    const Eigen::Vector3d axis = ts[k]["axis"].Vector3();
+    if (!(axis.norm() > 1e-9)) ts[k]["axis"].Fail("axis must not be zero");
+    // A unit axis is kept as written, so that writing and reading again gives the same file.
+    joint->transform.push_back({std::abs(axis.norm() - 1) < 1e-12 ? axis : axis.normalized(),
+                                FunctionFromJson(ts[k]["function"], joint->coordinates)});
+  }
+  if (j.Has("child_frame")) {
+    const JsonCursor c = j["child_frame"];
+    joint->segment_from_child_frame.translation = c["offset_m"].Vector3();
+    const Eigen::Vector4d q = c["rotation_wxyz"].Vector(4);
+    if (std::abs(q.norm() - 1) > 1e-6) c["rotation_wxyz"].Fail("expected a unit quaternion");
+    joint->segment_from_child_frame.rotation = FromWxyz(std::abs(q.norm() - 1) < 1e-12 ? q : q.normalized());
+  }
+}
+
+nlohmann::json FunctionToJson(const CoordinateFunction& f, const Joint& joint) {
+  nlohmann::json j = {{"type", CoordinateFunctionTypeName(f.type())}};
+  switch (f.type()) {
+    case CoordinateFunctionType::kConstant:
+      j["value"] = f.value();
+      break;
+    case CoordinateFunctionType::kLinear:
+      j["coordinate"] = joint.coordinates[f.coordinate()].name;
+      j["slope"] = f.slope();
+      j["intercept"] = f.intercept();
+      break;
+    case CoordinateFunctionType::kSpline:
+      j["coordinate"] = joint.coordinates[f.coordinate()].name;
+      j["end"] = SplineEndConditionName(f.end_condition());
+      j["x"] = f.x();
+      j["y"] = f.y();
+      break;
+  }
+  return j;
+}
+
+void WriteCoordinateJoint(const Joint& joint, nlohmann::json* j) {
+  nlohmann::json coordinates = nlohmann::json::array();
+  for (const Coordinate& c : joint.coordinates) {
+    coordinates.push_back({{"name", c.name},
+                           {"kind", c.kind == CoordinateKind::kRotational ? "rotational" : "translational"},
+                           {"default", c.default_value},
+                           {"range", {c.range.first, c.range.second}},
+                           {"clamped", c.clamped},
+                           {"locked", c.locked}});
+  }
+  (*j)["coordinates"] = coordinates;
+  nlohmann::json transform = nlohmann::json::array();
+  for (const TransformAxis& t : joint.transform) {
+    transform.push_back({{"axis", ToJson(t.axis)}, {"function", FunctionToJson(t.function, joint)}});
+  }
+  (*j)["transform"] = transform;
+  const Rigid3d& c = joint.segment_from_child_frame;
+  if (!c.rotation.isApprox(Eigen::Quaterniond::Identity(), 0) || !c.translation.isZero(0)) {
+    const Eigen::Vector4d q = ToWxyz(c.rotation);
+    (*j)["child_frame"] = {{"offset_m", ToJson(c.translation)}, {"rotation_wxyz", {q[0], q[1], q[2], q[3]}}};
+  }
+}
+
+const char* TargetName(CoordinateTask::Target target) {
+  switch (target) {
+    case CoordinateTask::Target::kDefaultValue:
+      return "default_value";
+    case CoordinateTask::Target::kManualValue:
+      return "manual_value";
+    case CoordinateTask::Target::kFromFile:
+      break;
+  }
+  return "from_file";
+}
+
+}  // namespace
+
 // Reads what the file says and resolves names to indices; KinematicModel's constructor validates the rest
 // (unique names, a single root listed first, axes and limits sized for each type, non-negative sizes), and
 // its message, naming the joint or marker, is wrapped once with the file and "joints" or "markers".
@@ -31,7 +150,7 @@ KinematicModel ModelFromJson(const nlohmann::json& json, const std::string& sour
       joint.parent = it->second;
     }
     const auto type = JointTypeFromName(j["type"].String());
-    if (!type) j["type"].Fail("expected free, ball, hinge, universal or fixed");
+    if (!type) j["type"].Fail("expected free, ball, hinge, universal, fixed or coordinate");
     joint.type = *type;
     joint.offset_in_parent = j["offset_m"].Vector3();
     if (j.Has("rest_rotation_wxyz")) {
@@ -57,6 +176,7 @@ KinematicModel ModelFromJson(const nlohmann::json& json, const std::string& sour
         joint.limits_rad.emplace_back(DegToRad(l[0]), DegToRad(l[1]));
       }
     }
+    if (joint.type == JointType::kCoordinate) ReadCoordinateJoint(j, &joint);
     if (j.Has("capsule")) {
       const JsonCursor c = j["capsule"];
       joint.capsule = Capsule{c["from_m"].Vector3(), c["to_m"].Vector3(), c["radius_m"].Double()};
@@ -67,6 +187,26 @@ KinematicModel ModelFromJson(const nlohmann::json& json, const std::string& sour
   }
   KinematicModel model = WithInputContext(
       source_name, "joints", [&] { return KinematicModel(root.StringOr("name", ""), std::move(joints)); });
+  if (root.Has("coordinate_tasks")) {
+    std::vector<CoordinateTask> tasks;
+    const JsonCursor ts = root["coordinate_tasks"];
+    for (std::size_t i = 0; i < ts.Size(); ++i) {
+      CoordinateTask task;
+      task.coordinate = ts[i]["coordinate"].String();
+      task.weight = ts[i].DoubleOr("weight", 1);
+      const std::string target = ts[i].StringOr("target", "default_value");
+      bool known = false;
+      for (auto t : {CoordinateTask::Target::kDefaultValue, CoordinateTask::Target::kManualValue,
+                     CoordinateTask::Target::kFromFile}) {
+        if (target == TargetName(t)) task.target = t, known = true;
+      }
+      if (!known) ts[i]["target"].Fail("expected default_value, manual_value or from_file");
+      task.value = ts[i].DoubleOr("value", 0);
+      tasks.push_back(task);
+    }
+    model =
+        WithInputContext(source_name, "coordinate_tasks", [&] { return model.WithCoordinateTasks(tasks); });
+  }
   if (!root.Has("markers")) return model;
   std::vector<Marker> markers;
   const JsonCursor ms = root["markers"];
@@ -108,6 +248,7 @@ nlohmann::json ModelToJson(const KinematicModel& model) {
       j["limits_deg"] = nlohmann::json::array();
       for (const auto& [lo, hi] : joint.limits_rad) j["limits_deg"].push_back({RadToDeg(lo), RadToDeg(hi)});
     }
+    if (joint.type == JointType::kCoordinate) WriteCoordinateJoint(joint, &j);
     if (joint.capsule) {
       j["capsule"] = {{"from_m", ToJson(joint.capsule->from_in_segment)},
                       {"to_m", ToJson(joint.capsule->to_in_segment)},
@@ -123,8 +264,19 @@ nlohmann::json ModelToJson(const KinematicModel& model) {
                        {"weight", m.weight},
                        {"diameter_m", m.diameter_m}});
   }
-  return {{"format", "mocap-model/1"}, {"name", model.Name()}, {"units", "m"}, {"up_axis", "y"},
-          {"joints", joints},          {"markers", markers}};
+  nlohmann::json out = {{"format", "mocap-model/1"}, {"name", model.Name()}, {"units", "m"}, {"up_axis", "y"},
+                        {"joints", joints},          {"markers", markers}};
+  if (!model.coordinate_tasks().empty()) {
+    nlohmann::json tasks = nlohmann::json::array();
+    for (const CoordinateTask& t : model.coordinate_tasks()) {
+      tasks.push_back({{"coordinate", t.coordinate},
+                       {"weight", t.weight},
+                       {"target", TargetName(t.target)},
+                       {"value", t.value}});
+    }
+    out["coordinate_tasks"] = tasks;
+  }
+  return out;
 }
 
 void WriteModelJson(const std::string& path, const KinematicModel& model) {

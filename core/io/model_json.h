@@ -4,7 +4,7 @@
 //   "format": "mocap-model/1", "name": "fullbody", "units": "m", "up_axis": "y",
 //   "joints": [                                parents before children; the first is the root
 //     {"name": "pelvis", "parent": null,
-//      "type": "free",                         free | ball | hinge | universal | fixed
+//      "type": "free",                         free | ball | hinge | universal | fixed | coordinate
 //      "offset_m": [0, 0, 0],                  joint origin in the parent's frame at rest
 //      "rest_rotation_wxyz": [1, 0, 0, 0],    optional: parent_from_joint rotation at rest (default identity)
 //      "axes": [[1, 0, 0]],                    hinge: one axis, universal: two; in the joint frame
@@ -14,6 +14,20 @@
 //   "markers": [{"name": "LASI", "segment": "pelvis", "offset_m": [..], "weight": 1, "diameter_m": 0.014},
 //               ...]
 // }
+// A coordinate-driven joint (kinematic_model.h) has "type": "coordinate", no "axes" or "limits_deg", and
+//      "coordinates": [{"name": "knee_angle_r", "kind": "rotational",     rotational (radians) | translational (m)
+//                       "default": 0, "range": [-2.0944, 0.1745],         in the coordinate's unit
+//                       "clamped": false, "locked": false}, ...],          optional, default false
+//      "transform": [six {"axis": [0, 0, 1], "function": F}: rotation1..3 then translation1..3],
+//      "child_frame": {"offset_m": [..], "rotation_wxyz": [..]}           optional: segment_from_child_frame
+//   where F is {"type": "constant", "value": v} | {"type": "linear", "coordinate": "knee_angle_r",
+//   "slope": 1, "intercept": 0} | {"type": "spline", "coordinate": "knee_angle_r", "end": "simm" | "natural",
+//   "x": [..], "y": [..]} (spline x in the coordinate's unit, y in radians or metres as the axis).
+// An optional top-level "coordinate_tasks": [{"coordinate": "subtalar_angle_r", "weight": 1000,
+// "target": "default_value" | "manual_value" | "from_file", "value": 0}] carries IK coordinate tasks (value
+// in the coordinate's unit, used by manual_value). Files without these keys (the first mocap-model/1 files)
+// read as before.
+//
 // "parent" and "segment" name joints. weight (default 1) and diameter_m (default 0.014) are optional. Axes
 // need not be unit length (they are normalised); a rest rotation must be unit length within 1e-6.
 //

@@ -77,6 +77,9 @@ inline Eigen::VectorXd RandomConfiguration(const KinematicModel& model, std::mt1
       case JointType::kHinge:
         qj[0] = angle(rng);
         break;
+      case JointType::kCoordinate:
+        for (std::size_t i = 0; i < model.joint(j).coordinates.size(); ++i) qj[i] = angle(rng);
+        break;
       case JointType::kFixed:
         break;
     }
