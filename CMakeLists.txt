@@ -71,7 +71,8 @@ function(mocap_library name)
   endif()
 endfunction()
 
-mocap_library(mocap_core DIRS core core/io PUBLIC_DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
+mocap_library(mocap_core DIRS core core/io PUBLIC_DEPS Eigen3::Eigen nlohmann_json::nlohmann_json
+              PRIVATE_DEPS tinyxml2::tinyxml2)
 target_compile_definitions(mocap_core PUBLIC MOCAP_VERSION="${PROJECT_VERSION}")
 # The source tree's absolute path goes into one object only: the last place core/data_dir.cc looks for data/.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/core/data_dir.cc PROPERTIES
