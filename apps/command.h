@@ -36,5 +36,6 @@ Command ExportCalibCommand();
 Command ImportKeypointsCommand();
 Command ReconstructCommand();
 Command DetectCommand();
+Command ImportModelCommand();
 
 }  // namespace mocap::apps

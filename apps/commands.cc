@@ -7,7 +7,7 @@ const std::vector<Command>& Commands() {
       InfoCommand(),        ConvertCommand(),     SimulateCommand(),        CalibrateCommand(),
       CompareCommand(),     SelfsimCommand(),     BenchCommand(),           DemoCommand(),
       ImportCalibCommand(), ExportCalibCommand(), ImportKeypointsCommand(), ReconstructCommand(),
-      DetectCommand(),
+      DetectCommand(),      ImportModelCommand(),
   };
   return commands;
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <string_view>
 
@@ -123,6 +124,30 @@ struct OsimJoint {
 
 constexpr const char* kGround = "ground";
 
+// Markers of a MarkerSet: on the body named by socket_parent_frame's last path element (OpenSim 4) or by
+// <body> (OpenSim 3 marker-set files), at location.
+std::vector<Marker> ReadMarkers(
+    const OsimReader& r, const std::vector<const XMLElement*>& elements,
+    const std::function<std::optional<int>(const std::string&)>& segment_of_body) {
+  std::vector<Marker> markers;
+  for (const XMLElement* m : elements) {
+    const std::string name = m->Attribute("name") ? m->Attribute("name") : "";
+    const std::string place = "MarkerSet/" + name;
+    const XMLElement* frame = m->FirstChildElement("socket_parent_frame");
+    if (!frame) frame = r.Child(m, "body", place);
+    const std::string body = LastPathElement(r.Text(frame));
+    const std::optional<int> segment = segment_of_body(body);
+    if (!segment)
+      r.Fail(m, place, "<" + std::string(frame->Name()) + "> names no body of the model: '" + body + "'");
+    Marker marker;
+    marker.name = name;
+    marker.segment = *segment;
+    marker.offset_in_segment = r.Vector3(r.Child(m, "location", place), place);
+    markers.push_back(marker);
+  }
+  return markers;
+}
+
 class ModelImporter {
  public:
   ModelImporter(const OsimReader& reader, const XMLElement* model) : r_(reader), model_(model) {}
@@ -172,19 +197,11 @@ class ModelImporter {
         throw Error(r_.source(), "BodySet/" + body, "the body is not connected to Ground by joints");
       }
     }
-    std::vector<Marker> markers;
-    for (const XMLElement* m : SetObjects(model_, "MarkerSet")) {
-      const std::string name = m->Attribute("name") ? m->Attribute("name") : "";
-      const std::string place = "MarkerSet/" + name;
-      const std::string body = LastPathElement(r_.Text(r_.Child(m, "socket_parent_frame", place)));
-      const auto it = segment_of_body.find(body);
-      if (it == segment_of_body.end()) r_.Fail(m, place, "socket_parent_frame names no body: '" + body + "'");
-      Marker marker;
-      marker.name = name;
-      marker.segment = it->second;
-      marker.offset_in_segment = r_.Vector3(r_.Child(m, "location", place), place);
-      markers.push_back(marker);
-    }
+    std::vector<Marker> markers =
+        ReadMarkers(r_, SetObjects(model_, "MarkerSet"), [&](const std::string& body) {
+          const auto it = segment_of_body.find(body);
+          return it == segment_of_body.end() ? std::optional<int>() : std::optional<int>(it->second);
+        });
     const std::string name = model_->Attribute("name") ? model_->Attribute("name") : "";
     return WithInputContext(r_.source(), "Model",
                             [&] { return KinematicModel(name, std::move(core_joints), std::move(markers)); });
@@ -472,6 +489,23 @@ KinematicModel ApplyOsimIkSetupFromString(const KinematicModel& model, const std
   return WithInputContext(source_name, "IKTaskSet", [&] {
     return model.WithMarkers(std::move(markers)).WithCoordinateTasks(std::move(tasks));
   });
+}
+
+KinematicModel ApplyOsimMarkerSetFromString(const KinematicModel& model, const std::string& xml,
+                                            const std::string& source_name) {
+  const OsimReader reader(source_name);
+  tinyxml2::XMLDocument doc;
+  Parse(xml, source_name, &doc);
+  const XMLElement* root = doc.RootElement();
+  const XMLElement* set = root ? root->FirstChildElement("MarkerSet") : nullptr;
+  if (!set) throw Error(source_name, "", "expected an <OpenSimDocument> with a <MarkerSet>");
+  std::vector<Marker> markers = ReadMarkers(reader, Elements(set->FirstChildElement("objects")),
+                                            [&](const std::string& body) { return model.JointIndex(body); });
+  return WithInputContext(source_name, "MarkerSet", [&] { return model.WithMarkers(std::move(markers)); });
+}
+
+KinematicModel ApplyOsimMarkerSet(const KinematicModel& model, const std::string& marker_set_path) {
+  return ApplyOsimMarkerSetFromString(model, ReadFileToString(marker_set_path), marker_set_path);
 }
 
 KinematicModel ApplyOsimIkSetup(const KinematicModel& model, const std::string& setup_path) {

@@ -23,6 +23,9 @@
 // Ground is the world: OpenSim's Y is up, as ours. Bodies' inertial properties, geometry, forces,
 // constraints and muscles are not read.
 //
+// A marker-set file (OpenSimDocument > MarkerSet, as gait2354_Scale_MarkerSet.xml; OpenSim 3's <body> or
+// OpenSim 4's socket_parent_frame) replaces the model's markers: the generic gait2354 has none.
+//
 // An IK setup (InverseKinematicsTool > IKTaskSet) sets marker weights and coordinate tasks:
 // - IKMarkerTask: the named marker's weight, 0 when apply is false. A marker without a task gets weight 0:
 //   OpenSim's IK uses the markers of its task set only.
@@ -42,6 +45,11 @@ namespace mocap {
 KinematicModel ReadOsimModel(const std::string& path);
 // The OpenSim document as text (source_name names it in errors).
 KinematicModel OsimModelFromString(const std::string& xml, const std::string& source_name);
+
+// model with the markers of a marker-set file instead of its own.
+KinematicModel ApplyOsimMarkerSet(const KinematicModel& model, const std::string& marker_set_path);
+KinematicModel ApplyOsimMarkerSetFromString(const KinematicModel& model, const std::string& xml,
+                                            const std::string& source_name);
 
 // model with the IK setup's marker weights and coordinate tasks.
 KinematicModel ApplyOsimIkSetup(const KinematicModel& model, const std::string& setup_path);

@@ -138,6 +138,22 @@ TEST(Osim, IkSetupSetsWeightsAndCoordinateTasks) {
               ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("setup.xml"), HasSubstr("RASI"))));
 }
 
+TEST(Osim, MarkerSetFileReplacesTheMarkers) {
+  const KinematicModel model = OsimModelFromString(SmallModel(), "small.osim");
+  const std::string set = R"(<OpenSimDocument Version="20302"><MarkerSet><objects>
+    <Marker name="LKNE"><body> femur </body><location> 0.01 -0.39 -0.05 </location></Marker>
+  </objects></MarkerSet></OpenSimDocument>)";
+  const KinematicModel with = ApplyOsimMarkerSetFromString(model, set, "markers.xml");
+  ASSERT_EQ(with.NumMarkers(), 1);
+  EXPECT_EQ(with.marker(0).name, "LKNE");
+  EXPECT_EQ(with.marker(0).segment, 1);
+  EXPECT_EQ(with.marker(0).offset_in_segment, Eigen::Vector3d(0.01, -0.39, -0.05));
+  std::string bad = set;
+  bad.replace(bad.find(" femur "), 7, " tibia ");
+  EXPECT_THAT([&] { ApplyOsimMarkerSetFromString(model, bad, "markers.xml"); },
+              ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("markers.xml"), HasSubstr("tibia"))));
+}
+
 // OpenSim's coordinates file: header to "endheader", then time and one column per coordinate (degrees for
 // rotations when inDegrees=yes).
 struct MotTable {
