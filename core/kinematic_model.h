@@ -47,7 +47,9 @@
 // R(a0, f0) R(a1, f1) R(a2, f2) * segment_from_child_frame.rotation^-1. Its nq and nv depend on the joint,
 // not only on its type: use ConfigurationSize(const Joint&). A coordinate root is a base moved by its
 // coordinates (offset_in_parent places P in the world). A Motion frame (root position and local rotations)
-// holds such a joint's rotation but not its q-dependent translation, except at the root.
+// holds such a joint's rotation but not its q-dependent translation, except at the root. (OpenSim's own
+// static pose of its subject01 model puts our import's markers within 1 um of OpenSim's:
+// tests/core/io/osim_test.cc.)
 //
 // Coordinate tasks (OpenSim's IKCoordinateTask: hold a coordinate near a value, with a weight) belong to the
 // model too (coordinate_tasks(), WithCoordinateTasks), so that an importer carries them to the solver.

@@ -33,7 +33,7 @@ class MarkerResiduals {
   static std::vector<int> ConfigurationBlocks(const KinematicModel& model) {
     std::vector<int> blocks;
     for (int j = 0; j < model.NumJoints(); ++j) {
-      if (ConfigurationSize(model.joint(j).type) > 0) blocks.push_back(j);
+      if (ConfigurationSize(model.joint(j)) > 0) blocks.push_back(j);
     }
     return blocks;
   }
@@ -44,7 +44,7 @@ class MarkerResiduals {
     size_t b = 0;
     for (; b < blocks_.size(); ++b) {
       const int joint = blocks_[b];
-      for (int i = 0; i < ConfigurationSize(model_.joint(joint).type); ++i) {
+      for (int i = 0; i < ConfigurationSize(model_.joint(joint)); ++i) {
         q[model_.ConfigurationOffset(joint) + i] = parameters[b][i];
       }
     }
@@ -80,7 +80,7 @@ using FreeJointManifold = ceres::ProductManifold<ceres::EuclideanManifold<3>, ce
 inline std::vector<double*> AddConfigurationBlocks(const KinematicModel& model, double* q, MarkerCost* cost) {
   std::vector<double*> blocks;
   for (int joint : MarkerResiduals::ConfigurationBlocks(model)) {
-    cost->AddParameterBlock(ConfigurationSize(model.joint(joint).type));
+    cost->AddParameterBlock(ConfigurationSize(model.joint(joint)));
     blocks.push_back(q + model.ConfigurationOffset(joint));
   }
   return blocks;

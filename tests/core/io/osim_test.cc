@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 
+#include <ceres/jet.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -269,6 +270,40 @@ TEST(Osim, OpenSimsIkPutsOurModelOnTheWalksMarkers) {
   constexpr double kMaxWeightedRmsM = 0.02;
   EXPECT_LT(std::sqrt(weighted_squared / weight_sum), kMaxWeightedRmsM);
   EXPECT_GT(count, 2000);  // 73 frames x 31 task markers, none missing.
+}
+
+// The IK solver differentiates the imported chain with Jets: at a walking pose, every marker's derivative
+// with respect to every coordinate must match central differences. Step 1e-6 on a chain ~1.5 m long with
+// splines of curvature ~0.1 m/rad^2: truncation ~1e-12, rounding ~1e-10; 1e-8 bounds both.
+TEST(Osim, ImportedChainDifferentiatesWithJets) {
+  MOCAP_TEST_DATA_PATH(osim, "ik/opensim-gait2354/OutputReference/subject01_simbody.osim");
+  MOCAP_TEST_DATA_PATH(mot_path, "ik/opensim-gait2354/OutputReference/subject01_walk1_ik.mot");
+  const KinematicModel model = ReadOsimModel(osim);
+  const MotTable mot = ReadMot(mot_path);
+  const Eigen::VectorXd q = ConfigurationFromMotRow(model, mot, 30);
+  constexpr int kN = 23;
+  ASSERT_EQ(model.nq(), kN);
+  using Jet = ceres::Jet<double, kN>;
+  std::vector<Jet> qj(kN);
+  for (int i = 0; i < kN; ++i) qj[i] = Jet(q[i], i);
+  std::vector<Rigid3<Jet>> poses(model.NumJoints());
+  ForwardKinematics<Jet>(model, qj.data(), poses.data());
+  constexpr double kStep = 1e-6, kTol = 1e-8;
+  double max_difference = 0;
+  for (int i = 0; i < kN; ++i) {
+    Eigen::VectorXd qa = q, qb = q;
+    qa[i] += kStep;
+    qb[i] -= kStep;
+    const auto a = MarkerPositionsInWorld(model, SegmentPosesInWorld(model, qa));
+    const auto b = MarkerPositionsInWorld(model, SegmentPosesInWorld(model, qb));
+    for (int m = 0; m < model.NumMarkers(); ++m) {
+      const Eigen::Matrix<Jet, 3, 1> x = MarkerPositionInWorld<Jet>(model, m, poses.data());
+      for (int k = 0; k < 3; ++k) {
+        max_difference = std::max(max_difference, std::abs(x[k].v[i] - (a[m][k] - b[m][k]) / (2 * kStep)));
+      }
+    }
+  }
+  EXPECT_LT(max_difference, kTol);
 }
 
 // The static pose OpenSim's marker placer solved (subject01_static_output.mot: the coordinates in radians
