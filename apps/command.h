@@ -40,5 +40,6 @@ Command CalibrateSubjectCommand();
 Command IkCommand();
 Command PipelineCommand();
 Command ValidateCommand();
+Command ImportModelCommand();
 
 }  // namespace mocap::apps
