@@ -2,9 +2,12 @@
 // of a labelled marker file (ik/inverse_kinematics.h). Writes OUT/motion.bvh (centimetres), angles.csv +
 // root.csv (the guide's joint-motion contract), model_markers.csv (the model's markers at the solved poses,
 // in the markers-CSV contract) and report.json: per frame the RMS and largest marker error and the worst
-// marker (as OpenSim's IK reports them), the totals, what was left out, the time. coordinates.mot is not
-// written: the core model has no named coordinates yet (an OpenSim model's arrive with its importer).
+// marker (as OpenSim's IK reports them), the totals, what was left out, the time; for a model with named
+// coordinates (an OpenSim model from mocap import-model), coordinates.mot (OpenSim's storage format,
+// degrees and metres). --opensim solves OpenSim's problem: weighted least squares of the markers and the
+// coordinate tasks, no robust loss, no prior, nothing left out.
 // Exit 1 when no frame could be solved.
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -17,6 +20,7 @@
 #include "core/io/json_util.h"
 #include "core/io/markers_csv.h"
 #include "core/io/model_json.h"
+#include "core/io/mot.h"
 #include "core/io/motion_csv.h"
 #include "core/io/summary_json.h"
 #include "ik/inverse_kinematics.h"
@@ -30,10 +34,17 @@ namespace fs = std::filesystem;
 struct IkCommandOptions {
   std::string model, markers, output;
   double rate_hz = 0;
+  bool opensim = false;
   InverseKinematicsOptions options;
 };
 
-int IkRun(const IkCommandOptions& o) {
+int IkRun(IkCommandOptions o) {
+  if (o.opensim) {
+    o.options.rest_prior_sd_rad = 0;
+    o.options.max_marker_jump_m = 0;
+    o.options.solver.robust_scale_m = 0;
+    o.options.solver.outlier_distance_m = 0;
+  }
   try {
     o.options.Check();
   } catch (const std::invalid_argument& e) {
@@ -92,6 +103,25 @@ int IkRun(const IkCommandOptions& o) {
   WriteBvh((out / "motion.bvh").string(), model, ik.motion, {.length_to_m = 0.01});
   WriteMotionCsv((out / "angles.csv").string(), (out / "root.csv").string(), ik.motion);
   WriteMarkersCsv((out / "model_markers.csv").string(), model_markers);
+  const std::vector<std::string> coordinates = model.CoordinateNames();
+  if (!coordinates.empty()) {
+    MotTable mot;
+    mot.name = "Coordinates";
+    mot.in_degrees = true;
+    mot.columns = {"time"};
+    mot.columns.insert(mot.columns.end(), coordinates.begin(), coordinates.end());
+    for (int f = 0; f < markers.NumFrames(); ++f) {
+      std::vector<double> row = {f / markers.FrameRateHz()};
+      for (const std::string& name : coordinates) {
+        const auto ref = model.FindCoordinate(name);
+        const bool rotational =
+            model.joint(ref->joint).coordinates[ref->index].kind == CoordinateKind::kRotational;
+        row.push_back(ik.q[f][ref->q_index] * (rotational ? 180 / M_PI : 1));
+      }
+      mot.rows.push_back(row);
+    }
+    WriteMot((out / "coordinates.mot").string(), mot);
+  }
   WriteJsonFile((out / "report.json").string(), report);
   std::cout << "wrote " << (out / "motion.bvh").string()
             << ", angles.csv, root.csv, model_markers.csv, report.json\n";
@@ -115,6 +145,8 @@ Command IkCommand() {
         app.add_option("--max-jump", o->options.max_marker_jump_m,
                        "A sample this far (metres) off both sides' extrapolations is left out; 0: off")
             ->capture_default_str();
+        app.add_flag("--opensim", o->opensim,
+                     "OpenSim's problem: weighted least squares, no robust loss, prior or jump check");
         return [o]() { return IkRun(*o); };
       }};
 }

@@ -121,21 +121,46 @@ InverseKinematics SolveInverseKinematics(const KinematicModel& model, const Mark
   };
   Eigen::VectorXd smooth_sd(model.nv());  // The smoothness prior's SDs: angular and linear entries.
   for (int j = 0; j < model.NumJoints(); ++j) {
-    const int iv = model.TangentOffset(j), n = TangentSize(model.joint(j).type);
+    const int iv = model.TangentOffset(j), n = TangentSize(model.joint(j));
     for (int k = 0; k < n; ++k) {
-      const bool linear = model.joint(j).type == JointType::kFree && k < 3;
+      const Joint& joint = model.joint(j);
+      const bool linear = (joint.type == JointType::kFree && k < 3) ||
+                          (joint.type == JointType::kCoordinate &&
+                           joint.coordinates[k].kind == CoordinateKind::kTranslational);
       const double sd = linear ? options.smoothness_sd_m : options.smoothness_sd_rad;
       smooth_sd[iv + k] = sd > 0 ? sd : std::numeric_limits<double>::infinity();
     }
   }
   const bool smooth = options.smoothness_sd_rad > 0 || options.smoothness_sd_m > 0;
   PoseSolver::Prior rest{Neutral(model), Eigen::VectorXd::Constant(model.nv(), options.rest_prior_sd_rad)};
-  rest.sd.head(TangentSize(model.joint(0).type)).setConstant(std::numeric_limits<double>::infinity());
+  rest.sd.head(TangentSize(model.joint(0))).setConstant(std::numeric_limits<double>::infinity());
   const bool use_rest = options.rest_prior_sd_rad > 0;
+  // The model's coordinate tasks (OpenSim's IKCoordinateTask): w (q_c - value)^2, a prior of SD sigma / sqrt(w)
+  // in the solver's units.
+  PoseSolver::Prior tasks{Neutral(model),
+                          Eigen::VectorXd::Constant(model.nv(), std::numeric_limits<double>::infinity())};
+  bool use_tasks = false;
+  for (const CoordinateTask& task : model.coordinate_tasks()) {
+    const auto ref = model.FindCoordinate(task.coordinate);
+    if (!ref || !(task.weight > 0)) continue;
+    if (task.target == CoordinateTask::Target::kFromFile) {
+      summary.warnings.push_back("coordinate task " + task.coordinate +
+                                 " reads its target from a file: not applied");
+      continue;
+    }
+    const Coordinate& c = model.joint(ref->joint).coordinates[ref->index];
+    tasks.q[ref->q_index] =
+        task.target == CoordinateTask::Target::kManualValue ? task.value : c.default_value;
+    tasks.sd[model.TangentOffset(ref->joint) + ref->index] =
+        options.solver.prior_sigma_m / std::sqrt(task.weight);
+    use_tasks = true;
+  }
 
   auto solve_chunk = [&](int chunk) {
     PoseSolverOptions init_options = options.solver;
     init_options.max_iterations = options.init_iterations;
+    // From rest the first steps are damped and lower the cost little: only the step size may stop them.
+    init_options.cost_tolerance = 0;
     PoseSolver solver(model, options.solver), init_solver(model, init_options);
     const int first = chunk * options.chunk_frames, last = std::min(num_frames, first + options.chunk_frames);
     std::optional<Eigen::VectorXd> previous;
@@ -153,8 +178,10 @@ InverseKinematics SolveInverseKinematics(const KinematicModel& model, const Mark
       auto from_initial = [&]() -> std::optional<std::pair<Eigen::VectorXd, PoseSolution>> {
         std::optional<Eigen::VectorXd> q = InitialPose(model, targets, &fallback);
         if (!q) return std::nullopt;
-        const PoseSolution s =
-            use_rest ? init_solver.Solve(targets, &*q, {&rest}) : init_solver.Solve(targets, &*q);
+        std::vector<const PoseSolver::Prior*> init_priors;
+        if (use_rest) init_priors.push_back(&rest);
+        if (use_tasks) init_priors.push_back(&tasks);
+        const PoseSolution s = init_solver.Solve(targets, &*q, init_priors);
         return std::pair(*q, s);
       };
       Eigen::VectorXd q;
@@ -165,6 +192,7 @@ InverseKinematics SolveInverseKinematics(const KinematicModel& model, const Mark
         std::vector<const PoseSolver::Prior*> priors;
         if (smooth) priors.push_back(&toward_previous);
         if (use_rest) priors.push_back(&rest);
+        if (use_tasks) priors.push_back(&tasks);
         s = solver.Solve(targets, &q, priors);
         if (s.num_outliers > options.reinitialise_outliers) {
           if (auto again = from_initial(); again && again->second.cost < s.cost) {

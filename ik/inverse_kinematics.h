@@ -18,6 +18,8 @@
 // after (a label swapped for a frame; true motion departs from the line by its acceleration times the frame
 // interval squared, 3.5 mm at 50 m/s^2 and 120 Hz). A marker alone on a joint (a finger) cannot be told
 // from a wrong label by the fit itself.
+// The model's coordinate tasks (OpenSim's IKCoordinateTask: a coordinate held near its default or a given
+// value with a weight) join every frame's cost as w (q_c - value)^2, in the markers' units (m^2).
 // A frame with fewer than three targets is not solved: it keeps the pose before it and is counted.
 #pragma once
 

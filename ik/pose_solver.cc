@@ -35,13 +35,13 @@ void ComputeTwists(const KinematicModel& model, const Eigen::VectorXd& q,
   for (int j = 0; j < model.NumJoints(); ++j) {
     const Joint& joint = model.joint(j);
     twists->origin[j] = world_from_segment[j].translation;
-    const int nv = TangentSize(joint.type), nq = ConfigurationSize(joint.type);
+    const int nv = TangentSize(joint), nq = ConfigurationSize(joint);
     if (nv == 0) continue;
     Jet q_jet[7], delta[kMaxJointTangent], q_plus[7];
     const int iq = model.ConfigurationOffset(j), iv = model.TangentOffset(j);
     for (int k = 0; k < nq; ++k) q_jet[k] = Jet(q[iq + k]);
     for (int k = 0; k < nv; ++k) delta[k] = Jet(0.0, k);
-    IntegrateJoint(joint.type, q_jet, delta, q_plus);
+    IntegrateJoint(joint, q_jet, delta, q_plus);
     const Eigen::Matrix<Jet, 3, 1> offset = joint.offset_in_parent.cast<Jet>();
     const Rigid3<Jet> parent_from_joint = ParentFromJoint<Jet>(joint, offset, q_plus);
     const Eigen::Matrix<Jet, 3, 3> r = parent_from_joint.rotation.toRotationMatrix();
@@ -65,10 +65,20 @@ void ComputeTwists(const KinematicModel& model, const Eigen::VectorXd& q,
   }
 }
 
-// Angles of hinge and universal joints moved into their limits.
+// Angles of hinge and universal joints moved into their limits; a coordinate joint's clamped coordinates
+// into their range and its locked ones back to their default value.
 void ClampToLimits(const KinematicModel& model, Eigen::VectorXd* q) {
   for (int j = 0; j < model.NumJoints(); ++j) {
     const Joint& joint = model.joint(j);
+    if (joint.type == JointType::kCoordinate) {
+      for (std::size_t k = 0; k < joint.coordinates.size(); ++k) {
+        const Coordinate& c = joint.coordinates[k];
+        double& value = (*q)[model.ConfigurationOffset(j) + static_cast<int>(k)];
+        if (c.locked) value = c.default_value;
+        if (c.clamped) value = std::clamp(value, c.range.first, c.range.second);
+      }
+      continue;
+    }
     if (joint.type != JointType::kHinge && joint.type != JointType::kUniversal) continue;
     for (std::size_t k = 0; k < joint.limits_rad.size(); ++k) {
       double& angle = (*q)[model.ConfigurationOffset(j) + static_cast<int>(k)];
@@ -103,7 +113,7 @@ PoseSolver::PoseSolver(const KinematicModel& model, const PoseSolverOptions& opt
     chain_of_marker_.push_back(std::move(chain));
   }
   for (const Joint& joint : model.joints())
-    if (TangentSize(joint.type) > kMaxJointTangent)
+    if (TangentSize(joint) > kMaxJointTangent)
       throw std::invalid_argument("PoseSolver: joint '" + joint.name + "' has too many coordinates");
 }
 
@@ -188,7 +198,7 @@ PoseSolution PoseSolver::SolveOnce(const std::vector<std::optional<Eigen::Vector
       columns.clear();
       for (const int j : chain_of_marker_[i]) {
         const int iv = model.TangentOffset(j);
-        for (int k = 0; k < TangentSize(model.joint(j).type); ++k) {
+        for (int k = 0; k < TangentSize(model.joint(j)); ++k) {
           jacobian.col(columns.size()) =
               twists.angular[iv + k].cross(x - twists.origin[j]) + twists.linear[iv + k];
           columns.push_back(iv + k);

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/forward_kinematics.h"
 #include "core/io/model_json.h"
+#include "core/io/mot.h"
 #include "core/io/trc.h"
 #include "tests/testing/test_data.h"
 
@@ -153,34 +154,6 @@ TEST(Osim, MarkerSetFileReplacesTheMarkers) {
   bad.replace(bad.find(" femur "), 7, " tibia ");
   EXPECT_THAT([&] { ApplyOsimMarkerSetFromString(model, bad, "markers.xml"); },
               ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("markers.xml"), HasSubstr("tibia"))));
-}
-
-// OpenSim's coordinates file: header to "endheader", then time and one column per coordinate (degrees for
-// rotations when inDegrees=yes).
-struct MotTable {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  bool in_degrees = false;
-};
-
-MotTable ReadMot(const std::string& path) {
-  std::ifstream in(path);
-  MotTable t;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind("inDegrees=yes", 0) == 0) t.in_degrees = true;
-    if (line.rfind("endheader", 0) == 0) break;
-  }
-  std::getline(in, line);
-  std::istringstream header(line);
-  for (std::string c; header >> c;) t.columns.push_back(c);
-  while (std::getline(in, line)) {
-    std::istringstream row(line);
-    std::vector<double> v;
-    for (double x; row >> x;) v.push_back(x);
-    if (v.size() == t.columns.size()) t.rows.push_back(v);
-  }
-  return t;
 }
 
 // The model's configuration from one .mot row; columns that name no coordinate are left out.
