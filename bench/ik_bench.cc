@@ -3,7 +3,7 @@
 // started, in fixed chunks) on one and two threads, against a plain reference on one thread: Ceres per
 // frame (the problem built once, targets updated, warm started), one autodiff residual per marker over its
 // chain's joint blocks, Cauchy loss, dense QR. Both must find the same poses; the note gives the largest
-// angle between them.
+// angle between them. Then OpenSim's gait2354 (coordinate joints) on one and two threads.
 #include <cmath>
 #include <random>
 #include <vector>
@@ -158,6 +158,48 @@ std::vector<BenchFigure> RunIkBench(const BenchOptions& options) {
                 fast_s,
                 "fixed chunks of 256 frames, each started from its own initial pose"};
   figures.push_back(t);
+
+  // gait2354 (data/models/gait2354.json, OpenSim's generic model: coordinate joints with spline knees, 23
+  // coordinates, 39 markers): every coordinate swinging smoothly over a third of its range (within +-1 rad),
+  // markers from forward kinematics with 1 mm noise; OpenSim's problem (no robust loss, no prior).
+  const KinematicModel gait = ReadModelJson((DataDir() / "models" / "gait2354.json").string());
+  const int gait_frames = options.quick ? 60 : 1200;
+  MarkerTrajectories gait_markers(gait.MarkerNames(), gait_frames, 120);
+  for (int frame = 0; frame < gait_frames; ++frame) {
+    Eigen::VectorXd q = Neutral(gait);
+    for (const std::string& name : gait.CoordinateNames()) {
+      const auto ref = gait.FindCoordinate(name);
+      const Coordinate& c = gait.joint(ref->joint).coordinates[ref->index];
+      const double lo = std::max(c.range.first, -1.0), hi = std::min(c.range.second, 1.0);
+      if (c.locked || !(hi > lo)) continue;
+      q[ref->q_index] =
+          c.default_value + (hi - lo) / 6 * std::sin(2 * M_PI * (0.7 + 0.05 * ref->q_index) * frame / 120.0);
+    }
+    const std::vector<Eigen::Vector3d> x = MarkerPositionsInWorld(gait, SegmentPosesInWorld(gait, q));
+    for (int i = 0; i < gait.NumMarkers(); ++i) {
+      MarkerSample sample;
+      sample.position_in_world = x[i] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+      gait_markers.Set(frame, i, sample);
+    }
+  }
+  InverseKinematicsOptions gait_one = one, gait_two = two;
+  gait_one.solver.robust_scale_m = gait_two.solver.robust_scale_m = 0;
+  InverseKinematics gait_ik;
+  const double gait_s = BestTimeS([&] { gait_ik = SolveInverseKinematics(gait, gait_markers, gait_one); },
+                                  options.quick ? 1 : 3, 0);
+  const double gait_two_s =
+      BestTimeS([&] { SolveInverseKinematics(gait, gait_markers, gait_two); }, options.quick ? 1 : 3, 0);
+  BenchFigure g{"gait2354, analytic LM (1 thread)",
+                gait_s,
+                double(gait_frames),
+                "frames",
+                "",
+                0,
+                Format("23 coordinates, 39 markers; %.2f iterations per frame; marker RMS %.2f mm",
+                       gait_ik.summary.mean_iterations, gait_ik.summary.rms_m * 1e3)};
+  figures.push_back(g);
+  figures.push_back({"gait2354, analytic LM (2 threads)", gait_two_s, double(gait_frames), "frames",
+                     "the same on 1 thread", gait_s, "fixed chunks of 256 frames"});
   return figures;
 }
 
