@@ -2,7 +2,7 @@
 # ik_test.sh MOCAP DIR: mocap calibrate-subject and mocap ik on a simulated session's true markers (static,
 # a short range of motion, a walk): exit 0, subject.json and the IK outputs written and accounted for in
 # report.json; a static trial in which the subject walks exits 1 naming the markers; a markers.csv without
-# --rate and a file of another kind exit 2.
+# --rate and a file of another kind exit 2; a model whose marker names a segment the chain lacks exits 1 naming it.
 set -u
 mocap=$1 dir=$2
 here=$(dirname "$0")
@@ -42,4 +42,8 @@ awk -v r="$rms" 'BEGIN { exit !(r < 0.002) }' || { echo "FAIL: marker RMS $rms m
   { echo "FAIL: markers.csv without --rate"; status=1; }
 "$here/expect_exit.sh" 2 "not a marker file" "$mocap" ik --model "$dir/subject/subject.json" --markers "$dir/scenario.json" --out "$dir/z" >/dev/null ||
   { echo "FAIL: not a marker file"; status=1; }
+# A marker set naming a segment the chain lacks.
+sed 's/"segment": "pelvis"/"segment": "no_such_segment"/' "$model" >"$dir/bad_model.json"
+"$here/expect_exit.sh" 1 "no_such_segment" "$mocap" ik --model "$dir/bad_model.json" --markers "$takes/walk/truth/markers.c3d" --out "$dir/w" >/dev/null ||
+  { echo "FAIL: a marker on a segment the chain lacks"; status=1; }
 exit $status

@@ -156,5 +156,31 @@ TEST(InverseKinematics, SwappedAndMissingMarkers) {
   EXPECT_EQ(b.summary.num_solved, walk.NumFrames());
 }
 
+// Frames that start from an initial pose (here every frame: chunks of one) without three markers on the
+// root are placed from all their markers instead: counted and reported, and the pose is still found.
+TEST(InverseKinematics, FramesWithoutThreeRootMarkersFallBackAndSaySo) {
+  const KinematicModel model = FullBody();
+  const Motion walk = sim::Walk(model, {}, 120);
+  MarkerTrajectories markers = MarkersOf(model, walk, 0, 5);
+  constexpr int kFirst = 10, kLast = 20;
+  for (int f = kFirst; f <= kLast; ++f)
+    for (int i = 0; i < model.NumMarkers(); ++i)
+      if (model.marker(i).segment == 0 && i % 2 == 0) markers.SetMissing(f, i);  // Two of the four left.
+  InverseKinematicsOptions options;
+  options.chunk_frames = 1;
+  options.rest_prior_sd_rad = 0;
+  const InverseKinematics ik = SolveInverseKinematics(model, markers, options);
+  EXPECT_EQ(ik.summary.num_root_fallbacks, kLast - kFirst + 1);
+  bool warned = false;
+  for (const std::string& w : ik.summary.warnings)
+    warned |= w.find("fewer than three root markers") != std::string::npos;
+  EXPECT_TRUE(warned);
+  for (int f = kFirst; f <= kLast; ++f) {
+    EXPECT_TRUE(ik.frames[f].solved) << f;
+    EXPECT_LT(ik.frames[f].rms_m, 1e-4)
+        << f;  // Exact markers: the fit is exact, the fallback only starts it.
+  }
+}
+
 }  // namespace
 }  // namespace mocap
