@@ -81,6 +81,26 @@ nlohmann::json MarkersJson(const MarkerTrajectories& trajectories) {
   return markers;
 }
 
+// report["cameras"]: per camera the blobs in a point's solve, flagged merged (in a solve or not), rejected
+// (claimed by no point: ghosts, reflections, markers too few cameras saw); report["blobs"]: their totals.
+void AddBlobFigures(const ReconstructionSummary& s, nlohmann::json* report) {
+  nlohmann::json cameras = nlohmann::json::array();
+  long long blobs = 0, rejected = 0;
+  for (const ReconstructionCameraFigures& c : s.cameras) {
+    cameras.push_back({{"name", c.name},
+                       {"blobs", c.blobs},
+                       {"used", c.used},
+                       {"merged", c.merged},
+                       {"rejected", c.rejected}});
+    blobs += c.blobs, rejected += c.rejected;
+  }
+  (*report)["cameras"] = cameras;
+  (*report)["blobs"] = {{"total", blobs},
+                        {"rejected", rejected},
+                        {"merged_left_out", s.num_merged_left_out},
+                        {"merged_used", s.num_merged_used}};
+}
+
 int ReconstructUnlabelled(const ReconstructCommandOptions& o, const CameraRig& rig, const Take& take) {
   // A camera the rig lacks is named with the file that lists it (ReconstructTake can only say "take").
   MapTakeOntoRig(take.cameras, rig, (fs::path(o.obs) / "take.json").string(), MissingRigCameras::kAllow);
@@ -103,23 +123,7 @@ int ReconstructUnlabelled(const ReconstructCommandOptions& o, const CameraRig& r
   report["mean_residual_m"] = s.mean_residual_m;
   report["mean_reprojection_px"] = s.mean_reprojection_px;
   report["mean_cameras_per_point"] = s.mean_cameras_per_point;
-  // Per camera: blobs in a point's solve, flagged merged (in a solve or not), rejected (claimed by no point:
-  // ghosts, reflections, markers too few cameras saw).
-  nlohmann::json cameras = nlohmann::json::array();
-  long long blobs = 0, rejected = 0;
-  for (const ReconstructionCameraFigures& c : s.cameras) {
-    cameras.push_back({{"name", c.name},
-                       {"blobs", c.blobs},
-                       {"used", c.used},
-                       {"merged", c.merged},
-                       {"rejected", c.rejected}});
-    blobs += c.blobs, rejected += c.rejected;
-  }
-  report["cameras"] = cameras;
-  report["blobs"] = {{"total", blobs},
-                     {"rejected", rejected},
-                     {"merged_left_out", s.num_merged_left_out},
-                     {"merged_used", s.num_merged_used}};
+  AddBlobFigures(s, &report);
   report["markers"] = MarkersJson(r.trajectories);
   report["gaps"] = {{"found", filled.total.gaps_found},
                     {"filled", filled.total.gaps_filled_spline},
@@ -257,11 +261,7 @@ int ReconstructWithModel(const ReconstructCommandOptions& o, const CameraRig& ri
   report["never_named"] = l.summary.never_named;
   report["mean_residual_m"] = r.summary.mean_residual_m;
   report["mean_reprojection_px"] = r.summary.mean_reprojection_px;
-  nlohmann::json cameras = nlohmann::json::array();
-  for (const ReconstructionCameraFigures& c : r.summary.cameras)
-    cameras.push_back(
-        {{"name", c.name}, {"blobs", c.blobs}, {"used", c.used}, {"rejected", c.blobs - c.used}});
-  report["cameras"] = cameras;
+  AddBlobFigures(r.summary, &report);
   report["markers"] = MarkersJson(l.markers);
   for (std::size_t m = 0; m < filled.markers.size(); ++m) {
     const MarkerGapFigures& g = filled.markers[m];

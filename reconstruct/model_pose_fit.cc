@@ -60,10 +60,9 @@ struct MarkerResidual {
   }
 };
 
-// weight * (p_k - center_k) / center_k-relative or absolute, per entry of one block.
+// residual_k = weight_k * (x_k - center_k) over one parameter block.
 class BlockPrior : public ceres::CostFunction {
  public:
-  // residual_k = weight_k * (x_k - center_k).
   BlockPrior(Eigen::VectorXd center, Eigen::VectorXd weight)
       : center_(std::move(center)), weight_(std::move(weight)) {
     set_num_residuals(static_cast<int>(center_.size()));

@@ -62,7 +62,7 @@ TemplateFit FitTemplateToCloud(const KinematicModel& model, const std::vector<Ei
 
 // Per-point means of tracks that stand still (a static trial's reconstruction: one marker may be several
 // tracks after a dropout): every track's mean position, tracks whose means are within merge_distance_m merged
-// into one point (the mean of their samples). track_of_point lists, per point, the tracks it merged.
+// into one point (the mean of their samples). tracks_of_point lists, per point, the tracks it merged.
 struct StaticCloud {
   std::vector<Eigen::Vector3d> points;
   std::vector<std::vector<int>> tracks_of_point;

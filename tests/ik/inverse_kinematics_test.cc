@@ -14,31 +14,14 @@
 #include "core/io/model_json.h"
 #include "sim/procedural_motions.h"
 #include "sim/subject.h"
+#include "tests/ik/simulated_markers.h"
 
 namespace mocap {
 namespace {
 
-KinematicModel FullBody() {
-  return ReadModelJson(std::string(MOCAP_SOURCE_DIR) + "/data/models/fullbody.json");
-}
-
-// The markers of a motion, with Gaussian noise of noise_m per axis.
-MarkerTrajectories MarkersOf(const KinematicModel& model, const Motion& motion, double noise_m,
-                             std::uint64_t seed) {
-  MarkerTrajectories t(model.MarkerNames(), motion.NumFrames(), motion.FrameRateHz());
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0, noise_m);
-  for (int f = 0; f < motion.NumFrames(); ++f) {
-    const std::vector<Eigen::Vector3d> x =
-        MarkerPositionsInWorld(model, SegmentPosesInWorld(model, motion, f));
-    for (int i = 0; i < model.NumMarkers(); ++i) {
-      MarkerSample s;
-      s.position_in_world = x[i] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-      t.Set(f, i, s);
-    }
-  }
-  return t;
-}
+using testing::FullBody;
+using testing::MarkersOf;
+using testing::Observed;
 
 struct AngleErrors {
   double rms_deg = 0;
@@ -60,14 +43,6 @@ AngleErrors CompareAngles(const Motion& estimate, const Motion& truth) {
   for (double& x : e.per_joint_rms_deg) x = std::sqrt(x / truth.NumFrames());
   e.rms_deg = std::sqrt(sum / (double(joints) * truth.NumFrames()));
   return e;
-}
-
-// Joints whose angles the marker set observes (a marker on the segment or below it): all but the toes.
-bool Observed(const KinematicModel& model, int joint) {
-  for (const Marker& m : model.markers())
-    for (int j = m.segment; j >= 0; j = model.joint(j).parent)
-      if (j == joint) return true;
-  return false;
 }
 
 // Exact markers: the true pose to rounding in every observed joint; the toes, which carry no marker, stay at

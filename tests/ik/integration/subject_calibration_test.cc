@@ -18,38 +18,14 @@
 #include "sim/motion_modifiers.h"
 #include "sim/procedural_motions.h"
 #include "sim/subject.h"
+#include "tests/ik/simulated_markers.h"
 
 namespace mocap {
 namespace {
 
-KinematicModel FullBody() {
-  return ReadModelJson(std::string(MOCAP_SOURCE_DIR) + "/data/models/fullbody.json");
-}
-
-MarkerTrajectories MarkersOf(const KinematicModel& model, const Motion& motion, double noise_m,
-                             std::uint64_t seed) {
-  MarkerTrajectories t(model.MarkerNames(), motion.NumFrames(), motion.FrameRateHz());
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0, noise_m);
-  for (int f = 0; f < motion.NumFrames(); ++f) {
-    const std::vector<Eigen::Vector3d> x =
-        MarkerPositionsInWorld(model, SegmentPosesInWorld(model, motion, f));
-    for (int i = 0; i < model.NumMarkers(); ++i) {
-      MarkerSample s;
-      s.position_in_world = x[i] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-      t.Set(f, i, s);
-    }
-  }
-  return t;
-}
-
-// Joints whose angles the full-body marker set observes: all but the toes (no marker on them).
-bool Observed(const KinematicModel& model, int joint) {
-  for (const Marker& m : model.markers())
-    for (int j = m.segment; j >= 0; j = model.joint(j).parent)
-      if (j == joint) return true;
-  return false;
-}
+using testing::FullBody;
+using testing::MarkersOf;
+using testing::Observed;
 
 double AngleRmsDeg(const KinematicModel& model, const Motion& estimate, const Motion& truth) {
   double sum = 0;
