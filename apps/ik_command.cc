@@ -4,12 +4,16 @@
 // in the markers-CSV contract) and report.json: per frame the RMS and largest marker error and the worst
 // marker (as OpenSim's IK reports them), the totals, what was left out, the time; for a model with named
 // coordinates (an OpenSim model from mocap import-model), coordinates.mot (OpenSim's storage format,
-// degrees and metres). --opensim solves OpenSim's problem: weighted least squares of the markers and the
+// degrees and metres); euler_angles.csv, every joint's local rotation as Cardan angles in degrees
+// (core/euler_angles.h), in the order of --euler-order (default xzy: flexion, abduction, axial rotation in
+// the full-body model's frames; JOINT=ORDER entries set one joint's). --opensim solves OpenSim's problem: weighted least squares of the markers and the
 // coordinate tasks, no robust loss, no prior, nothing left out.
 // Exit 1 when no frame could be solved.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -35,8 +39,28 @@ struct IkCommandOptions {
   std::string model, markers, output;
   double rate_hz = 0;
   bool opensim = false;
+  std::vector<std::string> euler_orders = {"xzy"};
   InverseKinematicsOptions options;
 };
+
+// The Cardan order of every joint from --euler-order entries: ORDER for all, JOINT=ORDER for one.
+std::vector<EulerOrder> EulerOrders(const KinematicModel& model, const std::vector<std::string>& entries) {
+  std::vector<EulerOrder> orders(model.NumJoints(), *ParseEulerOrder("xzy"));
+  for (const std::string& entry : entries) {
+    const std::size_t eq = entry.find('=');
+    const std::string order_text = eq == std::string::npos ? entry : entry.substr(eq + 1);
+    const std::optional<EulerOrder> order = ParseEulerOrder(order_text);
+    if (!order) throw UsageError("--euler-order '" + entry + "': expected three of x, y, z such as xzy");
+    if (eq == std::string::npos) {
+      std::fill(orders.begin(), orders.end(), *order);
+    } else {
+      const auto joint = model.JointIndex(entry.substr(0, eq));
+      if (!joint) throw UsageError("--euler-order '" + entry + "': the model has no joint of that name");
+      orders[*joint] = *order;
+    }
+  }
+  return orders;
+}
 
 int IkRun(IkCommandOptions o) {
   if (o.opensim) {
@@ -51,6 +75,7 @@ int IkRun(IkCommandOptions o) {
     throw UsageError(e.what());
   }
   const KinematicModel model = ReadModelJson(o.model);
+  const std::vector<EulerOrder> euler_orders = EulerOrders(model, o.euler_orders);
   const MarkerTrajectories markers = ReadMarkerFile(o.markers, o.rate_hz);
   const InverseKinematics ik = SolveInverseKinematics(model, markers, o.options);
   const InverseKinematicsSummary& s = ik.summary;
@@ -103,6 +128,7 @@ int IkRun(IkCommandOptions o) {
   WriteBvh((out / "motion.bvh").string(), model, ik.motion, {.length_to_m = 0.01});
   WriteMotionCsv((out / "angles.csv").string(), (out / "root.csv").string(), ik.motion);
   WriteMarkersCsv((out / "model_markers.csv").string(), model_markers);
+  WriteEulerAnglesCsv((out / "euler_angles.csv").string(), ik.motion, euler_orders);
   const std::vector<std::string> coordinates = model.CoordinateNames();
   if (!coordinates.empty()) {
     MotTable mot;
@@ -124,7 +150,7 @@ int IkRun(IkCommandOptions o) {
   }
   WriteJsonFile((out / "report.json").string(), report);
   std::cout << "wrote " << (out / "motion.bvh").string()
-            << ", angles.csv, root.csv, model_markers.csv, report.json\n";
+            << ", angles.csv, root.csv, euler_angles.csv, model_markers.csv, report.json\n";
   return kExitSuccess;
 }
 
@@ -144,6 +170,9 @@ Command IkCommand() {
             ->capture_default_str();
         app.add_option("--max-jump", o->options.max_marker_jump_m,
                        "A sample this far (metres) off both sides' extrapolations is left out; 0: off")
+            ->capture_default_str();
+        app.add_option("--euler-order", o->euler_orders,
+                       "Cardan order of euler_angles.csv: ORDER for every joint, JOINT=ORDER for one")
             ->capture_default_str();
         app.add_flag("--opensim", o->opensim,
                      "OpenSim's problem: weighted least squares, no robust loss, prior or jump check");

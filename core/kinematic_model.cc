@@ -118,10 +118,11 @@ KinematicModel::KinematicModel(std::string name, std::vector<Joint> joints, std:
       MOCAP_CHECK(std::isfinite(lo) && std::isfinite(hi) && lo <= hi,
                   "model '" << name_ << "': joint '" << j.name << "' has an invalid limit");
     }
-    MOCAP_CHECK(
-        j.offset_in_parent.allFinite() && j.rest_rotation.coeffs().allFinite() &&
-            std::abs(j.rest_rotation.norm() - 1) < 1e-9,
-        "model '" << name_ << "': joint '" << j.name << "' needs a finite offset and unit rest rotation");
+    MOCAP_CHECK(j.offset_in_parent.allFinite() && j.rest_rotation.coeffs().allFinite() &&
+                    std::abs(j.rest_rotation.norm() - 1) < 1e-9 && j.static_rotation.coeffs().allFinite() &&
+                    std::abs(j.static_rotation.norm() - 1) < 1e-9,
+                "model '" << name_ << "': joint '" << j.name
+                          << "' needs a finite offset and unit rest and static rotations");
     if (j.capsule) {
       MOCAP_CHECK(j.capsule->from_in_segment.allFinite() && j.capsule->to_in_segment.allFinite() &&
                       std::isfinite(j.capsule->radius_m) && j.capsule->radius_m >= 0,

@@ -142,6 +142,10 @@ struct Joint {
   // otherwise.
   Eigen::Vector3d offset_in_parent{0, 0, 0};
   Eigen::Quaterniond rest_rotation = Eigen::Quaterniond::Identity();  // parent_from_joint rotation at rest.
+  // The joint's local rotation in the marker set's static posture: how the protocol asks the subject to stand
+  // for the static trial (arms a little away from the body, say). Subject calibration's posture prior centres
+  // on it (ik/subject_calibration.h); the identity (the rest pose) by default.
+  Eigen::Quaterniond static_rotation = Eigen::Quaterniond::Identity();
   std::vector<Eigen::Vector3d> axes;                  // Hinge: 1, universal: 2; unit, in the joint frame.
   std::vector<std::pair<double, double>> limits_rad;  // Empty, or one (lower, upper) per angle (see above).
   std::optional<Capsule> capsule;                     // Body shape of the segment, when known.

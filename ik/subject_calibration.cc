@@ -14,6 +14,7 @@
 #include "core/configuration.h"
 #include "core/error.h"
 #include "core/forward_kinematics.h"
+#include "core/motion.h"
 #include "core/stopwatch.h"
 #include "ik/inverse_kinematics.h"
 #include "ik/pose_solver.h"
@@ -86,21 +87,22 @@ class Prior : public ceres::CostFunction {
   Eigen::VectorXd center_, weight_;
 };
 
-// residual = weight * (q_j ⊖ rest) for one joint's block (core/configuration.h's tangent, rest = identity).
-class RestPosePrior : public ceres::CostFunction {
+// residual = weight * (q_j ⊖ centre) for one joint's block (core/configuration.h's tangent).
+class PosturePrior : public ceres::CostFunction {
  public:
-  RestPosePrior(const Joint& joint, Eigen::VectorXd weight) : type_(joint.type), weight_(std::move(weight)) {
+  PosturePrior(const Joint& joint, const double* centre, Eigen::VectorXd weight)
+      : type_(joint.type), weight_(std::move(weight)) {
+    std::copy(centre, centre + ConfigurationSize(type_), centre_);
     set_num_residuals(TangentSize(type_));
     mutable_parameter_block_sizes()->assign(1, ConfigurationSize(type_));
   }
   bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
     using J = ceres::Jet<double, 4>;
     const int nq = ConfigurationSize(type_), nv = TangentSize(type_);
-    J q[4], rest[4], v[3];
+    J q[4], centre[4], v[3];
     for (int k = 0; k < nq; ++k) q[k] = J(x[0][k], k);
-    for (int k = 0; k < nq; ++k) rest[k] = J(0.0);
-    if (type_ == JointType::kBall) rest[3] = J(1.0);
-    DifferenceJoint(type_, rest, q, v);
+    for (int k = 0; k < nq; ++k) centre[k] = J(centre_[k]);
+    DifferenceJoint(type_, centre, q, v);
     for (int k = 0; k < nv; ++k) {
       residuals[k] = weight_[k] * v[k].a;
       if (jacobians && jacobians[0])
@@ -111,8 +113,20 @@ class RestPosePrior : public ceres::CostFunction {
 
  private:
   JointType type_;
+  double centre_[4] = {0, 0, 0, 0};
   Eigen::VectorXd weight_;
 };
+
+// The configuration of the model's static posture (every joint's static_rotation; the root at rest).
+Eigen::VectorXd StaticPosture(const KinematicModel& model) {
+  bool any = false;
+  for (const Joint& joint : model.joints())
+    any = any || !joint.static_rotation.isApprox(Eigen::Quaterniond::Identity(), 0);
+  if (!any) return Neutral(model);
+  Motion posture(model.JointNames(), 1, 1.0);
+  for (int j = 1; j < model.NumJoints(); ++j) posture.LocalRotation(0, j) = model.joint(j).static_rotation;
+  return ConfigurationFromMotionFrame(model, posture, 0).q;
+}
 
 double VerticalExtent(const std::vector<Eigen::Vector3d>& points) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -338,6 +352,7 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
         }
       }
     const double sigma = options.marker_noise_m;
+    const Eigen::VectorXd posture = StaticPosture(model);
     for (int j = 0; j < num_joints; ++j) {
       if (problem.HasParameterBlock(&s[j])) {
         problem.AddResidualBlock(
@@ -358,7 +373,7 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
             new Prior(Eigen::VectorXd::Zero(3),
                       Eigen::VectorXd::Constant(3, sigma / options.marker_offset_prior_sd_m)),
             nullptr, e[i].data());
-    // The static posture: every non-root joint of a static frame near rest.
+    // The static posture: every non-root joint of a static frame near the model's static posture.
     if (options.static_pose_prior_fraction > 0) {
       for (int k = 0; k < num_frames; ++k) {
         if (!sampled[k].is_static) continue;
@@ -375,7 +390,8 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
                                              : options.static_pose_prior_sd_rad;
             weight[a] = sigma / sd;
           }
-          problem.AddResidualBlock(new RestPosePrior(joint, weight), nullptr, block);
+          problem.AddResidualBlock(
+              new PosturePrior(joint, posture.data() + model.ConfigurationOffset(j), weight), nullptr, block);
         }
       }
     }

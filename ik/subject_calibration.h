@@ -11,12 +11,13 @@
 //   + sum_j (sigma / scale_prior_sd)^2 (s_j / s0 - 1)^2                 scales about the global scale s0
 //   + sum_j |d_j|^2 sigma^2 / joint_offset_prior_sd_m^2                 joint centres where the template puts them
 //   + sum_i |e_i|^2 sigma^2 / marker_offset_prior_sd_m^2                markers near the template's places
-//   + sum over static frames, non-root joints j, tangent entries k of ((q_fj ⊖ rest)_k sigma / sd_jk)^2
-// The last term is the static trial's posture: a subject standing near the model's rest pose, as OpenSim's
-// scale setup asks with coordinate tasks. Without it a static trial cannot tell two joints in series apart
+//   + sum over static frames, non-root joints j, tangent entries k of ((q_fj ⊖ static_j)_k sigma / sd_jk)^2
+// The last term is the static trial's posture: a subject standing as the marker set's protocol asks
+// (Joint::static_rotation, core/kinematic_model.h; the rest pose when the model names none), as OpenSim's
+// scale setup states the static pose's coordinates. Without it a static trial cannot tell two joints in series apart
 // (neck and head, clavicle and shoulder) nor a segment's orientation from its markers' places. sd_jk is
 // static_pose_prior_fraction of half the joint's range on that axis (its limits), so that a posture away
-// from rest (arms a little abducted) goes to the joint that moves most (the shoulder, not the clavicle);
+// from the protocol's (arms more abducted) goes to the joint that moves most (the shoulder, not the clavicle);
 // static_pose_prior_sd_rad for a joint without limits.
 // sigma = marker_noise_m: the priors weigh against a marker's measurement in its own units, so that the data
 // move a parameter as far as they can tell it. A static trial alone cannot tell a joint centre from the

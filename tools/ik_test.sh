@@ -28,11 +28,22 @@ grep -q '"mocap-model/1"' "$dir/subject/subject.json" || { echo "FAIL: subject.j
 out=$("$mocap" ik --model "$dir/subject/subject.json" --markers "$takes/walk/truth/markers.c3d" --out "$dir/ik" 2>&1) ||
   { echo "FAIL: ik: $out"; exit 1; }
 echo "$out" | head -2
-for f in motion.bvh angles.csv root.csv model_markers.csv report.json; do
+for f in motion.bvh angles.csv root.csv euler_angles.csv model_markers.csv report.json; do
   [[ -s $dir/ik/$f ]] || { echo "FAIL: no $f"; status=1; }
 done
 grep -q '"worst_marker"' "$dir/ik/report.json" || { echo "FAIL: no per-frame errors"; status=1; }
 "$mocap" info "$dir/ik/motion.bvh" >/dev/null || { echo "FAIL: motion.bvh unreadable"; status=1; }
+# Euler angles: a hinge about x (the knee) is all angle1 in the order xzy, flexion up to tens of degrees.
+head -1 "$dir/ik/euler_angles.csv" | grep -qx 'frame,joint,order,angle1_deg,angle2_deg,angle3_deg' ||
+  { echo "FAIL: euler_angles.csv header"; status=1; }
+awk -F, '$2 == "l_knee" { n++; if ($3 != "xzy") bad++; a = $4 < 0 ? -$4 : $4; if (a > m1) m1 = a;
+  for (k = 5; k <= 6; k++) { b = $k < 0 ? -$k : $k; if (b > m2) m2 = b } }
+  END { exit !(n > 0 && !bad && m1 > 20 && m2 < 1e-6) }' "$dir/ik/euler_angles.csv" ||
+  { echo "FAIL: the knee's Euler angles"; status=1; }
+"$here/expect_exit.sh" 2 "euler-order" "$mocap" ik --model "$dir/subject/subject.json" --markers "$takes/walk/truth/markers.c3d" --euler-order xxz --out "$dir/e" >/dev/null ||
+  { echo "FAIL: a bad --euler-order"; status=1; }
+"$here/expect_exit.sh" 2 "no joint" "$mocap" ik --model "$dir/subject/subject.json" --markers "$takes/walk/truth/markers.c3d" --euler-order no_joint=xyz --out "$dir/e" >/dev/null ||
+  { echo "FAIL: --euler-order of an unknown joint"; status=1; }
 # Exact truth markers: the fit is to a fraction of a millimetre (the report's marker RMS, metres).
 rms=$(grep -o '"marker_rms_m": [0-9.e-]*' "$dir/ik/report.json" | head -1 | grep -o '[0-9.e-]*$')
 awk -v r="$rms" 'BEGIN { exit !(r < 0.002) }' || { echo "FAIL: marker RMS $rms m"; status=1; }

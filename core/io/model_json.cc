@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/io/json_util.h"
+#include "core/rotation_vector.h"
 #include "core/units.h"
 
 namespace mocap {
@@ -159,6 +160,9 @@ KinematicModel ModelFromJson(const nlohmann::json& json, const std::string& sour
       if (std::abs(q.norm() - 1) > 1e-6) j["rest_rotation_wxyz"].Fail("expected a unit quaternion");
       joint.rest_rotation = FromWxyz(q.normalized());
     }
+    if (j.Has("static_rotation_deg"))
+      joint.static_rotation =
+          QuaternionFromRotationVector<double>(j["static_rotation_deg"].Vector3() * kRadPerDeg);
     const bool needs_axes = joint.type == JointType::kHinge || joint.type == JointType::kUniversal;
     if (needs_axes || j.Has("axes")) {
       const JsonCursor axes = j["axes"];
@@ -240,6 +244,9 @@ nlohmann::json ModelToJson(const KinematicModel& model) {
       const Eigen::Vector4d q = ToWxyz(joint.rest_rotation);
       j["rest_rotation_wxyz"] = {q[0], q[1], q[2], q[3]};
     }
+    if (!joint.static_rotation.isApprox(Eigen::Quaterniond::Identity(), 0))
+      j["static_rotation_deg"] =
+          ToJson(Eigen::Vector3d(RotationVectorFromQuaternion(joint.static_rotation) / kRadPerDeg));
     if (!joint.axes.empty()) {
       j["axes"] = nlohmann::json::array();
       for (const auto& axis : joint.axes) j["axes"].push_back(ToJson(axis));

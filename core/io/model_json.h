@@ -7,6 +7,8 @@
 //      "type": "free",                         free | ball | hinge | universal | fixed | coordinate
 //      "offset_m": [0, 0, 0],                  joint origin in the parent's frame at rest
 //      "rest_rotation_wxyz": [1, 0, 0, 0],    optional: parent_from_joint rotation at rest (default identity)
+//      "static_rotation_deg": [0, 0, 15],     optional: local rotation in the static posture, rotation vector
+//                                             (axis times angle, degrees; default none: the rest pose)
 //      "axes": [[1, 0, 0]],                    hinge: one axis, universal: two; in the joint frame
 //      "limits_deg": [[-10, 150]],             optional: one [lower, upper] per angle (ball: rotation vector)
 //      "capsule": {"from_m": [0, 0, 0], "to_m": [0, -0.4, 0], "radius_m": 0.06}},    optional: body shape

@@ -8,6 +8,7 @@
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
 #include "core/io/number_format.h"
+#include "core/units.h"
 
 namespace mocap {
 
@@ -30,6 +31,22 @@ void WriteMotionCsv(const std::string& angles_path, const std::string& root_path
   }
   WriteFileAtomically(angles_path, angles.str());
   WriteFileAtomically(root_path, root.str());
+}
+
+void WriteEulerAnglesCsv(const std::string& path, const Motion& motion,
+                         const std::vector<EulerOrder>& order_of_joint) {
+  MOCAP_CHECK(static_cast<int>(order_of_joint.size()) == motion.NumJoints(),
+              "euler angles: " << order_of_joint.size() << " orders for " << motion.NumJoints() << " joints");
+  std::ostringstream out;
+  out << "frame,joint,order,angle1_deg,angle2_deg,angle3_deg\n";
+  for (int f = 0; f < motion.NumFrames(); ++f)
+    for (int j = 0; j < motion.NumJoints(); ++j) {
+      const Eigen::Vector3d a = EulerAnglesFromQuaternion(motion.LocalRotation(f, j), order_of_joint[j]);
+      out << f << ',' << motion.JointNames()[j] << ',' << EulerOrderName(order_of_joint[j]) << ','
+          << FormatDouble(RadToDeg(a[0])) << ',' << FormatDouble(RadToDeg(a[1])) << ','
+          << FormatDouble(RadToDeg(a[2])) << '\n';
+    }
+  WriteFileAtomically(path, out.str());
 }
 
 Motion ReadMotionCsv(const std::string& angles_path, const std::string& root_path,

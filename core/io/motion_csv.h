@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/euler_angles.h"
 #include "core/motion.h"
 
 namespace mocap {
@@ -18,6 +19,11 @@ void WriteMotionCsv(const std::string& angles_path, const std::string& root_path
 // root.csv. Every frame needs a root row and a row for every joint; quaternions are normalised (a norm off 1
 // by more than 1e-3 is an error). Errors (mocap::Error "FILE:line N: ...") for an unknown joint, a row twice,
 // a missing row, a bad number, a negative frame.
+// euler_angles.csv: frame,joint,order,angle1_deg,angle2_deg,angle3_deg, every joint's local rotation as
+// Cardan angles (core/euler_angles.h) in order_of_joint[j] (one per joint), degrees. Written atomically.
+void WriteEulerAnglesCsv(const std::string& path, const Motion& motion,
+                         const std::vector<EulerOrder>& order_of_joint);
+
 Motion ReadMotionCsv(const std::string& angles_path, const std::string& root_path,
                      const std::vector<std::string>& joint_names, double frame_rate_hz);
 

@@ -203,10 +203,10 @@ TEST(ForwardKinematicsJet, DerivativesWithRespectToConfigurationMatchCentralDiff
 }
 
 TEST(ForwardKinematicsJet, FullBodyDerivativesWithRespectToConfigurationMatchCentralDifferences) {
-  // The project's body model (23 joints, 40 markers, nq = 63): the chains inverse kinematics will solve. Its
+  // The project's body model (23 joints, 40 markers, nq = 59): the chains inverse kinematics will solve. Its
   // reach (<= 2 m) and depth (<= 8 joints) keep the bound's reasoning above: truncation <= 3.3e-11 m,
   // rounding <= 20 * 2.2e-16 * 3 / 1e-5 = 1.3e-9 m.
-  ExpectConfigurationJacobianMatches<63>(
+  ExpectConfigurationJacobianMatches<59>(
       ReadModelJson((testing::SourceRoot() / "data/models/fullbody.json").string()), 14);
 }
 

@@ -25,6 +25,7 @@ KinematicModel Leg() {
   joints[2].axes = {Eigen::Vector3d::UnitX()};
   joints[2].limits_rad = {{-2.4, 0.05}};
   joints[2].rest_rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()));
+  joints[1].static_rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0, 0.6, 0.8)));
   joints[3] = MakeJoint("ankle_r", 2, JointType::kUniversal, {0, -0.41, 0});
   joints[3].axes = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()};
   std::vector<Marker> markers = {{"RASI", 0, {0.12, 0.05, 0.1}, 1, 0.014},
@@ -47,6 +48,7 @@ TEST(ModelJson, RoundTrip) {
     EXPECT_EQ(a.type, b.type);
     EXPECT_EQ(a.offset_in_parent, b.offset_in_parent);
     EXPECT_TRUE(a.rest_rotation.isApprox(b.rest_rotation, 1e-15));
+    EXPECT_TRUE(a.static_rotation.isApprox(b.static_rotation, 1e-12));
     EXPECT_EQ(a.axes, b.axes);
     ASSERT_EQ(a.limits_rad.size(), b.limits_rad.size());
     for (std::size_t k = 0; k < a.limits_rad.size(); ++k) {

@@ -44,12 +44,17 @@ struct Session {
   Motion standing, rom, walk;
 };
 
-Session MakeSession(std::uint64_t seed) {
+// static_abduction_deg: the static trial's shoulder abduction (the protocol's, data/models/fullbody.json, is
+// the simulator's default of 15 degrees).
+Session MakeSession(std::uint64_t seed,
+                    double static_abduction_deg = sim::StaticOptions{}.arm_abduction_deg) {
   sim::SubjectOptions options;
   options.segment_length_variation = 0.1;
   options.marker_offset_variation_m = 0.02;
   Session s{sim::MakeSubject(FullBody(), options, seed), {}, {}, {}};
-  s.standing = sim::StaticPose(s.subject.model, {}, 120);
+  sim::StaticOptions standing;
+  standing.arm_abduction_deg = static_abduction_deg;
+  s.standing = sim::StaticPose(s.subject.model, standing, 120);
   sim::RangeOfMotionOptions rom;
   rom.joints = {"l_hip",      "r_hip",   "l_knee",  "r_knee", "l_shoulder",
                 "r_shoulder", "l_elbow", "r_elbow", "lumbar", "neck"};
@@ -72,17 +77,18 @@ void PrintPerJoint(const KinematicModel& model, const Motion& estimate, const Mo
   std::printf("\n");
 }
 
-// The walk's angles from 1 mm noisy markers. With the true subject: the noise floor of this marker set, the
-// issue's bound of 2 degrees holds. With the subject calibrated from the static and range-of-motion takes:
-// 3.0 degrees, above the 2 (not met yet: the shoulder complex, clavicle and shoulder in series with
-// one marker each, and the elbows carry 4-7 degrees of it). The bound below guards the figure reached.
-TEST(SubjectCalibration, StaticAndRangeOfMotionGiveTheSubjectsAngles) {
+struct WalkFigures {
+  double angle_rms_deg = 0, true_subject_angle_rms_deg = 0, marker_rms_m = 0, true_subject_marker_rms_m = 0;
+};
+
+// Calibrates the subject on the session's static and range of motion (1 mm noise), then solves the walk's
+// angles from 1 mm noisy markers with the calibrated and with the true subject.
+WalkFigures CalibrateAndSolveTheWalk(const Session& s) {
   const KinematicModel model = FullBody();
-  const Session s = MakeSession(7);
   const MarkerTrajectories standing = MarkersOf(s.subject.model, s.standing, 1e-3, 1);
   const MarkerTrajectories rom = MarkersOf(s.subject.model, s.rom, 1e-3, 2);
   const SubjectCalibration c = CalibrateSubject(model, standing, &rom, {});
-  ASSERT_TRUE(c.summary.IsUsable()) << c.summary.message;
+  EXPECT_TRUE(c.summary.IsUsable()) << c.summary.message;
   std::printf("%s", c.summary.BriefReport().c_str());
   double worst_joint = 0, worst_marker = 0;
   for (int j = 1; j < model.NumJoints(); ++j)
@@ -97,17 +103,36 @@ TEST(SubjectCalibration, StaticAndRangeOfMotionGiveTheSubjectsAngles) {
   const MarkerTrajectories walk = MarkersOf(s.subject.model, s.walk, 1e-3, 3);
   const InverseKinematics ik = SolveInverseKinematics(c.model, walk, {});
   const InverseKinematics ik_true = SolveInverseKinematics(s.subject.model, walk, {});
-  const double rms = AngleRmsDeg(model, ik.motion, s.walk),
-               rms_true = AngleRmsDeg(model, ik_true.motion, s.walk);
-  std::printf("walk: angles RMS %.3f deg (true subject %.3f), markers RMS %.3f mm (true subject %.3f)\n", rms,
-              rms_true, ik.summary.rms_m * 1e3, ik_true.summary.rms_m * 1e3);
+  const WalkFigures w{AngleRmsDeg(model, ik.motion, s.walk), AngleRmsDeg(model, ik_true.motion, s.walk),
+                      ik.summary.rms_m, ik_true.summary.rms_m};
+  std::printf("walk: angles RMS %.3f deg (true subject %.3f), markers RMS %.3f mm (true subject %.3f)\n",
+              w.angle_rms_deg, w.true_subject_angle_rms_deg, w.marker_rms_m * 1e3,
+              w.true_subject_marker_rms_m * 1e3);
   PrintPerJoint(model, ik.motion, s.walk);
-  EXPECT_LT(rms_true, 2.0);
-  EXPECT_LT(rms, 3.5);
-  // Markers: 1 mm per axis is 1.73 mm in 3-D, less the ~50 degrees of freedom each frame absorbs (1.34 mm
+  return w;
+}
+
+// The acceptance: a subject who stands as the protocol asks. The true subject gives this marker
+// set's noise floor (about 1 degree); the calibrated one about 1.6 degrees, most of the difference at the
+// shoulders, whose static posture the prior holds only loosely (a tenth of half their range, 10 degrees).
+TEST(SubjectCalibration, StaticAndRangeOfMotionGiveTheSubjectsAngles) {
+  const WalkFigures w = CalibrateAndSolveTheWalk(MakeSession(7));
+  EXPECT_LT(w.true_subject_angle_rms_deg, 2.0);
+  EXPECT_LT(w.angle_rms_deg, 2.0);
+  // Markers: 1 mm per axis is 1.73 mm in 3-D, less the ~50 degrees of freedom each frame absorbs (1.36 mm
   // with the true subject); the bound is 1.5 mm.
-  EXPECT_LT(ik.summary.rms_m, 1.5e-3);
-  EXPECT_LT(ik_true.summary.rms_m, 1.5e-3);
+  EXPECT_LT(w.marker_rms_m, 1.5e-3);
+  EXPECT_LT(w.true_subject_marker_rms_m, 1.5e-3);
+}
+
+// A subject who stands with the arms 10 degrees further from the body than the protocol says: the posture
+// prior (10 degrees SD at the shoulder) and the markers share the difference, about half of it a bias of both
+// shoulders, 2 of the 22 observed joints: sqrt(2 * 5^2 / 22) = 1.5 degrees in quadrature with the 1.6 above,
+// 2.2 degrees; measured 1.9.
+TEST(SubjectCalibration, AStaticPostureOffTheProtocolBiasesTheShoulders) {
+  const WalkFigures w = CalibrateAndSolveTheWalk(MakeSession(7, sim::StaticOptions{}.arm_abduction_deg + 10));
+  EXPECT_LT(w.angle_rms_deg, 2.5);
+  EXPECT_LT(w.marker_rms_m, 1.5e-3);
 }
 
 // A subject who moves in the static trial is an error naming the markers.
