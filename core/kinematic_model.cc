@@ -142,7 +142,8 @@ KinematicModel::KinematicModel(std::string name, std::vector<Joint> joints, std:
     MOCAP_CHECK(m.segment >= 0 && m.segment < NumJoints(),
                 "model '" << name_ << "': marker '" << m.name << "' is on a segment that does not exist");
     MOCAP_CHECK(m.offset_in_segment.allFinite() && std::isfinite(m.weight) && m.weight >= 0 &&
-                    std::isfinite(m.diameter_m) && m.diameter_m >= 0,
+                    std::isfinite(m.diameter_m) && m.diameter_m >= 0 && m.placement_sd_m.allFinite() &&
+                    m.placement_sd_m.minCoeff() >= 0,
                 "model '" << name_ << "': marker '" << m.name << "' has invalid numbers");
   }
 }

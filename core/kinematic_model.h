@@ -166,6 +166,11 @@ struct Marker {
   Eigen::Vector3d offset_in_segment{0, 0, 0};  // Metres.
   double weight = 1;                           // Relative weight in fitting.
   double diameter_m = 0.014;
+  // How far (SD per axis of the segment frame, metres) a subject's marker may sit from offset_in_segment
+  // after scaling: small for an anatomical marker on a palpated landmark, large along the directions a
+  // technical marker (a thigh wand) is free to take. Zero: the calibration's default
+  // (ik/subject_calibration.h marker_offset_prior_sd_m).
+  Eigen::Vector3d placement_sd_m{0, 0, 0};
 };
 
 class KinematicModel {

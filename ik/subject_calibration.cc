@@ -367,12 +367,15 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
                       Eigen::VectorXd::Constant(3, sigma / options.joint_offset_prior_sd_m)),
             nullptr, d.data() + 3 * j);
     }
-    for (int i = 0; i < model.NumMarkers(); ++i)
-      if (problem.HasParameterBlock(e[i].data()))
-        problem.AddResidualBlock(
-            new Prior(Eigen::VectorXd::Zero(3),
-                      Eigen::VectorXd::Constant(3, sigma / options.marker_offset_prior_sd_m)),
-            nullptr, e[i].data());
+    for (int i = 0; i < model.NumMarkers(); ++i) {
+      if (!problem.HasParameterBlock(e[i].data())) continue;
+      Eigen::VectorXd weight(3);
+      for (int k = 0; k < 3; ++k) {
+        const double sd = model.marker(i).placement_sd_m[k];
+        weight[k] = sigma / (sd > 0 ? sd : options.marker_offset_prior_sd_m);
+      }
+      problem.AddResidualBlock(new Prior(Eigen::VectorXd::Zero(3), weight), nullptr, e[i].data());
+    }
     // The static posture: every non-root joint of a static frame near the model's static posture.
     if (options.static_pose_prior_fraction > 0) {
       for (int k = 0; k < num_frames; ++k) {

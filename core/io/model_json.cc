@@ -225,6 +225,7 @@ KinematicModel ModelFromJson(const nlohmann::json& json, const std::string& sour
     marker.offset_in_segment = m["offset_m"].Vector3();
     marker.weight = m.DoubleOr("weight", 1.0);
     marker.diameter_m = m.DoubleOr("diameter_m", 0.014);
+    if (m.Has("placement_sd_m")) marker.placement_sd_m = m["placement_sd_m"].Vector3();
     markers.push_back(marker);
   }
   return WithInputContext(source_name, "markers", [&] { return model.WithMarkers(std::move(markers)); });
@@ -270,6 +271,7 @@ nlohmann::json ModelToJson(const KinematicModel& model) {
                        {"offset_m", ToJson(m.offset_in_segment)},
                        {"weight", m.weight},
                        {"diameter_m", m.diameter_m}});
+    if (!m.placement_sd_m.isZero()) markers.back()["placement_sd_m"] = ToJson(m.placement_sd_m);
   }
   nlohmann::json out = {{"format", "mocap-model/1"}, {"name", model.Name()}, {"units", "m"}, {"up_axis", "y"},
                         {"joints", joints},          {"markers", markers}};

@@ -13,7 +13,8 @@
 //      "limits_deg": [[-10, 150]],             optional: one [lower, upper] per angle (ball: rotation vector)
 //      "capsule": {"from_m": [0, 0, 0], "to_m": [0, -0.4, 0], "radius_m": 0.06}},    optional: body shape
 //     ...],
-//   "markers": [{"name": "LASI", "segment": "pelvis", "offset_m": [..], "weight": 1, "diameter_m": 0.014},
+//   "markers": [{"name": "LASI", "segment": "pelvis", "offset_m": [..], "weight": 1, "diameter_m": 0.014,
+//                "placement_sd_m": [0.01, 0.01, 0.01]},   optional: Marker::placement_sd_m (default 0: none)
 //               ...]
 // }
 // A coordinate-driven joint (kinematic_model.h) has "type": "coordinate", no "axes" or "limits_deg", and

@@ -28,7 +28,7 @@ KinematicModel Leg() {
   joints[1].static_rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0, 0.6, 0.8)));
   joints[3] = MakeJoint("ankle_r", 2, JointType::kUniversal, {0, -0.41, 0});
   joints[3].axes = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()};
-  std::vector<Marker> markers = {{"RASI", 0, {0.12, 0.05, 0.1}, 1, 0.014},
+  std::vector<Marker> markers = {{"RASI", 0, {0.12, 0.05, 0.1}, 1, 0.014, {0.01, 0.02, 0.03}},
                                  {"RKNE", 2, {0.05, 0, 0}, 0.5, 0.01}};
   return KinematicModel("leg", joints, markers);
 }
@@ -64,6 +64,8 @@ TEST(ModelJson, RoundTrip) {
   EXPECT_EQ(back.marker(1).offset_in_segment, model.marker(1).offset_in_segment);
   EXPECT_EQ(back.marker(1).weight, 0.5);
   EXPECT_EQ(back.marker(1).diameter_m, 0.01);
+  EXPECT_EQ(back.marker(0).placement_sd_m, Eigen::Vector3d(0.01, 0.02, 0.03));
+  EXPECT_EQ(back.marker(1).placement_sd_m, Eigen::Vector3d::Zero());
 }
 
 std::string ErrorOf(const nlohmann::json& json) {
