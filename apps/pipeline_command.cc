@@ -1,6 +1,7 @@
-// mocap pipeline (--scenario NAME [--seed N] | --session DIR) --out OUT [--model MODEL]: the whole chain from
-// raw camera data to compared motions, through the stage commands a user would type (apps/run_command.h), so
-// that every stage's outputs are in the guide's file contracts and each can be re-run by hand:
+// mocap pipeline (--scenario NAME [--seed N] | --session DIR) --out OUT [--model MODEL] [--threads N]: the
+// whole chain from raw camera data to compared motions, through the stage commands a user would type
+// (apps/run_command.h), so that every stage's outputs are in the guide's file contracts and each can be re-run
+// by hand:
 //   0. --scenario: mocap simulate --scenario NAME --out OUT/session; then as --session OUT/session
 //   1. calibration: DIR/rig.json when the session has one, else mocap calibrate --wand DIR/calibration/wand
 //      [--lframe DIR/calibration/lframe] --out OUT/calibration
@@ -10,22 +11,34 @@
 //   4. every take but the static: mocap ik --model OUT/subject/subject.json --out OUT/takes/<take>/ik
 //   5. every pair of motion takes (not the static, not the range of motion): mocap compare a b --cost quat
 //      and --cost points --out OUT/compare/<a>__<b>_<cost>; every motion take: mocap selfsim
-// A stage that fails is recorded (stage, take, message) and the stages and takes that do not need it go on;
-// the exit code is then 1. OUT/report.json lists every stage's command line, exit code, message and time, and
-// the console ends with the same as a table.
-//   6. a simulated session (with truth/): mocap validate --truth DIR --results OUT (OUT/validation.json)
-// Not yet (the pipeline issue): the HTML report, takes in parallel, validation of comparisons against warps.
+//   6. a simulated session (with truth/): mocap validate --truth DIR --results OUT (OUT/validation.json,
+//      comparisons against the session's known warps included)
+// Stages 1-5 run as child processes of this binary (one log each, OUT/logs/<stage>[_<take>].log), up to
+// --threads at a time (default: all cores), each as soon as the stages it needs are done: the takes'
+// reconstructions side by side, the subject calibration once the static (and range of motion) are
+// reconstructed, then the takes' IK, then the comparisons. A stage that fails is recorded (stage, take,
+// message), named on stderr, and the stages and takes that do not need it go on; the exit code is then 1.
+// On a terminal, one line per finished stage and take. OUT/report.json lists every stage in a fixed order
+// (not the order they finished) with its command line, exit code, message, log and time, plus the wall
+// time of the whole pipeline; the console ends with the same as a table.
+// Not yet: the HTML report.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <map>
+#include <mutex>
 #include <set>
+#include <thread>
 
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "apps/command.h"
 #include "apps/exit_status.h"
+#include "apps/job_graph.h"
 #include "apps/run_command.h"
 #include "core/data_dir.h"
 #include "core/error.h"
@@ -41,6 +54,7 @@ struct PipelineOptions {
   std::string scenario, session, output, model;
   std::string static_take = "static", rom_take = "rom";
   int seed = 1;
+  int threads = 0;  // 0: all cores.
 };
 
 struct StageRun {
@@ -48,44 +62,152 @@ struct StageRun {
   int code = 0;
   std::string message;
   double seconds = 0;
+  std::string log;
 };
 
+// The stages of one pipeline run: planned with their dependencies, then run in parallel (RunPlanned), or
+// one at a time right away (Run).
 class Pipeline {
  public:
-  // Runs one stage; true when it succeeded.
-  bool Run(const std::string& stage, const std::string& take, const std::vector<std::string>& args) {
-    StageRun run{stage, take, CommandLine(args), 0, "", 0};
-    const auto start = std::chrono::steady_clock::now();
-    try {
-      run.code = RunCommand(args);
-      if (run.code != kExitSuccess) run.message = "exit " + std::to_string(run.code);
-    } catch (...) {
-      const ExitStatus status = ExitStatusFor(std::current_exception());
-      run.code = status.code;
-      run.message = status.message;
-      std::cerr << "mocap pipeline: " << stage << (take.empty() ? "" : " " + take) << ": " << status.message
-                << "\n";
-    }
-    run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    runs_.push_back(run);
-    return run.code == kExitSuccess;
+  Pipeline(fs::path out, int threads) : out_(std::move(out)), threads_(threads) {}
+
+  // Plans a stage that runs once the stages it needs have succeeded (and those it waits for have finished);
+  // args is called when it starts. Returns the stage's index for others' dependencies.
+  int Plan(const std::string& stage, const std::string& take, std::function<std::vector<std::string>()> args,
+           JobDependencies deps = {}) {
+    planned_.push_back({stage, take, std::move(args), "", std::move(deps)});
+    return static_cast<int>(planned_.size()) - 1;
   }
-  void Skip(const std::string& stage, const std::string& take, const std::string& why) {
-    runs_.push_back({stage, take, "", kExitFailure, "not run: " + why, 0});
+  int Plan(const std::string& stage, const std::string& take, const std::vector<std::string>& args,
+           JobDependencies deps = {}) {
+    return Plan(
+        stage, take, [args] { return args; }, std::move(deps));
+  }
+  // Plans a stage that cannot run; it is reported as failed with "not run: why".
+  int Skip(const std::string& stage, const std::string& take, const std::string& why) {
+    planned_.push_back({stage, take, {}, why, {}});
+    return static_cast<int>(planned_.size()) - 1;
+  }
+  // Whether planned stage i succeeded; valid from a stage that needs or waits for i.
+  bool Succeeded(int i) const {
+    std::lock_guard lock(mutex_);
+    return succeeded_.count(i) > 0;
+  }
+
+  // Runs the planned stages and appends them to runs() in the order they were planned.
+  void RunPlanned() {
+    std::vector<JobDependencies> deps;
+    for (const Planned& p : planned_) deps.push_back(p.deps);
+    std::vector<std::string> commands(planned_.size());
+    const int total = static_cast<int>(planned_.size());
+    int finished = 0;
+    const std::vector<JobOutcome> outcomes = RunJobGraph(
+        deps, threads_,
+        [&](int i) {
+          const Planned& p = planned_[i];
+          if (!p.skip.empty()) return JobOutcome{kExitFailure, "not run: " + p.skip, 0, -1};
+          const std::vector<std::string> args = p.args();
+          {
+            std::lock_guard lock(mutex_);
+            commands[i] = CommandLine(args);
+          }
+          return RunLogged(p.stage, p.take, args);
+        },
+        [&](int i, const JobOutcome& o) {  // Called one at a time.
+          ++finished;
+          {
+            std::lock_guard lock(mutex_);
+            if (o.Succeeded()) succeeded_.insert(i);
+          }
+          const Planned& p = planned_[i];
+          if (o.blocked_by < 0 && !o.Succeeded())  // A cause, not a consequence: named on stderr.
+            std::cerr << "mocap pipeline: " << Name(p.stage, p.take) << ": " << o.message
+                      << (p.skip.empty() ? " (log " + LogPath(p.stage, p.take).string() + ")" : "") << "\n";
+          if (::isatty(STDOUT_FILENO)) {
+            std::printf("[%*d/%d] %-40s %s\n", total >= 10 ? 2 : 1, finished, total,
+                        Name(p.stage, p.take).c_str(),
+                        o.Succeeded() ? ("done in " + Seconds(o.seconds)).c_str() : Message(o).c_str());
+            std::fflush(stdout);
+          }
+        });
+    for (int i = 0; i < total; ++i) {
+      const Planned& p = planned_[i];
+      const bool ran = p.skip.empty() && outcomes[i].blocked_by < 0;
+      runs_.push_back({p.stage, p.take, commands[i], outcomes[i].code, Message(outcomes[i]),
+                       outcomes[i].seconds, ran ? LogPath(p.stage, p.take).string() : ""});
+    }
+    planned_.clear();
+  }
+
+  // Runs one stage now; true when it succeeded.
+  bool Run(const std::string& stage, const std::string& take, const std::vector<std::string>& args) {
+    const JobOutcome o = RunLogged(stage, take, args);
+    if (o.code != kExitSuccess)
+      std::cerr << "mocap pipeline: " << Name(stage, take) << ": " << o.message << " (log "
+                << LogPath(stage, take).string() << ")\n";
+    else if (::isatty(STDOUT_FILENO))
+      std::printf("%-48s done in %s\n", Name(stage, take).c_str(), Seconds(o.seconds).c_str());
+    runs_.push_back(
+        {stage, take, CommandLine(args), o.code, o.message, o.seconds, LogPath(stage, take).string()});
+    return o.code == kExitSuccess;
   }
   const std::vector<StageRun>& runs() const { return runs_; }
 
  private:
+  struct Planned {
+    std::string stage, take;
+    std::function<std::vector<std::string>()> args;
+    std::string skip;
+    JobDependencies deps;
+  };
+  static std::string Name(const std::string& stage, const std::string& take) {
+    return take.empty() ? stage : stage + " " + take;
+  }
+  static std::string Seconds(double s) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f s", s);
+    return text;
+  }
+  std::string Message(const JobOutcome& o) const {
+    if (o.blocked_by < 0) return o.message;
+    const Planned& p = planned_[o.blocked_by];
+    return "not run: " + Name(p.stage, p.take) + " failed";
+  }
+  fs::path LogPath(const std::string& stage, const std::string& take) const {
+    std::string name = take.empty() ? stage : stage + "_" + take;
+    std::replace(name.begin(), name.end(), ' ', '_');
+    return out_ / "logs" / (name + ".log");
+  }
+  JobOutcome RunLogged(const std::string& stage, const std::string& take,
+                       const std::vector<std::string>& args) {
+    try {
+      return RunCommandProcess(args, LogPath(stage, take).string());
+    } catch (...) {
+      const ExitStatus status = ExitStatusFor(std::current_exception());
+      return {status.code, status.message, 0, -1};
+    }
+  }
+
+  fs::path out_;
+  int threads_;
+  std::vector<Planned> planned_;
   std::vector<StageRun> runs_;
+  mutable std::mutex mutex_;
+  std::set<int> succeeded_;
 };
 
 int RunPipeline(const PipelineOptions& o) {
   if (o.scenario.empty() == o.session.empty())
     throw UsageError("give exactly one of --scenario and --session");
+  if (o.threads < 0)
+    throw UsageError("--threads: expected 0 (all cores) or more, got " + std::to_string(o.threads));
+  const auto start = std::chrono::steady_clock::now();
+  const int threads =
+      o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const fs::path out(o.output);
   fs::create_directories(out);
   const std::string model = o.model.empty() ? (DataDir() / "models" / "fullbody.json").string() : o.model;
-  Pipeline p;
+  Pipeline p(out, threads);
   fs::path session = o.session;
   if (!o.scenario.empty()) {
     session = out / "session";
@@ -99,6 +221,7 @@ int RunPipeline(const PipelineOptions& o) {
 
   // 1. Calibration.
   fs::path rig = session / "rig.json";
+  int calibrate = -1;
   if (!fs::exists(rig)) {
     std::vector<std::string> args = {"calibrate", "--wand", (session / "calibration" / "wand").string()};
     if (fs::exists(session / "calibration" / "lframe" / "obs.csv"))
@@ -106,9 +229,9 @@ int RunPipeline(const PipelineOptions& o) {
     args.insert(args.end(), {"--out", (out / "calibration").string()});
     rig = out / "calibration" / "rig.json";
     if (!fs::exists(session / "calibration" / "wand" / "obs.csv")) {
-      p.Skip("calibrate", "", "the session has neither rig.json nor calibration/wand");
+      calibrate = p.Skip("calibrate", "", "the session has neither rig.json nor calibration/wand");
     } else {
-      p.Run("calibrate", "", args);
+      calibrate = p.Plan("calibrate", "", args);
     }
   }
   std::vector<std::string> takes;
@@ -118,49 +241,55 @@ int RunPipeline(const PipelineOptions& o) {
   const bool has_static = std::find(takes.begin(), takes.end(), o.static_take) != takes.end();
   const bool has_rom = std::find(takes.begin(), takes.end(), o.rom_take) != takes.end();
 
-  // 2. Reconstruction and labelling.
-  std::set<std::string> reconstructed;
+  // 2. Reconstruction and labelling, every take side by side.
+  std::map<std::string, int> reconstruct;
   auto markers_of = [&](const std::string& take) {
     return (out / "takes" / take / "reconstruct" / "markers.c3d").string();
   };
   for (const std::string& take : takes) {
-    if (!fs::exists(rig)) {
-      p.Skip("reconstruct", take, "no rig");
-    } else if (!has_static) {
-      p.Skip("reconstruct", take, "no static take '" + o.static_take + "' to label with");
-    } else if (p.Run("reconstruct", take,
-                     {"reconstruct", "--rig", rig.string(), "--obs", (session / "takes" / take).string(),
-                      "--model", model, "--static", (session / "takes" / o.static_take).string(), "--out",
-                      (out / "takes" / take / "reconstruct").string()})) {
-      reconstructed.insert(take);
+    if (!has_static) {
+      reconstruct[take] = p.Skip("reconstruct", take, "no static take '" + o.static_take + "' to label with");
+      continue;
     }
+    JobDependencies deps;
+    if (calibrate >= 0) deps.needs = {calibrate};
+    reconstruct[take] =
+        p.Plan("reconstruct", take,
+               {"reconstruct", "--rig", rig.string(), "--obs", (session / "takes" / take).string(), "--model",
+                model, "--static", (session / "takes" / o.static_take).string(), "--out",
+                (out / "takes" / take / "reconstruct").string()},
+               deps);
   }
-  // 3. Subject calibration.
+  // 3. Subject calibration, on the range of motion as well when it was reconstructed.
   const std::string subject = (out / "subject" / "subject.json").string();
-  bool have_subject = false;
-  if (reconstructed.count(o.static_take)) {
-    std::vector<std::string> args = {"calibrate-subject", "--model", model, "--static",
-                                     markers_of(o.static_take)};
-    if (has_rom && reconstructed.count(o.rom_take))
-      args.insert(args.end(), {"--rom", markers_of(o.rom_take)});
-    args.insert(args.end(), {"--out", (out / "subject").string()});
-    have_subject = p.Run("calibrate-subject", o.static_take, args);
+  int calibrate_subject = -1;
+  if (has_static) {
+    JobDependencies deps{{reconstruct[o.static_take]}, {}};
+    const int rom = has_rom ? reconstruct[o.rom_take] : -1;
+    if (rom >= 0) deps.waits_for = {rom};
+    calibrate_subject = p.Plan(
+        "calibrate-subject", o.static_take,
+        [&, rom] {
+          std::vector<std::string> args = {"calibrate-subject", "--model", model, "--static",
+                                           markers_of(o.static_take)};
+          if (rom >= 0 && p.Succeeded(rom)) args.insert(args.end(), {"--rom", markers_of(o.rom_take)});
+          args.insert(args.end(), {"--out", (out / "subject").string()});
+          return args;
+        },
+        deps);
   } else {
-    p.Skip("calibrate-subject", o.static_take, "the static take was not reconstructed");
+    calibrate_subject = p.Skip("calibrate-subject", o.static_take, "no static take");
   }
-  // 4. Inverse kinematics.
+  // 4. Inverse kinematics, every take side by side.
+  std::map<std::string, int> ik;
   std::vector<std::string> motions;  // Takes with a motion to compare.
   for (const std::string& take : takes) {
     if (take == o.static_take) continue;
-    if (!have_subject || !reconstructed.count(take)) {
-      p.Skip("ik", take, !have_subject ? "no subject model" : "the take was not reconstructed");
-      continue;
-    }
-    if (p.Run("ik", take,
-              {"ik", "--model", subject, "--markers", markers_of(take), "--out",
-               (out / "takes" / take / "ik").string()}) &&
-        take != o.rom_take)
-      motions.push_back(take);
+    ik[take] = p.Plan("ik", take,
+                      {"ik", "--model", subject, "--markers", markers_of(take), "--out",
+                       (out / "takes" / take / "ik").string()},
+                      {{calibrate_subject, reconstruct[take]}, {}});
+    if (take != o.rom_take) motions.push_back(take);
   }
   // 5. Comparisons and self-similarity.
   auto bvh_of = [&](const std::string& take) {
@@ -169,18 +298,27 @@ int RunPipeline(const PipelineOptions& o) {
   for (std::size_t a = 0; a < motions.size(); ++a) {
     for (std::size_t b = a + 1; b < motions.size(); ++b) {
       for (const std::string cost : {"quat", "points"}) {
-        p.Run("compare " + cost, motions[a] + "__" + motions[b],
-              {"compare", bvh_of(motions[a]), bvh_of(motions[b]), "--cost", cost, "--out",
-               (out / "compare" / (motions[a] + "__" + motions[b] + "_" + cost)).string()});
+        p.Plan("compare " + cost, motions[a] + "__" + motions[b],
+               {"compare", bvh_of(motions[a]), bvh_of(motions[b]), "--cost", cost, "--out",
+                (out / "compare" / (motions[a] + "__" + motions[b] + "_" + cost)).string()},
+               {{ik[motions[a]], ik[motions[b]]}, {}});
       }
     }
-    p.Run("selfsim", motions[a],
-          {"selfsim", bvh_of(motions[a]), "--out", (out / "takes" / motions[a] / "selfsim").string()});
+    p.Plan("selfsim", motions[a],
+           {"selfsim", bvh_of(motions[a]), "--out", (out / "takes" / motions[a] / "selfsim").string()},
+           {{ik[motions[a]]}, {}});
   }
+  p.RunPlanned();
 
   // 6. Validation against the truth of a simulated session.
-  if (fs::is_directory(session / "truth"))
-    p.Run("validate", "", {"validate", "--truth", session.string(), "--results", out.string()});
+  if (fs::is_directory(session / "truth") &&
+      p.Run("validate", "", {"validate", "--truth", session.string(), "--results", out.string()}) &&
+      ::isatty(STDOUT_FILENO)) {  // Its tables, without the command line the log starts with.
+    std::ifstream log(p.runs().back().log);
+    std::string line;
+    std::getline(log, line);
+    while (std::getline(log, line)) std::cout << line << "\n";
+  }
 
   // Report and summary.
   nlohmann::json stages = nlohmann::json::array();
@@ -192,16 +330,20 @@ int RunPipeline(const PipelineOptions& o) {
                       {"command", r.command},
                       {"exit_code", r.code},
                       {"message", r.message},
+                      {"log", r.log},
                       {"seconds", r.seconds}});
     failures += r.code != kExitSuccess;
     std::printf("%-18s %-28s %6d %9.2f  %s\n", r.stage.c_str(), r.take.c_str(), r.code, r.seconds,
                 r.message.c_str());
   }
-  nlohmann::json report = {{"stage", "pipeline"},
-                           {"session", session.string()},
-                           {"model", model},
-                           {"stages", stages},
-                           {"num_failures", failures}};
+  nlohmann::json report = {
+      {"stage", "pipeline"},
+      {"session", session.string()},
+      {"model", model},
+      {"stages", stages},
+      {"num_failures", failures},
+      {"threads", threads},
+      {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
   WriteJsonFile((out / "report.json").string(), report);
   std::cout << "\npipeline: " << p.runs().size() << " stages, " << failures << " failed; outputs in "
             << out.string() << "\n";
@@ -223,6 +365,8 @@ Command PipelineCommand() {
         app.add_option("--static-take", o->static_take, "Name of the static take")->capture_default_str();
         app.add_option("--rom-take", o->rom_take, "Name of the range-of-motion take")->capture_default_str();
         app.add_option("--out", o->output, "Output folder")->required();
+        app.add_option("--threads", o->threads, "Stages run side by side (0: all cores)")
+            ->capture_default_str();
         return [o]() { return RunPipeline(*o); };
       }};
 }
