@@ -10,16 +10,25 @@
 //   subject: max_segment_length_error_m (|offset_in_parent|), max_marker_offset_error_m
 //   ik.<take>: joint_angle_rms_deg over the joints the marker set observes (geodesic angle of each local
 //     rotation), marker_rms_m (from the IK report), per_joint_deg
-// Stages whose results are absent are left out. Not yet: comparison.<a>__<b> against known warps.
+//   comparison.<a>__<b>.<cost> for every OUT/compare/<a>__<b>_<cost>/path.csv (a_frame,b_frame: A the rows,
+//     B the columns of the cost matrix): the path's shape, path_slope (frames of B per frame of A from its
+//     first to its last cell: above 1 the path is more horizontal than vertical), horizontal_steps
+//     (B advances alone), vertical_steps (A alone), diagonal_steps; and where the session knows the warp
+//     (SESSION/pairs/<a>__<b>/warp.csv, b_frame,a_frame: where frame b of B falls on A's timeline)
+//     mean_frame_error and max_frame_error over the frames of B: |mean of the path's A frames at b - true A
+//     frame|, in frames of A
+// Stages whose results are absent are left out.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
 #include "core/error.h"
+#include "core/io/csv.h"
 #include "core/io/json_util.h"
 #include "core/io/markers_csv.h"
 #include "core/io/model_json.h"
@@ -165,6 +174,74 @@ nlohmann::json ValidateIk(const KinematicModel& subject, const fs::path& truth_t
   return j;
 }
 
+// A DTW path as cells (a, b) in path order.
+std::vector<std::pair<int, int>> ReadPathCsv(const fs::path& path_csv) {
+  CsvReader csv(path_csv.string());
+  const int ca = csv.RequireColumn("a_frame"), cb = csv.RequireColumn("b_frame");
+  std::vector<std::pair<int, int>> cells;
+  while (csv.Next()) cells.emplace_back(csv.Int(ca), csv.Int(cb));
+  if (cells.empty()) throw Error(path_csv.string(), "", "the path has no cells");
+  return cells;
+}
+
+nlohmann::json PathShape(const std::vector<std::pair<int, int>>& cells) {
+  long long horizontal = 0, vertical = 0, diagonal = 0;
+  for (std::size_t k = 1; k < cells.size(); ++k) {
+    const bool da = cells[k].first != cells[k - 1].first, db = cells[k].second != cells[k - 1].second;
+    horizontal += db && !da, vertical += da && !db, diagonal += da && db;
+  }
+  const int span_a = cells.back().first - cells.front().first,
+            span_b = cells.back().second - cells.front().second;
+  return {{"path_slope", span_a > 0 ? double(span_b) / span_a : 0.0},
+          {"horizontal_steps", horizontal},
+          {"vertical_steps", vertical},
+          {"diagonal_steps", diagonal},
+          {"path_length", cells.size()}};
+}
+
+// Adds mean_frame_error and max_frame_error to `shape` (see the top of the file).
+void ScoreAgainstWarp(const fs::path& warp_csv, const fs::path& path_csv,
+                      const std::vector<std::pair<int, int>>& cells, nlohmann::json& shape) {
+  std::map<int, std::pair<double, int>> a_sum_at_b;  // b -> (sum of the path's a frames, count).
+  for (const auto& [a, b] : cells) a_sum_at_b[b].first += a, ++a_sum_at_b[b].second;
+  CsvReader csv(warp_csv.string());
+  const int cb = csv.RequireColumn("b_frame"), ca = csv.RequireColumn("a_frame");
+  double sum = 0, max = 0;
+  long long n = 0;
+  while (csv.Next()) {
+    const auto it = a_sum_at_b.find(csv.Int(cb));
+    if (it == a_sum_at_b.end())
+      throw Error(path_csv.string(), "",
+                  "the path has no cell at frame " + std::string(csv.Field(cb)) + " of B, which " +
+                      csv.Where() + " has");
+    const double error = std::abs(it->second.first / it->second.second - csv.Double(ca));
+    sum += error, max = std::max(max, error), ++n;
+  }
+  if (!n) throw Error(warp_csv.string(), "", "the warp has no frames");
+  shape["mean_frame_error"] = sum / n;
+  shape["max_frame_error"] = max;
+  shape["num_b_frames"] = n;
+}
+
+// comparison.<a>__<b>.<cost> for every compare output of the results.
+nlohmann::json ValidateComparisons(const fs::path& truth, const fs::path& results) {
+  nlohmann::json j = nlohmann::json::object();
+  if (!fs::is_directory(results / "compare")) return j;
+  for (const fs::directory_entry& e : fs::directory_iterator(results / "compare")) {
+    const std::string name = e.path().filename().string();
+    const std::size_t cut = name.rfind('_');
+    const fs::path path_csv = e.path() / "path.csv";
+    if (cut == std::string::npos || cut == 0 || !fs::exists(path_csv)) continue;
+    const std::string pair = name.substr(0, cut), cost = name.substr(cut + 1);
+    const std::vector<std::pair<int, int>> cells = ReadPathCsv(path_csv);
+    nlohmann::json shape = PathShape(cells);
+    const fs::path warp = truth / "pairs" / pair / "warp.csv";
+    if (fs::exists(warp)) ScoreAgainstWarp(warp, path_csv, cells, shape);
+    j[pair][cost] = shape;
+  }
+  return j;
+}
+
 int Validate(const ValidateOptions& o) {
   const fs::path truth(o.truth), results(o.results);
   if (!fs::is_directory(truth / "truth"))
@@ -189,6 +266,7 @@ int Validate(const ValidateOptions& o) {
         v["ik"][take] = ValidateIk(subject, truth / "takes" / take, e.path() / "ik");
     }
   }
+  if (nlohmann::json c = ValidateComparisons(truth, results); !c.empty()) v["comparison"] = c;
   const fs::path out = o.output.empty() ? results : fs::path(o.output);
   fs::create_directories(out);
   WriteJsonFile((out / "validation.json").string(), v);
@@ -219,6 +297,23 @@ int Validate(const ValidateOptions& o) {
     for (const auto& [take, r] : v["ik"].items())
       std::printf("%-14s %12.3f %14.3f\n", take.c_str(), r["joint_angle_rms_deg"].get<double>(),
                   r.value("marker_rms_m", 0.0) * 1e3);
+  }
+  if (v.contains("comparison")) {
+    std::printf("%-28s %-7s %8s %8s %8s %12s %12s\n", "comparison", "cost", "slope", "horiz.", "vert.",
+                "mean [fr]", "max [fr]");
+    for (const auto& [pair, costs] : v["comparison"].items()) {
+      for (const auto& [cost, c] : costs.items()) {
+        auto frames = [&](const char* key) {
+          char text[32] = "-";
+          if (c.contains(key)) std::snprintf(text, sizeof text, "%.2f", c[key].get<double>());
+          return std::string(text);
+        };
+        std::printf("%-28s %-7s %8.3f %8lld %8lld %12s %12s\n", pair.c_str(), cost.c_str(),
+                    c["path_slope"].get<double>(), c["horizontal_steps"].get<long long>(),
+                    c["vertical_steps"].get<long long>(), frames("mean_frame_error").c_str(),
+                    frames("max_frame_error").c_str());
+      }
+    }
   }
   std::cout << "wrote " << (out / "validation.json").string() << "\n";
   return kExitSuccess;
