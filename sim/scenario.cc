@@ -445,9 +445,10 @@ const Builtin kBuiltins[] = {
           {"name": "static", "motion": {"type": "static"}},
           {"name": "hops", "motion": {"type": "hops", "num_hops": 3}}]})"},
     {"warped-walk",
-     "walk_a, and walk_b = walk_a time-warped, rotated 30 deg about the vertical and translated (warp.csv "
-     "truth)",
+     "a static, walk_a, and walk_b = walk_a time-warped, rotated 30 deg about the vertical and translated "
+     "(warp.csv truth)",
      R"({"takes": [
+          {"name": "static", "motion": {"type": "static", "duration_s": 2}},
           {"name": "walk_a", "motion": {"type": "walk", "speed_m_s": 1.2, "num_steps": 5}},
           {"name": "walk_b", "motion": {"type": "warp", "of": "walk_a", "duration_ratio": 1.3, "wiggle": 0.3,
              "cycles": 2}, "yaw_deg": 30, "translation_m": [0.4, 0, -0.3]}]})"},
