@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/configuration.h"
@@ -32,6 +34,8 @@ void TrackLabellingOptions::Check() const {
     throw std::invalid_argument("TrackLabellingOptions.min_named_for_pose must be >= 3");
   if (retry_interval_frames < 1)
     throw std::invalid_argument("TrackLabellingOptions.retry_interval_frames must be >= 1");
+  if (!(min_point_share >= 0 && min_point_share <= 1))
+    throw std::invalid_argument("TrackLabellingOptions.min_point_share must be in [0, 1]");
   template_fit.Check();
   pose.Check();
 }
@@ -56,6 +60,19 @@ TrackLabelling LabelTracks(const MarkerTrajectories& tracks, const KinematicMode
         span[t].last = f;
         ++summary.num_samples;
       }
+  const double points_per_frame =
+      tracks.NumFrames() ? static_cast<double>(summary.num_samples) / tracks.NumFrames() : 0.0;
+  if (points_per_frame < options.min_point_share * num_markers) {
+    std::ostringstream message;
+    message << "the take has " << std::fixed << std::setprecision(1) << points_per_frame
+            << " points per frame on average for the subject's " << num_markers
+            << " markers: not this marker set";
+    summary.termination = Termination::kFailed;
+    summary.message = message.str();
+    summary.elapsed_s = stopwatch.ElapsedS();
+    out.markers = MarkerTrajectories(subject.MarkerNames(), tracks.NumFrames(), tracks.FrameRateHz());
+    return out;
+  }
   std::vector<std::vector<int>> tracks_of_marker(num_markers);
   auto name_is_free = [&](int marker, int track) {
     for (const int other : tracks_of_marker[marker])

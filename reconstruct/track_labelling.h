@@ -16,6 +16,10 @@
 // free for a track when no track already carrying it overlaps the track's span of frames (two tracks of one
 // name never overlap, so merging them is lossless). Tracks left unnamed (ghosts, reflections, a marker the
 // model lacks) are counted and dropped from the output.
+//
+// A take whose frames hold on average fewer points than min_point_share of the subject's markers is not this
+// subject's marker set (another object, a capture of a few markers): the labelling fails rather than give
+// the few points the body's names.
 #pragma once
 
 #include <string>
@@ -35,6 +39,7 @@ struct TrackLabellingOptions {
   int min_named_for_pose = 10;
   int retry_interval_frames = 12;   // 0.1 s at 120 Hz.
   int num_seed_candidates = 6;      // Frames the first template fit is tried on (the best seeds).
+  double min_point_share = 0.5;     // Fewer points per frame than this share of the markers: failed.
   TemplateFitOptions template_fit;  // For frames without enough named tracks; scales are not fitted.
   ModelPoseFitOptions pose;
   void Check() const;  // Throws std::invalid_argument naming the bad field.

@@ -171,5 +171,30 @@ TEST(TrackLabelling, NamesTheTracksOfAWalk) {
   EXPECT_TRUE(l.summary.never_named.empty());
 }
 
+// Three tracks (a wand's markers, say) against the model's dozens of markers: not this marker set. The
+// labelling fails, naming the counts, instead of giving three points body names.
+TEST(TrackLabelling, FailsOnATakeWithFarFewerPointsThanMarkers) {
+  const KinematicModel model = FullBody();
+  const sim::Subject subject = VariedSubject(5);
+  const Motion standing = sim::StaticPose(subject.model, {}, 120);
+  const std::vector<Eigen::Vector3d> static_markers = MarkersAt(subject.model, standing, 0);
+  TemplateFitOptions options;
+  options.fit_segment_scales = true;
+  const TemplateFit fit = FitTemplateToCloud(model, static_markers, {}, options);
+  const KinematicModel subject_template = SubjectTemplate(model, static_markers, fit);
+  constexpr int kNumFrames = 50, kNumPoints = 3;
+  MarkerTrajectories tracks({"T0", "T1", "T2"}, kNumFrames, 120);
+  for (int f = 0; f < kNumFrames; ++f)
+    for (int t = 0; t < kNumPoints; ++t) {
+      MarkerSample s;
+      s.position_in_world = static_markers[t] + Eigen::Vector3d(0.001 * f, 0, 0);
+      tracks.Set(f, t, s);
+    }
+  const TrackLabelling l = LabelTracks(tracks, subject_template, fit.q, {});
+  EXPECT_FALSE(l.summary.IsUsable());
+  EXPECT_NE(l.summary.message.find("3.0 points per frame"), std::string::npos) << l.summary.message;
+  EXPECT_EQ(l.summary.num_named_tracks, 0);
+}
+
 }  // namespace
 }  // namespace mocap
