@@ -241,12 +241,16 @@ int RunPipeline(const PipelineOptions& o) {
   const bool has_static = std::find(takes.begin(), takes.end(), o.static_take) != takes.end();
   const bool has_rom = std::find(takes.begin(), takes.end(), o.rom_take) != takes.end();
 
-  // 2. Reconstruction and labelling, every take side by side.
+  // 2. Reconstruction and labelling, every take side by side; the static and the range of motion first, as
+  // the subject calibration waits for them.
   std::map<std::string, int> reconstruct;
   auto markers_of = [&](const std::string& take) {
     return (out / "takes" / take / "reconstruct" / "markers.c3d").string();
   };
-  for (const std::string& take : takes) {
+  std::vector<std::string> order = takes;
+  std::stable_partition(order.begin(), order.end(),
+                        [&](const std::string& t) { return t == o.static_take || t == o.rom_take; });
+  for (const std::string& take : order) {
     if (!has_static) {
       reconstruct[take] = p.Skip("reconstruct", take, "no static take '" + o.static_take + "' to label with");
       continue;
