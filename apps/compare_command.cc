@@ -171,7 +171,8 @@ int RunCompare(const CompareArgs& args) {
 
   fs::create_directories(args.out);
   const auto t_write = std::chrono::steady_clock::now();
-  WriteCostMatrixPng((fs::path(args.out) / "cost.png").string(), cost, path);
+  WriteCostMatrixPng(fs::path(args.out) / "cost.png", cost, path,
+                     {TakeName(args.a), TakeName(args.b), CostLabel(cost_options), ""});
   std::string csv = "a_frame,b_frame\n";
   for (const PathCell& cell : path) csv += std::to_string(cell.a) + "," + std::to_string(cell.b) + "\n";
   WriteFileAtomically(fs::path(args.out) / "path.csv", csv);

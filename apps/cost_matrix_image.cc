@@ -1,54 +1,116 @@
 #include "apps/cost_matrix_image.h"
 
 #include <algorithm>
+#include <utility>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include "core/error.h"
-#include "core/io/file_util.h"
 #include "similarity/joint_weights.h"
 
 namespace mocap::apps {
 
-void WriteCostMatrixPng(const std::string& path, const CostMatrix& cost, const DtwPath& path_cells) {
+PooledMatrix PoolByMean(const CostMatrix& cost, int max_side) {
+  MOCAP_CHECK(max_side >= 1, "max_side must be at least 1, got " << max_side);
+  const int rows = static_cast<int>(cost.rows()), cols = static_cast<int>(cost.cols());
+  const int larger = std::max(rows, cols);
+  PooledMatrix pooled;
+  pooled.factor = (larger + max_side - 1) / max_side;
+  const int f = std::max(1, pooled.factor);
+  pooled.factor = f;
+  pooled.rows = (rows + f - 1) / f;
+  pooled.cols = (cols + f - 1) / f;
+  pooled.values.assign(static_cast<std::size_t>(pooled.rows) * pooled.cols, 0);
+  std::vector<int> counts(pooled.values.size(), 0);
+  for (int i = 0; i < rows; ++i) {
+    const std::size_t row = static_cast<std::size_t>(i / f) * pooled.cols;
+    for (int j = 0; j < cols; ++j) {
+      pooled.values[row + j / f] += cost(i, j);
+      ++counts[row + j / f];
+    }
+  }
+  for (std::size_t k = 0; k < pooled.values.size(); ++k) pooled.values[k] /= counts[k];
+  return pooled;
+}
+
+PlotFigure CostMatrixFigure(const CostMatrix& cost, const DtwPath& path_cells,
+                            const CostFigureLabels& labels) {
   const int rows = static_cast<int>(cost.rows()), cols = static_cast<int>(cost.cols());
   // Both commands reject empty motions before they compute a cost matrix.
   MOCAP_INTERNAL_CHECK(rows > 0 && cols > 0, "empty cost matrix");
-  std::vector<double> values(cost.data(), cost.data() + cost.size());
-  const std::size_t p99 = std::min(values.size() - 1, values.size() * 99 / 100);
-  std::nth_element(values.begin(), values.begin() + p99, values.end());
-  const double high = values[p99];
-  const double low = cost.minCoeff();
-  const double span = high > low ? high - low : 1;
-  cv::Mat image(rows, cols, CV_8UC3);
-  for (int i = 0; i < rows; ++i) {
-    cv::Vec3b* row = image.ptr<cv::Vec3b>(rows - 1 - i);  // A's frame 0 at the bottom.
-    for (int j = 0; j < cols; ++j) {
-      const double t = std::clamp((cost(i, j) - low) / span, 0.0, 1.0);
-      const double red = std::min(1.0, 2 * t), green = std::max(0.0, 2 * t - 1) * 0.9;
-      row[j] = cv::Vec3b(0, static_cast<uchar>(255 * green), static_cast<uchar>(255 * red));  // BGR.
+  PlotImage image;
+  {
+    PooledMatrix pooled = PoolByMean(cost, kMaxCostImageCells);
+    image.rows = pooled.rows;
+    image.cols = pooled.cols;
+    // A pooled cell covers factor frames; the last may reach past the matrix, and the window clips it.
+    image.x_min = image.y_min = -0.5;
+    image.x_max = pooled.cols * pooled.factor - 0.5;
+    image.y_max = pooled.rows * pooled.factor - 0.5;
+    std::vector<double> sorted(pooled.values);
+    const std::size_t p99 = std::min(sorted.size() - 1, sorted.size() * 99 / 100);
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(p99), sorted.end());
+    image.value_min = *std::min_element(pooled.values.begin(), pooled.values.end());
+    image.value_max = sorted[p99];
+    if (!(image.value_max > image.value_min)) image.value_max = image.value_min + 1;  // A constant matrix.
+    image.values = std::move(pooled.values);
+    image.colour_map = HeatColourMap();
+    image.colour_bar_label = labels.cost_label.empty() ? "cost" : labels.cost_label;
+    if (pooled.factor > 1) {
+      const std::string f = std::to_string(pooled.factor);
+      image.colour_bar_label += ", mean of " + f + " x " + f + " cells";
     }
   }
-  const int larger = std::max(rows, cols);
-  cv::Mat scaled = image;
-  double scale = 1;
-  if (larger < 512) {
-    scale = std::min(8, (512 + larger - 1) / larger);
-    cv::resize(image, scaled, cv::Size(), scale, scale, cv::INTER_NEAREST);
-  } else if (larger > 4096) {
-    scale = 4096.0 / larger;
-    cv::resize(image, scaled, cv::Size(), scale, scale, cv::INTER_AREA);
+  PlotPanel panel;
+  panel.title =
+      labels.title.empty() ? "Cost matrix, A = " + labels.a_name + ", B = " + labels.b_name : labels.title;
+  panel.x_label = "B: " + labels.b_name + " (frame)";
+  panel.y_label = "A: " + labels.a_name + " (frame)";
+  panel.x_min = -0.5;
+  panel.x_max = cols - 0.5;
+  panel.y_min = -0.5;
+  panel.y_max = rows - 0.5;
+  panel.images.push_back(std::move(image));
+  if (!path_cells.empty()) {
+    PlotLine line;
+    line.colour = {255, 255, 255};
+    line.width = 2;
+    for (const PathCell& cell : path_cells) {
+      line.x.push_back(cell.b);
+      line.y.push_back(cell.a);
+    }
+    if (line.x.size() == 1) {  // One cell: a point-sized line so that it shows.
+      line.x.push_back(line.x.front());
+      line.y.push_back(line.y.front());
+    }
+    panel.lines.push_back(std::move(line));
   }
-  for (const PathCell& cell : path_cells) {
-    const int x = static_cast<int>(cell.b * scale), y = static_cast<int>((rows - 1 - cell.a) * scale);
-    const int size = std::max(1, static_cast<int>(scale));
-    cv::rectangle(scaled, cv::Rect(x, y, size, size), cv::Scalar(255, 255, 255), cv::FILLED);
+  PlotFigure figure;
+  figure.width_px = kCostFigureWidthPx;
+  figure.height_px = kCostFigureHeightPx;
+  figure.panels.push_back(std::move(panel));
+  return figure;
+}
+
+void WriteCostMatrixPng(const std::filesystem::path& path, const CostMatrix& cost, const DtwPath& path_cells,
+                        const CostFigureLabels& labels) {
+  WritePlotPng(path, CostMatrixFigure(cost, path_cells, labels));
+}
+
+std::string TakeName(const std::filesystem::path& motion_path) {
+  const std::string stem = motion_path.stem().string();
+  if ((stem == "motion" || stem == "warped") && motion_path.has_parent_path()) {
+    const std::filesystem::path take = motion_path.parent_path().parent_path();
+    if (!take.filename().empty()) return take.filename().string();
   }
-  std::vector<uchar> bytes;
-  if (!cv::imencode(".png", scaled, bytes)) throw Error(path, "", "could not encode the PNG");
-  WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  return stem;
+}
+
+std::string CostLabel(const CostOptions& options) {
+  if (options.measure == CostMeasure::kQuaternions)
+    return options.quaternions.geodesic ? "d^q geodesic (rotation angle / pi, no unit)"
+                                        : "d^q = 1 - |<q, q'>| (no unit)";
+  if (options.points.square_root) return "d^p rms (m)";
+  return options.points.divide_by_window_size ? "d^p mean (m^2)" : "d^p (m^2)";
 }
 
 void CostCommandOptions::Add(CLI::App& app) {

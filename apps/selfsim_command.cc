@@ -70,7 +70,9 @@ Command SelfsimCommand() {
           const double cost_s =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cost).count();
           fs::create_directories(*out);
-          WriteCostMatrixPng((fs::path(*out) / "selfsim.png").string(), s);
+          const std::string name = TakeName(*a);
+          WriteCostMatrixPng(fs::path(*out) / "selfsim.png", s, {},
+                             {name, name, CostLabel(options), "Self-similarity of " + name});
           WriteFileAtomically(fs::path(*out) / "selfsim.bin", EncodeMatrix(s));
           const double total_s =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

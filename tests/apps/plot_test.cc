@@ -1,5 +1,6 @@
 #include "apps/plot.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -139,6 +140,78 @@ TEST(Plot, CheckRejectsBadFigures) {
   const fs::path path = testing::ScratchDir("plot_check") / "bad.png";
   EXPECT_THROW(WritePlotPng(path, figure), std::invalid_argument);
   EXPECT_FALSE(fs::exists(path));
+}
+
+// A 2 x 2 image from blue (0) to green (1) over the whole window, with a colour bar: the four cells show their
+// colours in the viewport (kImageViewport of apps/plot.cc), and the bar right of it shows the map's colours.
+TEST(Plot, DrawsAnImageLayerAndItsColourBar) {
+  PlotFigure figure;
+  figure.width_px = 640;
+  figure.height_px = 480;
+  PlotPanel panel;
+  panel.title = "image";
+  panel.x_label = "x (frame)";
+  panel.y_label = "y (frame)";
+  PlotImage image;
+  image.rows = image.cols = 2;
+  image.values = {0, 0, 1, 1};  // Row 0 (bottom) blue, row 1 (top) green.
+  image.colour_map = {{0, 0, 255}, {0, 255, 0}};
+  image.colour_bar_label = "value (m)";
+  panel.images.push_back(image);
+  figure.panels.push_back(panel);
+  const fs::path path = testing::ScratchDir("plot_image") / "image.png";
+  WritePlotPng(path, figure);
+  const cv::Mat png = cv::imread(path.string(), cv::IMREAD_COLOR);
+  ASSERT_EQ(png.cols, 640);
+  ASSERT_EQ(png.rows, 480);
+  const int bottom_y = static_cast<int>((1 - (0.11 + 0.8 * 0.25)) * 480);
+  const int top_y = static_cast<int>((1 - (0.11 + 0.8 * 0.75)) * 480);
+  const int left_x = static_cast<int>((0.11 + 0.69 * 0.25) * 640);
+  EXPECT_EQ(png.at<cv::Vec3b>(bottom_y, left_x), cv::Vec3b(255, 0, 0));  // BGR blue.
+  EXPECT_EQ(png.at<cv::Vec3b>(top_y, left_x), cv::Vec3b(0, 255, 0));     // Green.
+  // Right of the viewport (x > 0.80 of the page): the bar's ramp, neither white nor black.
+  int ramp = 0;
+  for (int y = 0; y < png.rows; ++y)
+    for (int x = static_cast<int>(0.80 * 640); x < png.cols; ++x) {
+      const cv::Vec3b& p = png.at<cv::Vec3b>(y, x);
+      ramp += p[2] < 50 && p[0] + p[1] > 200;
+    }
+  constexpr int kMinBarPixels = 500;  // The bar is some 0.03 x 0.8 of the page: about 25 x 380 px.
+  EXPECT_GT(ramp, kMinBarPixels);
+}
+
+TEST(Plot, DrawsPolylinesWithALegend) {
+  PlotFigure figure = RedPanel(640, 480);
+  PlotPanel& panel = figure.panels.front();
+  panel.bars.clear();
+  panel.legend = true;
+  panel.lines.push_back({{0, 1}, {0, 1}, kPlotBlue, 2, "rising"});
+  panel.lines.push_back({{0, 1}, {1, 0}, {30, 160, 30}, 2, "falling"});
+  const fs::path path = testing::ScratchDir("plot_lines") / "lines.png";
+  WritePlotPng(path, figure);
+  const cv::Mat png = cv::imread(path.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(png.empty());
+  // Each diagonal crosses a viewport of some 500 px: hundreds of pixels of each colour.
+  EXPECT_GT(CountPixels(png, cv::Vec3b(kPlotBlue.b, kPlotBlue.g, kPlotBlue.r)), 200);
+  EXPECT_GT(CountPixels(png, cv::Vec3b(30, 160, 30)), 200);
+  for (int k = 0; k <= kMaxLegendEntries; ++k) panel.lines.push_back({{0, 1}, {0, 1}, kPlotBlue, 1, "x"});
+  EXPECT_THROW(figure.Check(), std::invalid_argument);
+}
+
+TEST(Plot, CheckRejectsBadImages) {
+  PlotFigure figure = RedPanel(640, 480);
+  PlotImage image;
+  image.rows = image.cols = 2;
+  image.values = {0, 1, 2};
+  image.colour_map = HeatColourMap();
+  figure.panels.front().images.push_back(image);
+  EXPECT_THROW(figure.Check(), std::invalid_argument);
+  figure.panels.front().images.front().values = {0, 1, 2, std::nan("")};
+  EXPECT_THROW(figure.Check(), std::invalid_argument);
+  figure.panels.front().images.front().values = {0, 1, 2, 3};
+  EXPECT_NO_THROW(figure.Check());
+  figure.panels.front().images.front().value_max = 0;
+  EXPECT_THROW(figure.Check(), std::invalid_argument);
 }
 
 }  // namespace
