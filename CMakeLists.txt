@@ -143,7 +143,8 @@ if(TARGET apps_tests)
   add_dependencies(apps_tests mocap)
   target_sources(apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/exit_status.cc ${CMAKE_SOURCE_DIR}/apps/plot.cc
                  ${CMAKE_SOURCE_DIR}/apps/histogram.cc ${CMAKE_SOURCE_DIR}/apps/calibration_figures.cc
-                 ${CMAKE_SOURCE_DIR}/apps/cost_matrix_image.cc)
+                 ${CMAKE_SOURCE_DIR}/apps/cost_matrix_image.cc ${CMAKE_SOURCE_DIR}/apps/report.cc
+                 ${CMAKE_SOURCE_DIR}/apps/report_document.cc ${CMAKE_SOURCE_DIR}/apps/report_figures.cc)
   target_link_libraries(apps_tests PRIVATE CLI11::CLI11 PkgConfig::PLPLOT mocap_similarity)
 endif()
 

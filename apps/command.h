@@ -38,6 +38,7 @@ Command ReconstructCommand();
 Command DetectCommand();
 Command CalibrateSubjectCommand();
 Command IkCommand();
+Command ReportCommand();
 Command PipelineCommand();
 Command ValidateCommand();
 Command ImportModelCommand();

@@ -21,6 +21,7 @@ const std::vector<Command>& Commands() {
       IkCommand(),
       PipelineCommand(),
       ValidateCommand(),
+      ReportCommand(),
       ImportModelCommand(),
   };
   return commands;

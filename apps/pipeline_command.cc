@@ -203,6 +203,18 @@ int RunPipeline(const PipelineOptions& o) {
                            {"stages", stages},
                            {"num_failures", failures}};
   WriteJsonFile((out / "report.json").string(), report);
+  // 7. mocap report (OUT/report.html, report.md) reads report.json: it runs last and is added to it after.
+  if (!p.Run("report", "", {"report", "--results", out.string()})) ++failures;
+  const StageRun& r = p.runs().back();
+  report["stages"].push_back({{"stage", r.stage},
+                              {"take", r.take},
+                              {"command", r.command},
+                              {"exit_code", r.code},
+                              {"message", r.message},
+                              {"seconds", r.seconds}});
+  report["num_failures"] = failures;
+  WriteJsonFile((out / "report.json").string(), report);
+  std::printf("%-18s %-28s %6d %9.2f  %s\n", r.stage.c_str(), "", r.code, r.seconds, r.message.c_str());
   std::cout << "\npipeline: " << p.runs().size() << " stages, " << failures << " failed; outputs in "
             << out.string() << "\n";
   return failures ? kExitFailure : kExitSuccess;
