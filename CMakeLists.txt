@@ -190,6 +190,11 @@ set_tests_properties(cli.ReconstructWritesTrajectoriesAndNamesBadTakes PROPERTIE
 add_test(NAME cli.PipelineRunsASessionAndNamesFailedStages COMMAND ${CMAKE_SOURCE_DIR}/tools/pipeline_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/pipeline)
 set_tests_properties(cli.PipelineRunsASessionAndNamesFailedStages PROPERTIES LABELS integration)
+# The pipeline's report opens in headless Chromium with every figure rendered; the screenshot is kept in
+# test-scratch/report/report.png.
+add_test(NAME cli.ReportOpensInHeadlessChromium COMMAND ${CMAKE_SOURCE_DIR}/tools/report_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/report)
+set_tests_properties(cli.ReportOpensInHeadlessChromium PROPERTIES LABELS integration)
 add_test(NAME cli.CalibrateSubjectAndIkWriteTheirOutputs COMMAND ${CMAKE_SOURCE_DIR}/tools/ik_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/ik)
 set_tests_properties(cli.CalibrateSubjectAndIkWriteTheirOutputs PROPERTIES LABELS integration)
