@@ -143,8 +143,10 @@ if(TARGET apps_tests)
   add_dependencies(apps_tests mocap)
   target_sources(apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/exit_status.cc ${CMAKE_SOURCE_DIR}/apps/plot.cc
                  ${CMAKE_SOURCE_DIR}/apps/job_graph.cc
-                 ${CMAKE_SOURCE_DIR}/apps/histogram.cc ${CMAKE_SOURCE_DIR}/apps/calibration_figures.cc)
-  target_link_libraries(apps_tests PRIVATE CLI11::CLI11 PkgConfig::PLPLOT)
+                 ${CMAKE_SOURCE_DIR}/apps/histogram.cc ${CMAKE_SOURCE_DIR}/apps/calibration_figures.cc
+                 ${CMAKE_SOURCE_DIR}/apps/cost_matrix_image.cc ${CMAKE_SOURCE_DIR}/apps/report.cc
+                 ${CMAKE_SOURCE_DIR}/apps/report_document.cc ${CMAKE_SOURCE_DIR}/apps/report_figures.cc)
+  target_link_libraries(apps_tests PRIVATE CLI11::CLI11 PkgConfig::PLPLOT mocap_similarity)
 endif()
 if(TARGET apps_integration_tests)
   add_dependencies(apps_integration_tests mocap)
@@ -192,6 +194,11 @@ set_tests_properties(cli.ReconstructWritesTrajectoriesAndNamesBadTakes PROPERTIE
 add_test(NAME cli.PipelineRunsASessionAndNamesFailedStages COMMAND ${CMAKE_SOURCE_DIR}/tools/pipeline_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/pipeline)
 set_tests_properties(cli.PipelineRunsASessionAndNamesFailedStages PROPERTIES LABELS integration)
+# The pipeline's report opens in headless Chromium with every figure rendered; the screenshot is kept in
+# test-scratch/report/report.png.
+add_test(NAME cli.ReportOpensInHeadlessChromium COMMAND ${CMAKE_SOURCE_DIR}/tools/report_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/report)
+set_tests_properties(cli.ReportOpensInHeadlessChromium PROPERTIES LABELS integration)
 add_test(NAME cli.CalibrateSubjectAndIkWriteTheirOutputs COMMAND ${CMAKE_SOURCE_DIR}/tools/ik_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/ik)
 set_tests_properties(cli.CalibrateSubjectAndIkWriteTheirOutputs PROPERTIES LABELS integration)

@@ -21,7 +21,8 @@
 // On a terminal, one line per finished stage and take. OUT/report.json lists every stage in a fixed order
 // (not the order they finished) with its command line, exit code, message, log and time, plus the wall
 // time of the whole pipeline; the console ends with the same as a table.
-// Not yet: the HTML report.
+//   7. mocap report --results OUT (OUT/report.html and report.md, apps/report.h), last: it reads report.json,
+//      and its own row is added to report.json after it.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -349,6 +350,19 @@ int RunPipeline(const PipelineOptions& o) {
       {"threads", threads},
       {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
   WriteJsonFile((out / "report.json").string(), report);
+  // 7. mocap report (OUT/report.html, report.md) reads report.json: it runs last and is added to it after.
+  if (!p.Run("report", "", {"report", "--results", out.string()})) ++failures;
+  const StageRun& r = p.runs().back();
+  report["stages"].push_back({{"stage", r.stage},
+                              {"take", r.take},
+                              {"command", r.command},
+                              {"exit_code", r.code},
+                              {"message", r.message},
+                              {"log", r.log},
+                              {"seconds", r.seconds}});
+  report["num_failures"] = failures;
+  WriteJsonFile((out / "report.json").string(), report);
+  std::printf("%-18s %-28s %6d %9.2f  %s\n", r.stage.c_str(), "", r.code, r.seconds, r.message.c_str());
   std::cout << "\npipeline: " << p.runs().size() << " stages, " << failures << " failed; outputs in "
             << out.string() << "\n";
   return failures ? kExitFailure : kExitSuccess;
