@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -414,9 +415,13 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
     solved.e = e;
     return solved;
   };
+  // The two starts are independent problems, each solved on one thread: side by side, the result is the
+  // same as one after the other.
+  std::future<Solved> from_static;
+  if (static_only) from_static = std::async(std::launch::async, solve_from, true);
   Solved best = solve_from(false);
   if (static_only) {
-    Solved other = solve_from(true);
+    Solved other = from_static.get();
     if (other.summary.IsSolutionUsable() && other.summary.final_cost < best.summary.final_cost)
       best = std::move(other);
   }
