@@ -43,7 +43,7 @@ struct MarkerInFrame {
     int block = 0;
     std::vector<const T*> q_of(n, nullptr);
     for (int c = 0; c < n; ++c)
-      if (ConfigurationSize(model->joint(chain[c]).type) > 0) q_of[c] = p[block++];
+      if (ConfigurationSize(model->joint(chain[c])) > 0) q_of[c] = p[block++];
     const T* const* scale = p + block;             // scale[c][0]: the scale of chain joint c's segment.
     const T* const* joint_offset = p + block + n;  // joint_offset[c - 1]: chain joint c's offset change.
     const T* e = p[block + 2 * n - 1];
@@ -88,22 +88,23 @@ class Prior : public ceres::CostFunction {
   Eigen::VectorXd center_, weight_;
 };
 
-// residual = weight * (q_j ⊖ centre) for one joint's block (core/configuration.h's tangent).
+// residual = weight * (q_j ⊖ centre) for one joint's block (core/configuration.h's tangent); any joint but
+// a free one (at most 6 coordinates).
 class PosturePrior : public ceres::CostFunction {
  public:
   PosturePrior(const Joint& joint, const double* centre, Eigen::VectorXd weight)
-      : type_(joint.type), weight_(std::move(weight)) {
-    std::copy(centre, centre + ConfigurationSize(type_), centre_);
-    set_num_residuals(TangentSize(type_));
-    mutable_parameter_block_sizes()->assign(1, ConfigurationSize(type_));
+      : joint_(joint), weight_(std::move(weight)) {
+    std::copy(centre, centre + ConfigurationSize(joint_), centre_);
+    set_num_residuals(TangentSize(joint_));
+    mutable_parameter_block_sizes()->assign(1, ConfigurationSize(joint_));
   }
   bool Evaluate(double const* const* x, double* residuals, double** jacobians) const override {
-    using J = ceres::Jet<double, 4>;
-    const int nq = ConfigurationSize(type_), nv = TangentSize(type_);
-    J q[4], centre[4], v[3];
+    using J = ceres::Jet<double, kMaxSize>;
+    const int nq = ConfigurationSize(joint_), nv = TangentSize(joint_);
+    J q[kMaxSize], centre[kMaxSize], v[kMaxSize];
     for (int k = 0; k < nq; ++k) q[k] = J(x[0][k], k);
     for (int k = 0; k < nq; ++k) centre[k] = J(centre_[k]);
-    DifferenceJoint(type_, centre, q, v);
+    DifferenceJoint(joint_, centre, q, v);
     for (int k = 0; k < nv; ++k) {
       residuals[k] = weight_[k] * v[k].a;
       if (jacobians && jacobians[0])
@@ -113,8 +114,9 @@ class PosturePrior : public ceres::CostFunction {
   }
 
  private:
-  JointType type_;
-  double centre_[4] = {0, 0, 0, 0};
+  static constexpr int kMaxSize = 6;
+  Joint joint_;
+  double centre_[kMaxSize] = {0, 0, 0, 0, 0, 0};
   Eigen::VectorXd weight_;
 };
 
@@ -313,7 +315,7 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
         auto* cost = new ceres::DynamicAutoDiffCostFunction<MarkerInFrame, kStride>(functor);
         std::vector<double*> blocks;
         for (const int j : chain_of_marker[i]) {
-          const int nq = ConfigurationSize(model.joint(j).type);
+          const int nq = ConfigurationSize(model.joint(j));
           if (nq == 0) continue;
           cost->AddParameterBlock(nq);
           blocks.push_back(q[k].data() + model.ConfigurationOffset(j));
@@ -337,8 +339,27 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
       for (int j = 0; j < num_joints; ++j) {
         double* block = q[k].data() + model.ConfigurationOffset(j);
         const Joint& joint = model.joint(j);
-        if (ConfigurationSize(joint.type) == 0 || !problem.HasParameterBlock(block)) continue;
-        if (joint.type == JointType::kFree) {
+        if (ConfigurationSize(joint) == 0 || !problem.HasParameterBlock(block)) continue;
+        if (joint.type == JointType::kCoordinate) {
+          // Locked coordinates stay at their defaults; clamped ones within their ranges.
+          std::vector<int> locked;
+          for (std::size_t a = 0; a < joint.coordinates.size(); ++a) {
+            const Coordinate& c = joint.coordinates[a];
+            if (c.locked) {
+              block[a] = c.default_value;
+              locked.push_back(static_cast<int>(a));
+            } else if (c.clamped) {
+              block[a] = std::clamp(block[a], c.range.first, c.range.second);
+              problem.SetParameterLowerBound(block, static_cast<int>(a), c.range.first);
+              problem.SetParameterUpperBound(block, static_cast<int>(a), c.range.second);
+            }
+          }
+          if (locked.size() == joint.coordinates.size())
+            problem.SetParameterBlockConstant(block);
+          else if (!locked.empty())
+            problem.SetManifold(block,
+                                new ceres::SubsetManifold(static_cast<int>(joint.coordinates.size()), locked));
+        } else if (joint.type == JointType::kFree) {
           problem.SetManifold(
               block,
               new ceres::ProductManifold<ceres::EuclideanManifold<3>, ceres::EigenQuaternionManifold>());
@@ -384,12 +405,20 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
         for (int j = 1; j < num_joints; ++j) {
           const Joint& joint = model.joint(j);
           double* block = q[k].data() + model.ConfigurationOffset(j);
-          if (ConfigurationSize(joint.type) == 0 || !problem.HasParameterBlock(block)) continue;
-          Eigen::VectorXd weight(TangentSize(joint.type));
+          if (ConfigurationSize(joint) == 0 || joint.type == JointType::kFree ||
+              !problem.HasParameterBlock(block) || problem.IsParameterBlockConstant(block))
+            continue;
+          Eigen::VectorXd weight(TangentSize(joint));
           for (int a = 0; a < weight.size(); ++a) {
-            const bool limited = static_cast<int>(joint.limits_rad.size()) > a;
-            const double half_range =
-                limited ? 0.5 * (joint.limits_rad[a].second - joint.limits_rad[a].first) : 0.0;
+            double half_range = 0;
+            if (joint.type == JointType::kCoordinate) {
+              const Coordinate& c = joint.coordinates[a];
+              // A translation or an unbounded coordinate: the default SD (radians or metres alike).
+              if (c.kind == CoordinateKind::kRotational && c.range.second - c.range.first < 2 * M_PI)
+                half_range = 0.5 * (c.range.second - c.range.first);
+            } else if (static_cast<int>(joint.limits_rad.size()) > a) {
+              half_range = 0.5 * (joint.limits_rad[a].second - joint.limits_rad[a].first);
+            }
             const double sd = half_range > 0 ? options.static_pose_prior_fraction * half_range
                                              : options.static_pose_prior_sd_rad;
             weight[a] = sigma / sd;

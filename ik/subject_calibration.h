@@ -29,6 +29,10 @@
 // by inverse kinematics (ik/inverse_kinematics.h) of each whole take, warm-started frame to frame, with the
 // s0-scaled template, or, with a range of motion, with the subject the static trial alone gives (whose
 // parameters also start the joint solve).
+//
+// Any joint kind of core/kinematic_model.h: coordinate joints (OpenSim models) keep their locked coordinates
+// at their defaults and their clamped ones in range; their posture prior centres on the coordinates'
+// defaults. Their coordinate-dependent translations (a knee's splines) are not scaled.
 #pragma once
 
 #include <string>
