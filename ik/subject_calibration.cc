@@ -357,8 +357,8 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
           if (locked.size() == joint.coordinates.size())
             problem.SetParameterBlockConstant(block);
           else if (!locked.empty())
-            problem.SetManifold(block,
-                                new ceres::SubsetManifold(static_cast<int>(joint.coordinates.size()), locked));
+            problem.SetManifold(
+                block, new ceres::SubsetManifold(static_cast<int>(joint.coordinates.size()), locked));
         } else if (joint.type == JointType::kFree) {
           problem.SetManifold(
               block,
