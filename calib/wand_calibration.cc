@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include <ceres/sphere_manifold.h>
 #include <opencv2/calib3d.hpp>
 
+#include "calib/camera_resection.h"
 #include "calib/reprojection_tally.h"
 #include "core/camera_mapping.h"
 #include "core/error.h"
@@ -22,6 +24,14 @@
 namespace mocap {
 
 namespace {
+
+// A resection's wand points must lie this far from one line (RMS, relative to the wand's length): more than
+// one wand frame, of different directions or positions.
+constexpr double kMinResectionLineDistanceOfWandLength = 0.1;
+// The resection's RANSAC threshold with nominal intrinsics: a focal length 30% off and an unknown k1 of
+// -0.08 misplace points by tens of pixels towards the image's edges, where the pose cannot absorb them;
+// the adjustment's rejection rounds that follow, with the focal length free, remove true outliers.
+constexpr double kNominalResectionThresholdPx = 50;
 
 // One wand marker seen by one camera.
 struct Observation {
@@ -213,6 +223,7 @@ void WandCalibrationOptions::Check() const {
   MOCAP_CHECK(nominal_horizontal_fov_deg > 5 && nominal_horizontal_fov_deg < 170,
               "nominal_horizontal_fov_deg must be in (5, 170)");
   MOCAP_CHECK(min_shared_frames >= 5, "min_shared_frames must be >= 5");
+  MOCAP_CHECK(min_points_for_intrinsics >= 0, "min_points_for_intrinsics must be >= 0");
   MOCAP_CHECK(ransac_threshold_px > 0, "ransac_threshold_px must be positive");
   for (double t : outlier_thresholds_px) MOCAP_CHECK(t > 0, "outlier_thresholds_px must be positive");
   MOCAP_CHECK(final_threshold_sigmas >= 2, "final_threshold_sigmas must be >= 2");
@@ -354,33 +365,87 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
         best_from = a, best_to = b, best_weight = pairs[a][b]->weight;
       }
     }
-    if (best_to < 0) {
-      std::string missing;
-      for (int k = 0; k < num_cameras; ++k)
-        if (!placed[k]) missing += (missing.empty() ? "" : ", ") + models[k].name;
-      return fail("the camera graph is not connected: " + missing + " share fewer than " +
-                  std::to_string(options.min_shared_frames) + " wand frames (or no consistent pose) with " +
-                  models[0].name + "'s group");
-    }
+    if (best_to < 0) break;  // The rest wait for a resection after the first adjustment round.
     cameras[best_to].cam_from_world = pairs[best_from][best_to]->b_from_a * cameras[best_from].cam_from_world;
     placed[best_to] = true;
   }
+  auto unplaced_names = [&] {
+    std::string names;
+    for (int k = 0; k < num_cameras; ++k)
+      if (!placed[k]) names += (names.empty() ? "" : ", ") + models[k].name;
+    return names;
+  };
+  auto not_connected = [&] {
+    return fail("the camera graph is not connected: " + unplaced_names() + " share fewer than " +
+                std::to_string(options.min_shared_frames) + " wand frames (or no consistent pose) with " +
+                models[0].name + "'s group, and too few non-collinear wand points for a resection");
+  };
+  if (std::count(placed.begin(), placed.end(), true) < 2) return not_connected();
 
-  // Initial wand poses: its ends triangulated with the chained poses.
+  // Initial wand poses: its ends triangulated with the placed cameras' chained poses. Frames that no two
+  // placed cameras see wait for a resected camera.
   std::vector<std::vector<const Observation*>> by_wand_marker(3 * summary.num_wand_frames);
   for (const Observation& o : observations) by_wand_marker[3 * o.frame + o.marker].push_back(&o);
   std::vector<WandBlock> wands(summary.num_wand_frames);
   std::vector<bool> wand_ok(summary.num_wand_frames, false);
-  for (int w = 0; w < summary.num_wand_frames; ++w) {
-    const auto x0 = TriangulateMarker(cameras, by_wand_marker[3 * w]);
-    const auto x2 = TriangulateMarker(cameras, by_wand_marker[3 * w + 2]);
-    if (!x0 || !x2 || (*x2 - *x0).norm() < 1e-6) continue;
+  auto triangulate_wand = [&](int w) {
+    std::array<std::vector<const Observation*>, 3> views;
+    for (const int m : {0, 2}) {
+      for (const Observation* o : by_wand_marker[3 * w + m])
+        if (placed[o->camera]) views[m].push_back(o);
+    }
+    const auto x0 = TriangulateMarker(cameras, views[0]);
+    const auto x2 = TriangulateMarker(cameras, views[2]);
+    if (!x0 || !x2 || (*x2 - *x0).norm() < 1e-6) return;
     wands[w].origin() = *x0;
     wands[w].direction() = (*x2 - *x0).normalized();
     wand_ok[w] = true;
-  }
+  };
+  for (int w = 0; w < summary.num_wand_frames; ++w) triangulate_wand(w);
   for (Observation& o : observations) o.inlier = wand_ok[o.frame];
   summary.initialisation_seconds = init_stopwatch.ElapsedS();
+
+  // 4b. Resection of every camera left unplaced, after the first adjustment round of the placed ones: the
+  // round's wand poses give the 3-D points of the camera's wand blobs. Its frames that only one placed camera
+  // sees are triangulated with it afterwards.
+  std::vector<bool> resected(num_cameras, false);
+  auto resect_unplaced = [&](const std::vector<bool>& wand_solved) {
+    CameraResectionOptions resection;
+    resection.min_line_distance_m = kMinResectionLineDistanceOfWandLength * geometry.LengthM();
+    for (int k = 0; k < num_cameras; ++k) {
+      if (placed[k]) continue;
+      std::vector<Eigen::Vector3d> points;
+      std::vector<Eigen::Vector2d> xy;
+      std::vector<Observation*> used;
+      for (Observation& o : observations) {
+        if (o.camera != k || !wand_solved[o.frame]) continue;
+        const auto u = models[k].UndistortPixel(o.pixel_px);
+        if (!u) continue;
+        WandBlock& w = wands[o.frame];
+        points.push_back(w.origin() + w.direction() * (geometry.marker_positions_m[o.marker] -
+                                                       geometry.marker_positions_m[0]));
+        xy.push_back(*u);
+        used.push_back(&o);
+      }
+      const double threshold_px =
+          options.intrinsics_given ? options.ransac_threshold_px : kNominalResectionThresholdPx;
+      resection.ransac_threshold = threshold_px / models[k].fx_px();
+      const auto pose = ResectCamera(points, xy, resection);
+      if (!pose) continue;
+      cameras[k].cam_from_world = pose->cam_from_world;
+      placed[k] = resected[k] = true;
+      for (std::size_t i = 0; i < used.size(); ++i) used[i]->inlier = pose->inliers[i];
+      summary.warnings.push_back(models[k].name + ": placed by resection from " +
+                                 std::to_string(pose->num_inliers) + " wand points of " +
+                                 std::to_string(points.size()) +
+                                 " (too few wand frames shared with any camera for an essential matrix)");
+    }
+    const std::vector<bool> was_ok = wand_ok;
+    for (int w = 0; w < summary.num_wand_frames; ++w)
+      if (!wand_ok[w]) triangulate_wand(w);
+    for (Observation& o : observations)
+      if (!was_ok[o.frame] && wand_ok[o.frame]) o.inlier = true;
+  };
 
   // 5. Bundle adjustment rounds.
   const std::array<bool, kNumIntrinsicsGroups> fixed = {options.fix_focal, options.fix_principal_point,
@@ -411,8 +476,30 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
     }
   };
   spread_shared();
+  // A resected camera with few wand points holds given intrinsics at their start: a few frames' wand points
+  // determine its pose, not its lens. Nominal ones are solved: held, a principal point some pixels off the
+  // image centre turns the camera by as many pixels' angle, zero distortion bends its rays and the other
+  // cameras' with them (measured: tenths of a degree, and the others' focal lengths moved by 3 SD), and a
+  // focal length 30% off moves it along its optical axis by as much.
+  std::vector<bool> held(num_cameras, false);
+  auto hold_sparse_intrinsics = [&] {
+    for (int k = 0; k < num_cameras; ++k) {
+      if (!resected[k]) continue;
+      const int points =
+          static_cast<int>(std::count_if(observations.begin(), observations.end(),
+                                         [&](const Observation& o) { return o.camera == k && o.inlier; }));
+      if (points >= options.min_points_for_intrinsics) continue;
+      held[k] = options.intrinsics_given;
+      summary.warnings.push_back(models[k].name + ": " + std::to_string(points) + " wand points, " +
+                                 (held[k] ? "intrinsics held at their start"
+                                          : "nominal intrinsics solved from them (see its focal SD)"));
+    }
+  };
   std::optional<std::vector<CameraCovariance>> covariances;
   std::vector<double> thresholds = options.outlier_thresholds_px;
+  // Resection needs a round before the final one: without rejection rounds, one that rejects nothing.
+  if (thresholds.empty() && unplaced_names() != "")
+    thresholds.push_back(std::numeric_limits<double>::infinity());
   thresholds.push_back(0);  // The final round's, from the robust sigma.
   for (std::size_t round = 0; round < thresholds.size(); ++round) {
     const Stopwatch round_stopwatch;
@@ -437,7 +524,7 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
     std::vector<bool> camera_used(num_cameras, false), wand_used(summary.num_wand_frames, false);
     int residuals = 0;
     for (const Observation& o : observations) {
-      if (!o.inlier) continue;
+      if (!o.inlier || !placed[o.camera]) continue;
       if (!Residual(o, cameras, wands, geometry))
         continue;  // Behind the camera at the start: not this round.
       Camera& c = cameras[o.camera];
@@ -462,7 +549,7 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
       for (int g = 0; g < kNumIntrinsicsGroups; ++g) {
         double* block = group_block(k, g);
         if (ordering->IsMember(block)) continue;  // Shared, placed already.
-        if (fixed[g]) problem.SetParameterBlockConstant(block);
+        if (fixed[g] || (held[k] && !shared[g])) problem.SetParameterBlockConstant(block);
         ordering->AddElementToGroup(block, 1);
       }
       if (k == 0) {
@@ -516,9 +603,14 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
     }
     // Rejection for the next round: every observation against this round's threshold.
     for (Observation& o : observations) {
-      if (!wand_ok[o.frame]) continue;
+      if (!wand_ok[o.frame] || !placed[o.camera]) continue;
       const auto r = Residual(o, cameras, wands, geometry);
       o.inlier = r && r->norm() < thresholds[round];
+    }
+    if (unplaced_names() != "") {
+      resect_unplaced(wand_used);
+      if (unplaced_names() != "") return not_connected();
+      hold_sparse_intrinsics();
     }
   }
 

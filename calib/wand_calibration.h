@@ -9,6 +9,13 @@
 //  4. A camera graph weighted by shared frames; its maximum spanning tree from the first camera; poses
 //  chained
 //     along the tree. The first camera's frame is the world until a world frame is set (calib/world_frame.h).
+//  4b. A camera the tree does not reach (it shares fewer than min_shared_frames wand frames with every other
+//     camera) is placed after the first adjustment round of the others, by resection
+//     (calib/camera_resection.h) from its wand blobs and that round's wand poses; it needs 6 or more wand
+//     points off one line (two or more wand frames), and the summary warns that it was placed so. With
+//     fewer than min_points_for_intrinsics points it holds given intrinsics at their start; nominal ones,
+//     which would bias it held, are solved from those points (its focal and centre SDs say how well); the
+//     summary says which.
 //  5. Bundle adjustment with Ceres of all cameras at once: intrinsics (fx, fy, cx, cy, k1, k2, p1, p2, k3;
 //     each group can be fixed or shared by all cameras), extrinsics (the first camera fixed: the gauge), and per frame the wand as a
 //     rigid body of known geometry (first marker's position and a unit direction, on Ceres' sphere manifold),
@@ -18,8 +25,9 @@
 // Frames where the wand is seen by fewer than two cameras are not used.
 //
 // Failure is an outcome, not an exception: a disconnected camera graph (cameras that share too few wand
-// frames with the rest), too few wand frames, or a diverged adjustment give a summary with kFailed and a
-// message naming the cameras; the summary's figures say how good a usable rig is.
+// frames with the rest and cannot be resected either), too few wand frames, or a diverged adjustment give
+// a summary with kFailed and a message naming the cameras; the summary's figures say how good a usable rig
+// is.
 #pragma once
 
 #include <string>
@@ -50,8 +58,10 @@ struct WandCalibrationOptions {
   // every camera's views: focal lengths, principal point, distortion (k1, k2, p1, p2, k3). A shared group
   // can also be fixed.
   bool share_focal = false, share_principal_point = false, share_distortion = false;
-  bool refine_k3 = false;          // k3 is fixed (at its initial value) unless this is set.
-  int min_shared_frames = 15;      // A camera pair that shares fewer wand frames gives no initial pose.
+  bool refine_k3 = false;      // k3 is fixed (at its initial value) unless this is set.
+  int min_shared_frames = 15;  // A camera pair that shares fewer wand frames gives no initial pose.
+  // A camera placed by resection with fewer wand points holds given intrinsics at their start (4b above).
+  int min_points_for_intrinsics = 100;
   double ransac_threshold_px = 3;  // Of the essential-matrix RANSAC, in pixels at the nominal focal length.
   std::vector<double> outlier_thresholds_px = {20, 8, 4};  // Rejection rounds before the final one.
   double final_threshold_sigmas = 5;

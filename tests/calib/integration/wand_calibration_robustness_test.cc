@@ -9,6 +9,7 @@
 
 #include "calib/wand_calibration.h"
 #include "calib/world_frame.h"
+#include "core/observation.h"
 #include "tests/calib/calibration_session.h"
 
 namespace mocap {
@@ -108,6 +109,125 @@ TEST(WandCalibration, ExtraGrossOutliersAreRejectedAndCounted) {
   EXPECT_LT(ambiguous, 0.01 * found);
   EXPECT_LT(outliers, 0.01 * points);
   EXPECT_GT(points, 0.99 * 3 * found);
+}
+
+// The "a camera with 20 points": cam06 of a 6-camera, 300-frame wave at 0.2 px keeps the wand in
+// only 7 frames spread over the wave (21 points), too few to share 15 with any camera for an essential
+// matrix, so that it is placed by resection after the first adjustment round, then adjusted with the others.
+constexpr int kSparseFrames = 7;
+
+Take WithSparseCam06(Take take) {
+  const auto found = std::find(take.cameras.begin(), take.cameras.end(), "cam06");
+  EXPECT_NE(found, take.cameras.end());
+  const int sparse = static_cast<int>(found - take.cameras.begin());
+  // The frames where cam06 sees exactly the wand's three blobs (the wave has no ghosts), 7 of them evenly
+  // spaced.
+  std::vector<int> with_wand;
+  for (int frame = 0; frame < take.observations.NumIndexedFrames(); ++frame) {
+    const auto blobs = take.observations.Frame(frame);
+    const auto n =
+        std::count_if(blobs.begin(), blobs.end(), [&](const Observation2d& o) { return o.camera == sparse; });
+    if (n == 3) with_wand.push_back(frame);
+  }
+  EXPECT_GE(static_cast<int>(with_wand.size()), 10 * kSparseFrames);
+  std::vector<bool> keep(take.observations.NumIndexedFrames(), false);
+  for (int i = 0; i < kSparseFrames; ++i)
+    keep[with_wand[(2 * i + 1) * with_wand.size() / (2 * kSparseFrames)]] = true;
+  ObservationsByFrame kept;
+  for (int frame = 0; frame < take.observations.NumIndexedFrames(); ++frame) {
+    for (const Observation2d& o : take.observations.Frame(frame))
+      if (o.camera != sparse || keep[frame]) kept.Add(frame, o);
+  }
+  take.observations = kept;
+  return take;
+}
+
+bool Warned(const WandCalibrationSummary& s, const std::string& text) {
+  return std::any_of(s.warnings.begin(), s.warnings.end(),
+                     [&](const std::string& w) { return w.find(text) != std::string::npos; });
+}
+
+// The rig in the L-frame's world.
+CameraRig InWorld(const WandCalibration& calibration, const sim::SimulatedSession& session) {
+  const WorldFrame frame =
+      WorldFrameFromLFrame(calibration.rig, session.lframe->observed.take, WorldFrameOptions{});
+  EXPECT_TRUE(frame.summary.IsUsable()) << frame.summary.message;
+  return TransformRig(calibration.rig, frame.world_from_rig);
+}
+
+double CentreErrorM(const CameraRig& rig, const sim::SimulatedSession& session, int k) {
+  return (rig.cameras[k].CentreInWorld() - session.rig.cameras[k].CentreInWorld()).norm();
+}
+
+TEST(WandCalibration, ACameraWithTwentyPointsIsPlacedByResection) {
+  const sim::SimulatedSession session = testing::WandSession({.num_cameras = 6, .wand_frames = 300});
+  const Take& full_take = session.wand->observed.take;
+  const WandCalibration full =
+      CalibrateWithWand(full_take, testing::NominalRig(session.rig), WandCalibrationOptions{});
+  const WandCalibration calibration = CalibrateWithWand(
+      WithSparseCam06(full_take), testing::NominalRig(session.rig), WandCalibrationOptions{});
+  const WandCalibrationSummary& s = calibration.summary;
+  ASSERT_EQ(full.summary.termination, Termination::kConverged) << full.summary.message;
+  ASSERT_EQ(s.termination, Termination::kConverged) << s.message;
+  const int sparse = 5;
+  const CameraCalibrationFigures& f = s.cameras[sparse];
+  ASSERT_EQ(f.name, "cam06");
+  EXPECT_EQ(f.num_points, 3 * kSparseFrames);
+  EXPECT_TRUE(Warned(s, "cam06: placed by resection from 21 wand points")) << s.BriefReport();
+  EXPECT_TRUE(Warned(s, "cam06: 21 wand points, nominal intrinsics solved")) << s.BriefReport();
+  EXPECT_TRUE(Warned(s, "cam06: only 21 wand points")) << s.BriefReport();
+  const CameraRig rig = InWorld(calibration, session), full_rig = InWorld(full, session);
+  // cam06, from nominal intrinsics (focal 11-28% off, no distortion) and 21 points at ~5 m: its focal length
+  // is solved from 7 frames, and the depth-focal coupling moves it along its axis by its distance times the
+  // focal error. The adjustment states that focal SD (measured 2.1e-3: 1 cm at 5 m, against 0.03% and 1.5 mm
+  // for the full wave's cam06) and the centre's; the errors are within 5 of them (a standard normal exceeds
+  // 5 in 6e-7 of draws; the centre's is the norm of a 3-D error whose largest axis has that SD). The focal SD
+  // itself stays below 0.5%: 25 mm at 5 m, the accuracy a 20-point camera can have.
+  constexpr double kMaxSparseFocalSdRel = 5e-3;
+  const double centre_m = CentreErrorM(rig, session, sparse);
+  const double focal_rel = std::abs(rig.cameras[sparse].fx_px() / session.rig.cameras[sparse].fx_px() - 1);
+  std::cout << "cam06 by resection: centre error " << centre_m * 1e3 << " mm (SD " << f.centre_sd_m * 1e3
+            << " mm), orientation SD " << f.rotation_sd_deg << " deg, focal error " << focal_rel << " (SD "
+            << f.focal_sd_rel << "); from the full wave: centre error "
+            << CentreErrorM(full_rig, session, sparse) * 1e3 << " mm\n";
+  EXPECT_LT(f.focal_sd_rel, kMaxSparseFocalSdRel);
+  EXPECT_LT(focal_rel, 5 * f.focal_sd_rel);
+  EXPECT_LT(centre_m, 5 * std::sqrt(3.0) * f.centre_sd_m);
+  // The other cameras keep the full wave's accuracy: their focal SDs (2.4-4.0e-4) at ~5 m leave 1-2 mm
+  // along each axis, the full wave's errors are 1.0-3.6 mm and 5 mm bounds them (2.5-4 SD). Their focal
+  // lengths move from the full wave's by less than 3 of their SDs (measured up to 1.2; the centres move by
+  // 0.6-2.6 mm, about as much as their errors).
+  constexpr double kMaxOtherCentreErrorM = 5e-3;
+  for (int k = 0; k < sparse; ++k) {
+    const double shift_m = (rig.cameras[k].CentreInWorld() - full_rig.cameras[k].CentreInWorld()).norm();
+    const double focal_shift_rel = std::abs(rig.cameras[k].fx_px() / full_rig.cameras[k].fx_px() - 1);
+    std::cout << rig.cameras[k].name << ": centre error " << CentreErrorM(rig, session, k) * 1e3
+              << " mm (full wave " << CentreErrorM(full_rig, session, k) * 1e3 << "), shift " << shift_m * 1e3
+              << " mm, focal shift " << focal_shift_rel / s.cameras[k].focal_sd_rel << " SD\n";
+    EXPECT_LT(CentreErrorM(rig, session, k), kMaxOtherCentreErrorM) << rig.cameras[k].name;
+    EXPECT_LT(focal_shift_rel, 3 * s.cameras[k].focal_sd_rel) << rig.cameras[k].name;
+  }
+}
+
+TEST(WandCalibration, AResectedCameraWithFewPointsHoldsGivenIntrinsics) {
+  const sim::SimulatedSession session = testing::WandSession({.num_cameras = 6, .wand_frames = 300});
+  WandCalibrationOptions options;
+  options.intrinsics_given = true;
+  const WandCalibration calibration =
+      CalibrateWithWand(WithSparseCam06(session.wand->observed.take), session.rig, options);
+  const WandCalibrationSummary& s = calibration.summary;
+  ASSERT_EQ(s.termination, Termination::kConverged) << s.message;
+  const int sparse = 5;
+  EXPECT_TRUE(Warned(s, "cam06: 21 wand points, intrinsics held at their start")) << s.BriefReport();
+  EXPECT_EQ(calibration.rig.cameras[sparse].intrinsics, session.rig.cameras[sparse].intrinsics);
+  // With its intrinsics known, 21 points fix its pose: 0.2 px at 1400 px is 0.7 mm across each ray at 5 m,
+  // and the wand points' spread of about a metre across the view turns that into a few millimetres along
+  // the axis: the stated SD (measured 4.3 mm, the error 1.7 mm) bounds the error as above.
+  const CameraRig rig = InWorld(calibration, session);
+  const double centre_m = CentreErrorM(rig, session, sparse);
+  std::cout << "cam06 by resection, intrinsics given: centre error " << centre_m * 1e3 << " mm (SD "
+            << s.cameras[sparse].centre_sd_m * 1e3 << " mm)\n";
+  EXPECT_LT(centre_m, 5 * std::sqrt(3.0) * s.cameras[sparse].centre_sd_m);
 }
 
 }  // namespace
