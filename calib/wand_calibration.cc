@@ -486,8 +486,9 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
     for (int k = 0; k < num_cameras; ++k) {
       if (!resected[k]) continue;
       const int points =
-          static_cast<int>(std::count_if(observations.begin(), observations.end(),
-                                         [&](const Observation& o) { return o.camera == k && o.inlier; }));
+          static_cast<int>(std::count_if(observations.begin(), observations.end(), [&](const Observation& o) {
+            return o.camera == k && wand_ok[o.frame];
+          }));
       if (points >= options.min_points_for_intrinsics) continue;
       held[k] = options.intrinsics_given;
       summary.warnings.push_back(models[k].name + ": " + std::to_string(points) + " wand points, " +

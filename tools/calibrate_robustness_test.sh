@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # mocap calibrate on broken wand waves, through the binary: a camera that shares no wand frame with the others
 # is an error naming it (exit 1, no rig.json); a camera left with a few dozen wand points is a warning naming
-# it in report.json and on the console (exit 0); a wave stopped by --max-iterations 1 says no_convergence in
-# report.json and exits 1. The waves are one simulated 6-camera wave (no ghosts, so that every camera frame
+# it in report.json and on the console (exit 0), and one left with 21, too few frames for an essential
+# matrix, is placed by resection with warnings naming it (exit 0); a wave stopped by --max-iterations 1 says
+# no_convergence in report.json and exits 1. The waves are one simulated 6-camera wave (no ghosts, so that every camera frame
 # holding three blobs holds the wand), edited with awk. Usage: calibrate_robustness_test.sh MOCAP SCRATCH_DIR
 set -u
 mocap=$1 dir=$2
@@ -54,6 +55,29 @@ grep -q "warning: cam06: only [0-9]* wand points" <<<"$out" || fail "sparse came
 grep -q '"cam06: only [0-9]* wand points"' "$dir/sparse-out/report.json" ||
   fail "sparse camera: no warning in report.json"
 echo "cam06 with $points blobs: $(grep -o 'cam06: only [0-9]* wand points' <<<"$out" | head -1)"
+
+# 2b. The issue's camera with 20 points: cam06 keeps the wand in 7 of those frames, evenly spaced over the
+# wave (21 points), too few to share 15 with any camera: it is placed by resection, with warnings naming it.
+awk -F, 'NR > 1 && $2 == "cam06" { n[$1]++ } END { for (f in n) if (n[f] == 3) print f }' "$wand/obs.csv" |
+  sort -n | awk '{ f[NR] = $1 } END { for (i = 0; i < 7; i++) print f[int((2 * i + 1) * NR / 14) + 1] }' \
+  >"$dir/frames7.txt"
+take=$dir/resected
+mkdir -p "$take" && cp "$wand/take.json" "$take/"
+awk -F, 'FNR == NR { keep[$1] = 1; next } FNR == 1 || $2 != "cam06" || keep[$1]' "$dir/frames7.txt" \
+  "$wand/obs.csv" >"$take/obs.csv"
+points=$(awk -F, '$2 == "cam06"' "$take/obs.csv" | wc -l)
+[[ $points == 21 ]] || fail "resected camera: cam06 kept $points blobs, expected 21"
+out=$("$mocap" calibrate --wand "$take" --image-size 1920x1080 --out "$dir/resected-out" 2>&1)
+code=$?
+[[ $code == 0 ]] || fail "resected camera: exit $code, expected 0: $out"
+grep -q "warning: cam06: placed by resection from [0-9]* wand points of 21" <<<"$out" ||
+  fail "resected camera: no console warning: $out"
+grep -q '"cam06: placed by resection from [0-9]* wand points of 21' "$dir/resected-out/report.json" ||
+  fail "resected camera: no resection warning in report.json"
+grep -q '"cam06: only 21 wand points"' "$dir/resected-out/report.json" ||
+  fail "resected camera: no few-points warning in report.json"
+[[ -e $dir/resected-out/rig.json ]] || fail "resected camera: no rig.json"
+echo "cam06 with $points blobs: $(grep -o 'cam06: placed by resection[^(]*' <<<"$out" | head -1)"
 
 # 3. One iteration per adjustment round from nominal intrinsics: no convergence.
 out=$("$mocap" calibrate --wand "$wand" --image-size 1920x1080 --max-iterations 1 --out "$dir/short-out" 2>&1)
