@@ -66,6 +66,18 @@ struct StageRun {
   std::string log;
 };
 
+// A stage's entry in report.json.
+nlohmann::json StageJson(const StageRun& r) {
+  return {{"stage", r.stage},     {"take", r.take}, {"command", r.command}, {"exit_code", r.code},
+          {"message", r.message}, {"log", r.log},   {"seconds", r.seconds}};
+}
+
+// A stage's row of the console's summary table.
+void PrintStageRow(const StageRun& r) {
+  std::printf("%-18s %-28s %6d %9.2f  %s\n", r.stage.c_str(), r.take.c_str(), r.code, r.seconds,
+              r.message.c_str());
+}
+
 // The stages of one pipeline run: planned with their dependencies, then run in parallel (RunPlanned), or
 // one at a time right away (Run).
 class Pipeline {
@@ -330,16 +342,9 @@ int RunPipeline(const PipelineOptions& o) {
   int failures = 0;
   std::printf("\n%-18s %-28s %6s %9s  %s\n", "stage", "take", "exit", "time [s]", "message");
   for (const StageRun& r : p.runs()) {
-    stages.push_back({{"stage", r.stage},
-                      {"take", r.take},
-                      {"command", r.command},
-                      {"exit_code", r.code},
-                      {"message", r.message},
-                      {"log", r.log},
-                      {"seconds", r.seconds}});
+    stages.push_back(StageJson(r));
     failures += r.code != kExitSuccess;
-    std::printf("%-18s %-28s %6d %9.2f  %s\n", r.stage.c_str(), r.take.c_str(), r.code, r.seconds,
-                r.message.c_str());
+    PrintStageRow(r);
   }
   nlohmann::json report = {
       {"stage", "pipeline"},
@@ -352,17 +357,10 @@ int RunPipeline(const PipelineOptions& o) {
   WriteJsonFile((out / "report.json").string(), report);
   // 7. mocap report (OUT/report.html, report.md) reads report.json: it runs last and is added to it after.
   if (!p.Run("report", "", {"report", "--results", out.string()})) ++failures;
-  const StageRun& r = p.runs().back();
-  report["stages"].push_back({{"stage", r.stage},
-                              {"take", r.take},
-                              {"command", r.command},
-                              {"exit_code", r.code},
-                              {"message", r.message},
-                              {"log", r.log},
-                              {"seconds", r.seconds}});
+  report["stages"].push_back(StageJson(p.runs().back()));
   report["num_failures"] = failures;
   WriteJsonFile((out / "report.json").string(), report);
-  std::printf("%-18s %-28s %6d %9.2f  %s\n", r.stage.c_str(), "", r.code, r.seconds, r.message.c_str());
+  PrintStageRow(p.runs().back());
   std::cout << "\npipeline: " << p.runs().size() << " stages, " << failures << " failed; outputs in "
             << out.string() << "\n";
   return failures ? kExitFailure : kExitSuccess;

@@ -102,6 +102,13 @@ class Builder {
 
   std::string Relative(const fs::path& path) const { return path.lexically_relative(out_).generic_string(); }
 
+  // Whether report.json lists the stage (of that take), whatever its outcome.
+  bool Ran(const std::string& stage, const std::string& take = "") const {
+    for (const StageRow& r : stages_)
+      if (r.stage == stage && r.take == take) return true;
+    return false;
+  }
+
   // Why a stage's outputs are missing: its failure in report.json, if any.
   std::string WhyMissing(const std::string& stage, const std::string& take) const {
     for (const StageRow& r : stages_)
@@ -193,9 +200,7 @@ class Builder {
     ReportSection s{"Rig and reprojection errors", {}};
     const fs::path dir = out_ / "calibration";
     if (!fs::is_directory(dir)) {
-      bool calibrated = false;
-      for (const StageRow& r : stages_) calibrated |= r.stage == "calibrate";
-      if (calibrated) {
+      if (Ran("calibrate")) {
         Problem(s, "No calibration/: " + WhyMissing("calibrate", "") + ".");
       } else {
         s.Text("The session's own rig.json was used: this run has no calibration, no figures of it.");
@@ -291,9 +296,7 @@ class Builder {
     bool any = false;
     for (const std::string& take : Takes()) {
       const fs::path dir = out_ / "takes" / take / "ik";
-      bool ran = false;
-      for (const StageRow& r : stages_) ran |= r.stage == "ik" && r.take == take;
-      if (!fs::is_directory(dir) && !ran) continue;  // The static take has no IK.
+      if (!fs::is_directory(dir) && !Ran("ik", take)) continue;  // The static take has no IK.
       any = true;
       if (const std::optional<json> report = Json(s, dir / "report.json", WhyMissing("ik", take))) {
         auto mm = [&](const char* key) {
@@ -385,9 +388,7 @@ class Builder {
     ReportSection s{"Validation against the truth", {}};
     const fs::path path = out_ / "validation.json";
     if (!fs::exists(path)) {
-      bool ran = false;
-      for (const StageRow& r : stages_) ran |= r.stage == "validate";
-      if (ran) {
+      if (Ran("validate")) {
         Problem(s, "No validation.json: " + WhyMissing("validate", "") + ".");
       } else {
         s.Text("no truth: not validated");

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <opencv2/calib3d.hpp>
 
+#include "calib/opencv_pose.h"
 #include "core/error.h"
 
 namespace mocap {
@@ -60,16 +61,8 @@ std::optional<CameraResection> ResectCamera(const std::vector<Eigen::Vector3d>& 
   std::vector<cv::Point2d> inlier_image;
   for (const int i : ransac_inliers) inlier_object.push_back(object[i]), inlier_image.push_back(image[i]);
   cv::solvePnPRefineLM(inlier_object, inlier_image, identity, cv::noArray(), rvec, tvec);
-  cv::Mat r;
-  cv::Rodrigues(rvec, r);
-  Eigen::Matrix3d rotation;
-  Eigen::Vector3d translation;
-  for (int i = 0; i < 3; ++i) {
-    translation[i] = tvec.at<double>(i);
-    for (int j = 0; j < 3; ++j) rotation(i, j) = r.at<double>(i, j);
-  }
   CameraResection out;
-  out.cam_from_world = Rigid3d::FromMatrix(rotation, translation);
+  out.cam_from_world = RigidFromRvecTvec(rvec, tvec);
   out.inliers.assign(n, false);
   std::vector<Eigen::Vector3d> inlier_points;
   for (int i = 0; i < n; ++i) {

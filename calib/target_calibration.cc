@@ -9,6 +9,7 @@
 #include <ceres/product_manifold.h>
 #include <opencv2/calib3d.hpp>
 
+#include "calib/opencv_pose.h"
 #include "calib/reprojection_tally.h"
 #include "core/camera_mapping.h"
 #include "core/error.h"
@@ -80,18 +81,6 @@ cv::Mat CameraMatrix(const Camera& c) {
 cv::Mat DistortionVector(const Camera& c) {
   return (cv::Mat_<double>(1, 5) << c.intrinsics[4], c.intrinsics[5], c.intrinsics[6], c.intrinsics[7],
           c.intrinsics[8]);
-}
-
-Rigid3d RigidFromRvecTvec(const cv::Mat& rvec, const cv::Mat& tvec) {
-  cv::Mat r;
-  cv::Rodrigues(rvec, r);
-  Eigen::Matrix3d rotation;
-  Eigen::Vector3d translation;
-  for (int i = 0; i < 3; ++i) {
-    translation[i] = tvec.at<double>(i);
-    for (int j = 0; j < 3; ++j) rotation(i, j) = r.at<double>(i, j);
-  }
-  return Rigid3d::FromMatrix(rotation, translation);
 }
 
 void ToCv(const View& v, std::vector<cv::Point3f>& object, std::vector<cv::Point2f>& image) {

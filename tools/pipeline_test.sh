@@ -10,15 +10,7 @@ set -u
 mocap=$1 dir=$2
 rm -rf "$dir"
 mkdir -p "$dir"
-cat >"$dir/scenario.json" <<'JSON'
-{"format": "mocap-scenario/1", "name": "pipeline-test", "seed": 6,
- "rig": {"num_cameras": 8},
- "wand": {"num_frames": 300},
- "takes": [{"name": "static", "motion": {"type": "static", "duration_s": 1}},
-           {"name": "rom", "motion": {"type": "rom", "seconds_per_axis": 1.0, "joints": ["l_knee", "r_knee", "l_elbow", "r_elbow"]}},
-           {"name": "walk_a", "motion": {"type": "walk", "num_steps": 2}},
-           {"name": "walk_b", "motion": {"type": "walk", "num_steps": 2, "speed_m_s": 1.0}}]}
-JSON
+cp "$(dirname "$0")/small_session_scenario.json" "$dir/scenario.json"
 "$mocap" simulate --scenario "$dir/scenario.json" --out "$dir/session" >/dev/null || { echo "FAIL: simulate"; exit 1; }
 status=0
 out=$("$mocap" pipeline --session "$dir/session" --out "$dir/out" 2>&1) || { echo "FAIL: pipeline: $out"; exit 1; }

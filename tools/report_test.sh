@@ -13,15 +13,7 @@ chromium=$(command -v chromium || command -v chromium-browser) ||
 rm -rf "$dir"
 mkdir -p "$dir"
 dir=$(cd "$dir" && pwd)
-cat >"$dir/scenario.json" <<'JSON'
-{"format": "mocap-scenario/1", "name": "report-test", "seed": 6,
- "rig": {"num_cameras": 8},
- "wand": {"num_frames": 300},
- "takes": [{"name": "static", "motion": {"type": "static", "duration_s": 1}},
-           {"name": "rom", "motion": {"type": "rom", "seconds_per_axis": 1.0, "joints": ["l_knee", "r_knee", "l_elbow", "r_elbow"]}},
-           {"name": "walk_a", "motion": {"type": "walk", "num_steps": 2}},
-           {"name": "walk_b", "motion": {"type": "walk", "num_steps": 2, "speed_m_s": 1.0}}]}
-JSON
+cp "$(dirname "$0")/small_session_scenario.json" "$dir/scenario.json"
 "$mocap" simulate --scenario "$dir/scenario.json" --out "$dir/session" >/dev/null || fail "simulate"
 "$mocap" pipeline --session "$dir/session" --out "$dir/out" >"$dir/pipeline.log" 2>&1 ||
   fail "pipeline: $(tail -20 "$dir/pipeline.log")"
