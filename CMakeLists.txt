@@ -52,6 +52,17 @@ find_package(tinyxml2 REQUIRED)
 # run time from PLplot's own driver folder.
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
+# Unity build: the files of each target are compiled in batches of 8, so that the heavy third-party headers
+# (Eigen, Ceres, CLI11, nlohmann::json, GoogleTest) are parsed, and their templates instantiated and compiled,
+# once per batch instead of once per file: a clean build takes about a third of the time. Names in anonymous
+# namespaces therefore have to be unique within a folder (a clash is a compile error, not a silent merge).
+# MOCAP_UNITY=OFF compiles file by file, as a check that every file includes what it uses.
+option(MOCAP_UNITY "Compile the files of each target in batches (unity build)" ON)
+if(MOCAP_UNITY)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
+
 # One library per folder; sources are every .cc in the folder (and core/io).
 function(mocap_library name)
   cmake_parse_arguments(ARG "" "" "DIRS;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
@@ -85,10 +96,15 @@ mocap_library(mocap_ik DIRS ik PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS 
 mocap_library(mocap_similarity DIRS similarity PUBLIC_DEPS mocap_core PRIVATE_DEPS TBB::tbb)
 mocap_library(mocap_sim DIRS sim PUBLIC_DEPS mocap_core PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
+# The commands and benchmarks are a library that the binary (apps/main.cc) and the command tests link.
 file(GLOB apps_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cc ${CMAKE_SOURCE_DIR}/bench/*.cc)
-add_executable(mocap ${apps_sources})
-target_link_libraries(mocap PRIVATE mocap_core mocap_calib mocap_reconstruct mocap_ik mocap_similarity mocap_sim
+list(REMOVE_ITEM apps_sources ${CMAKE_SOURCE_DIR}/apps/main.cc)
+add_library(mocap_apps STATIC ${apps_sources})
+target_include_directories(mocap_apps PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(mocap_apps PUBLIC mocap_core mocap_calib mocap_reconstruct mocap_ik mocap_similarity mocap_sim
                       CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS} TBB::tbb PkgConfig::PLPLOT)
+add_executable(mocap ${CMAKE_SOURCE_DIR}/apps/main.cc)
+target_link_libraries(mocap PRIVATE mocap_apps)
 
 # `cmake --install build --prefix P`: P/bin/mocap and data/ as P/share/mocap, where the binary looks for it
 # (bin/../share/mocap, core/data_dir.h): keep the two folders as they are.
@@ -141,12 +157,7 @@ mocap_tests(apps mocap_core ${OpenCV_LIBS})
 # figure drawing directly.
 if(TARGET apps_tests)
   add_dependencies(apps_tests mocap)
-  target_sources(apps_tests PRIVATE ${CMAKE_SOURCE_DIR}/apps/exit_status.cc ${CMAKE_SOURCE_DIR}/apps/plot.cc
-                 ${CMAKE_SOURCE_DIR}/apps/job_graph.cc
-                 ${CMAKE_SOURCE_DIR}/apps/histogram.cc ${CMAKE_SOURCE_DIR}/apps/calibration_figures.cc
-                 ${CMAKE_SOURCE_DIR}/apps/cost_matrix_image.cc ${CMAKE_SOURCE_DIR}/apps/report.cc
-                 ${CMAKE_SOURCE_DIR}/apps/report_document.cc ${CMAKE_SOURCE_DIR}/apps/report_figures.cc)
-  target_link_libraries(apps_tests PRIVATE CLI11::CLI11 PkgConfig::PLPLOT mocap_similarity)
+  target_link_libraries(apps_tests PRIVATE mocap_apps)
 endif()
 if(TARGET apps_integration_tests)
   add_dependencies(apps_integration_tests mocap)

@@ -8,9 +8,7 @@
 
 namespace mocap::sim {
 
-namespace {
-constexpr double kPi = std::numbers::pi;
-}  // namespace
+namespace {}  // namespace
 
 void WandOptions::Check() const {
   MOCAP_CHECK(marker_positions_m.size() >= 2, "a wand needs at least two markers");
@@ -43,9 +41,10 @@ PointTrack WandWave(const WandOptions& options, double frame_rate_hz, std::uint6
   double freq[3], phase[3];
   for (int i = 0; i < 3; ++i) {
     freq[i] = k[i] * (1 + 0.1 * Uniform(rng, -1, 1));
-    phase[i] = Uniform(rng, 0, 2 * kPi);
+    phase[i] = Uniform(rng, 0, 2 * std::numbers::pi);
   }
-  const double azimuth_phase = Uniform(rng, 0, 2 * kPi), elevation_phase = Uniform(rng, 0, 2 * kPi);
+  const double azimuth_phase = Uniform(rng, 0, 2 * std::numbers::pi),
+               elevation_phase = Uniform(rng, 0, 2 * std::numbers::pi);
   const double duration = std::max(1, options.num_frames - 1) / frame_rate_hz;
   PointTrack track;
   for (std::size_t i = 0; i < options.marker_positions_m.size(); ++i) {
@@ -56,9 +55,10 @@ PointTrack WandWave(const WandOptions& options, double frame_rate_hz, std::uint6
   for (int f = 0; f < options.num_frames; ++f) {
     const double s = f / frame_rate_hz / duration;
     Eigen::Vector3d c;
-    for (int i = 0; i < 3; ++i) c[i] = centre[i] + half[i] * std::sin(2 * kPi * freq[i] * s + phase[i]);
-    const double azimuth = 2 * kPi * 1.5 * s + azimuth_phase;
-    const double elevation = 0.7 * std::sin(2 * kPi * 2 * s + elevation_phase);
+    for (int i = 0; i < 3; ++i)
+      c[i] = centre[i] + half[i] * std::sin(2 * std::numbers::pi * freq[i] * s + phase[i]);
+    const double azimuth = 2 * std::numbers::pi * 1.5 * s + azimuth_phase;
+    const double elevation = 0.7 * std::sin(2 * std::numbers::pi * 2 * s + elevation_phase);
     const Eigen::Vector3d d(std::cos(elevation) * std::sin(azimuth), std::sin(elevation),
                             std::cos(elevation) * std::cos(azimuth));
     std::vector<Eigen::Vector3d> points;

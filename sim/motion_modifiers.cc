@@ -11,9 +11,7 @@
 
 namespace mocap::sim {
 
-namespace {
-constexpr double kPi = std::numbers::pi;
-}  // namespace
+namespace {}  // namespace
 
 void TimeWarpOptions::Check() const {
   MOCAP_CHECK(duration_ratio > 0.1 && duration_ratio < 10,
@@ -47,7 +45,7 @@ WarpedMotion TimeWarp(const Motion& a, const TimeWarpOptions& options) {
   const double k = options.cycles;
   for (int b = 0; b < nb; ++b) {
     const double u = static_cast<double>(b) / (nb - 1);
-    const double g = u + options.wiggle * std::sin(2 * kPi * k * u) / (2 * kPi * k);
+    const double g = u + options.wiggle * std::sin(2 * std::numbers::pi * k * u) / (2 * std::numbers::pi * k);
     warped.a_frame.push_back((a.NumFrames() - 1) * std::clamp(g, 0.0, 1.0));
   }
   warped.a_frame.back() = a.NumFrames() - 1;  // Exactly the last frame (sin(2 pi k) is not exactly 0).
@@ -155,7 +153,7 @@ Motion RangeOfMotion(const KinematicModel& model, const Motion& base, const Rang
     for (int i = 0; i < per_axis; ++i, ++f) {
       for (int j = 0; j < model.NumJoints(); ++j) motion.LocalRotation(f, j) = base.LocalRotation(0, j);
       motion.RootPositionInWorld(f) = base.RootPositionInWorld(0);
-      const double s = std::sin(2 * kPi * i / per_axis);
+      const double s = std::sin(2 * std::numbers::pi * i / per_axis);
       const double angle = options.fraction_of_limits *
                            (s > 0 ? s * std::max(e.upper_rad, 0.0) : -s * std::min(e.lower_rad, 0.0));
       const Eigen::Quaterniond dq(Eigen::AngleAxisd(angle, e.axis));

@@ -13,8 +13,6 @@ namespace mocap::sim {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 Eigen::Quaterniond Rx(double deg) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kRadPerDeg, Eigen::Vector3d::UnitX()));
 }
@@ -28,7 +26,7 @@ Eigen::Quaterniond Rz(double deg) {
 // sin^2 bump over u in [0, 1]: 0 -> 1 -> 0 with zero slope at both ends.
 double Bump(double u) {
   if (u <= 0 || u >= 1) return 0;
-  const double s = std::sin(kPi * u);
+  const double s = std::sin(std::numbers::pi * u);
   return s * s;
 }
 // 0 -> 1 over u in [0, 1] with zero slope at both ends.
@@ -224,7 +222,7 @@ Motion Walk(const KinematicModel& model, const WalkOptions& o, double frame_rate
         const double p = t / (2 * step_s);  // Stride phase of the right leg; 0 = right heel strike.
         for (int side : {-1, 1}) {
           const double q = side < 0 ? p : p + 0.5;
-          const double c = std::cos(2 * kPi * q);
+          const double c = std::cos(2 * std::numbers::pi * q);
           pose.Hip(side, 5 + 0.5 * hip_range_deg * c, 3);
           pose.Knee(side, 3 + o.stance_knee_flexion_deg * PhaseBump(q, 0.15, 0.07) +
                               o.knee_swing_flexion_deg * PhaseBump(q, 0.72, 0.11));
@@ -234,11 +232,12 @@ Motion Walk(const KinematicModel& model, const WalkOptions& o, double frame_rate
           pose.Shoulder(side, -o.arm_swing_deg * c, 6);
           pose.Elbow(side, 15 + 0.5 * o.arm_swing_deg * (1 - c));
         }
-        const double yaw = o.pelvis_rotation_deg * std::cos(2 * kPi * p);
+        const double yaw = o.pelvis_rotation_deg * std::cos(2 * std::numbers::pi * p);
         pose.Spine("lumbar", o.trunk_lean_deg, 0, -0.6 * yaw);
         pose.Spine("thorax", 0, 0, -0.8 * yaw);
         const Eigen::Vector3d along =
-            heading * Eigen::Vector3d(o.lateral_sway_m * std::sin(2 * kPi * p), 0, o.speed_m_s * t);
+            heading *
+            Eigen::Vector3d(o.lateral_sway_m * std::sin(2 * std::numbers::pi * p), 0, o.speed_m_s * t);
         pose.Root(start + along, heading * Ry(yaw));
       },
       /*plant_feet=*/false);
@@ -347,7 +346,9 @@ Motion ArmCircles(const KinematicModel& model, const ArmCirclesOptions& o, doubl
   const double backward_s = o.backward * o.period_s;
   // Circle angle with zero speed at the start and end of each direction: theta = 2 pi n (s - sin(2 pi s) / 2
   // pi).
-  auto angle = [](double s, int n) { return 360.0 * n * (s - std::sin(2 * kPi * s) / (2 * kPi)); };
+  auto angle = [](double s, int n) {
+    return 360.0 * n * (s - std::sin(2 * std::numbers::pi * s) / (2 * std::numbers::pi));
+  };
   return Generate(model, forward_s + backward_s, frame_rate_hz, [&](Pose& pose, double t, double*) {
     const double theta = t < forward_s ? angle(t / forward_s, o.forward)
                                        : -angle((t - forward_s) / std::max(backward_s, 1e-9), o.backward);

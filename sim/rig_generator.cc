@@ -12,8 +12,6 @@ namespace mocap::sim {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 double Draw(std::mt19937_64& rng, const Range& r) { return r.lo == r.hi ? r.lo : Uniform(rng, r.lo, r.hi); }
 
 void CheckRange(const Range& r, const char* name) {
@@ -81,8 +79,8 @@ CameraRig GenerateRig(const RigOptions& options, std::uint64_t seed) {
       c.name = name;
       c.width_px = options.width_px;
       c.height_px = options.height_px;
-      const double azimuth =
-          2 * kPi * (i + 0.5 * r) / per_ring[r] + Uniform(rng, -1, 1) * DegToRad(options.azimuth_jitter_deg);
+      const double azimuth = 2 * std::numbers::pi * (i + 0.5 * r) / per_ring[r] +
+                             Uniform(rng, -1, 1) * DegToRad(options.azimuth_jitter_deg);
       const Eigen::Vector3d centre(ring.radius_m * std::sin(azimuth), ring.height_m,
                                    ring.radius_m * std::cos(azimuth));
       const Eigen::Vector3d aim =

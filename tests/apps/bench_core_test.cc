@@ -8,25 +8,16 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "tests/apps/run_mocap.h"
 #include "tests/testing/test_data.h"
 
 namespace mocap {
 namespace {
 
-namespace fs = std::filesystem;
+using testing::ReadFile;
+using testing::RunMocap;
 
-// Runs `mocap ARGS`, returns its exit status; stdout and stderr together in *output.
-int RunMocap(const std::string& args, std::string* output) {
-  const fs::path log = testing::ScratchDir("log") / "output.txt";
-  const std::string command =
-      std::string(MOCAP_BINARY_DIR) + "/bin/mocap " + args + " > '" + log.string() + "' 2>&1";
-  const int status = std::system(command.c_str());
-  std::ifstream in(log, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  *output = text.str();
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+namespace fs = std::filesystem;
 
 // The observation layout is the memory budget: 32 bytes (core/observation.h) plus the frame offsets
 // (8 bytes per 2000 observations) and the camera names (under 0.01 byte per observation at 100 000).

@@ -16,27 +16,18 @@
 
 #include "apps/exit_status.h"
 #include "core/error.h"
+#include "tests/apps/run_mocap.h"
 #include "tests/testing/test_data.h"
 
 namespace mocap {
 namespace {
 
+using testing::ReadFile;
+using testing::RunMocap;
+
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-// Runs `mocap ARGS` in folder `cwd`; returns the exit status, stdout and stderr together in *output.
-int RunMocap(const fs::path& cwd, const std::string& args, std::string* output) {
-  const fs::path log = cwd / "output.txt";
-  const std::string command = "cd '" + cwd.string() + "' && " + std::string(MOCAP_BINARY_DIR) +
-                              "/bin/mocap " + args + " > '" + log.string() + "' 2>&1";
-  const int status = std::system(command.c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  *output = text.str();
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;

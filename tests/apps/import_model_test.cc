@@ -11,32 +11,17 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "tests/apps/run_mocap.h"
 #include "tests/testing/test_data.h"
 
 namespace mocap {
 namespace {
 
+using testing::ReadFile;
+using testing::RunMocap;
+
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-int RunMocap(const fs::path& cwd, const std::string& args, std::string* output) {
-  const fs::path log = cwd / "output.txt";
-  const std::string command = "cd '" + cwd.string() + "' && " + std::string(MOCAP_BINARY_DIR) +
-                              "/bin/mocap " + args + " > '" + log.string() + "' 2>&1";
-  const int status = std::system(command.c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  *output = text.str();
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // The committed data/models/gait2354.json is what the importer writes today. With MOCAP_REGENERATE_DATA=1
 // the test rewrites it instead (then review and commit the difference).

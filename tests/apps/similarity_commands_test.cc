@@ -13,10 +13,14 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
+#include "tests/apps/run_mocap.h"
 #include "tests/testing/test_data.h"
 
 namespace mocap {
 namespace {
+
+using testing::ReadFile;
+using testing::RunMocap;
 
 namespace fs = std::filesystem;
 
@@ -24,23 +28,6 @@ namespace fs = std::filesystem;
 // the rounding of unit quaternion dot products and sums over a few joints (about 1e-16 per cell), so a
 // self-comparison of a few hundred cells totals far below this.
 constexpr double kMaxSelfCost = 1e-9;
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// Runs `mocap ARGS`, returns its exit status; stdout and stderr together in *output.
-int RunMocap(const std::string& args, std::string* output) {
-  const fs::path log = testing::ScratchDir("log") / "output.txt";
-  const std::string command =
-      std::string(MOCAP_BINARY_DIR) + "/bin/mocap " + args + " > '" + log.string() + "' 2>&1";
-  const int status = std::system(command.c_str());
-  *output = ReadFile(log);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 // A small BVH: Hips (6 channels) with Spine -> Head and a leg. Frame f's angles grow with f, so every frame's
 // pose differs from every other frame's; `repeat` writes each pose that many times (a slowed-down copy).

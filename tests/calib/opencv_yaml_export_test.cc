@@ -16,7 +16,7 @@ namespace {
 // goes through log(q) and the matrix through q -> R, so values agree to a few ulps of numbers below ~2000.
 constexpr double kYamlTolerance = 1e-12;
 
-CameraRig ExampleRig() {
+CameraRig ThreeCameraRig() {
   sim::RigOptions options;
   options.num_cameras = 3;
   options.k3 = {-0.01, 0.01};
@@ -68,14 +68,14 @@ void ExpectReadsBack(const std::string& path, const CameraRig& rig, const char* 
 }
 
 TEST(OpenCvYamlExport, FileStorageReadsTheValuesBack) {
-  const CameraRig rig = ExampleRig();
+  const CameraRig rig = ThreeCameraRig();
   const std::string path = (testing::ScratchDir("opencv_yaml_export") / "rig.yaml").string();
   WriteOpenCvYaml(path, rig);
   ExpectReadsBack(path, rig, "y");
 }
 
 TEST(OpenCvYamlExport, ZUpExportTurnsTheWorld) {
-  const CameraRig rig = ExampleRig();
+  const CameraRig rig = ThreeCameraRig();
   const std::string path = (testing::ScratchDir("opencv_yaml_export_z") / "rig.yaml").string();
   WriteOpenCvYaml(path, rig, {.up_axis = UpAxis::kZ});
   ExpectReadsBack(path, RigInFileWorld(rig, UpAxis::kZ), "z");
@@ -88,7 +88,7 @@ TEST(OpenCvYamlExport, ZUpExportTurnsTheWorld) {
 }
 
 TEST(OpenCvYamlExport, RefusesAnInvalidRig) {
-  CameraRig rig = ExampleRig();
+  CameraRig rig = ThreeCameraRig();
   rig.cameras[1].fx_px() = -1;
   EXPECT_THROW(OpenCvYamlText(rig), std::invalid_argument);
 }

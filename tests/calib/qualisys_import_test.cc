@@ -47,7 +47,7 @@ std::string OneCameraXml(const std::string& intrinsic_extra = "",
 )";
 }
 
-std::string ErrorOf(const std::string& xml) {
+std::string QcaErrorOf(const std::string& xml) {
   try {
     QualisysCalibrationFromXml(xml, "bad.qca.txt");
   } catch (const Error& e) {
@@ -188,45 +188,45 @@ TEST(QualisysImport, ZUpWorldIsTurnedToYUp) {
 
 TEST(QualisysImport, TruncatedXmlNamesFileAndLine) {
   const std::string xml = OneCameraXml();
-  EXPECT_THAT(ErrorOf(xml.substr(0, xml.size() / 2)),
+  EXPECT_THAT(QcaErrorOf(xml.substr(0, xml.size() / 2)),
               AllOf(HasSubstr("bad.qca.txt:line"), HasSubstr("malformed XML")));
 }
 
 TEST(QualisysImport, MissingAttributeNamesElementAndAttribute) {
   std::string xml = OneCameraXml();
   xml.replace(xml.find("focalLengthV"), 12, "focalLengthX");
-  EXPECT_THAT(ErrorOf(xml), AllOf(HasSubstr("bad.qca.txt:line 7, <camera> #1 <intrinsic>"),
-                                  HasSubstr("missing attribute 'focalLengthV'")));
+  EXPECT_THAT(QcaErrorOf(xml), AllOf(HasSubstr("bad.qca.txt:line 7, <camera> #1 <intrinsic>"),
+                                     HasSubstr("missing attribute 'focalLengthV'")));
 }
 
 TEST(QualisysImport, MissingElementIsNamed) {
   std::string xml = OneCameraXml();
   xml.replace(xml.find("<fov_video"), 10, "<fov_other");
-  EXPECT_THAT(ErrorOf(xml),
+  EXPECT_THAT(QcaErrorOf(xml),
               AllOf(HasSubstr("bad.qca.txt:line 4, <camera> #1"), HasSubstr("missing element <fov_video>")));
 }
 
 TEST(QualisysImport, NonFiniteAndUnparsableNumbersAreErrors) {
-  EXPECT_THAT(ErrorOf(OneCameraXml("", "nan")),
+  EXPECT_THAT(QcaErrorOf(OneCameraXml("", "nan")),
               AllOf(HasSubstr("<intrinsic>"), HasSubstr("'focalLengthU' is not finite")));
-  EXPECT_THAT(ErrorOf(OneCameraXml("", "inf")), HasSubstr("'focalLengthU' is not finite"));
-  EXPECT_THAT(ErrorOf(OneCameraXml("", "12abc")), HasSubstr("'focalLengthU' is not a number"));
-  EXPECT_THAT(ErrorOf(OneCameraXml("", "-5")), HasSubstr("focalLengthU must be positive"));
+  EXPECT_THAT(QcaErrorOf(OneCameraXml("", "inf")), HasSubstr("'focalLengthU' is not finite"));
+  EXPECT_THAT(QcaErrorOf(OneCameraXml("", "12abc")), HasSubstr("'focalLengthU' is not a number"));
+  EXPECT_THAT(QcaErrorOf(OneCameraXml("", "-5")), HasSubstr("focalLengthU must be positive"));
 }
 
 TEST(QualisysImport, NonRotationTransformIsAnError) {
   std::string xml = OneCameraXml();
   xml.replace(xml.find("r11=\"0.5536380477336265\""), 24, "r11=\"0.6536380477336265\"");
-  EXPECT_THAT(ErrorOf(xml), AllOf(HasSubstr("<transform>"), HasSubstr("not a rotation matrix")));
+  EXPECT_THAT(QcaErrorOf(xml), AllOf(HasSubstr("<transform>"), HasSubstr("not a rotation matrix")));
 }
 
 TEST(QualisysImport, RotatedViewAndEmptyFilesAreErrors) {
   std::string xml = OneCameraXml();
   xml.replace(xml.find("viewrotation=\"0\""), 16, "viewrotation=\"90\"");
-  EXPECT_THAT(ErrorOf(xml), HasSubstr("viewrotation 90 is not supported"));
-  EXPECT_THAT(ErrorOf("<calibration><cameras/></calibration>"), HasSubstr("no <camera> elements"));
-  EXPECT_THAT(ErrorOf("<other/>"), HasSubstr("root element must be <calibration>"));
-  EXPECT_THAT(ErrorOf(""), HasSubstr("malformed XML"));
+  EXPECT_THAT(QcaErrorOf(xml), HasSubstr("viewrotation 90 is not supported"));
+  EXPECT_THAT(QcaErrorOf("<calibration><cameras/></calibration>"), HasSubstr("no <camera> elements"));
+  EXPECT_THAT(QcaErrorOf("<other/>"), HasSubstr("root element must be <calibration>"));
+  EXPECT_THAT(QcaErrorOf(""), HasSubstr("malformed XML"));
 }
 
 TEST(QualisysImport, ViewRotationMayBeLeftOut) {
@@ -239,7 +239,7 @@ TEST(QualisysImport, RepeatedSerialIsAnError) {
   std::string xml = OneCameraXml();
   const std::size_t begin = xml.find("    <camera "), end = xml.find("</camera>") + 10;
   xml.insert(end, xml.substr(begin, end - begin));
-  EXPECT_THAT(ErrorOf(xml), HasSubstr("serial 'cam_01' used by two cameras"));
+  EXPECT_THAT(QcaErrorOf(xml), HasSubstr("serial 'cam_01' used by two cameras"));
 }
 
 TEST(QualisysImport, MissingFileIsAnError) {

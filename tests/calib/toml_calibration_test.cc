@@ -19,7 +19,7 @@ using ::testing::HasSubstr;
 // (exp/log of a few ulps each).
 constexpr double kRoundTripTolerance = 1e-12;
 
-CameraRig ExampleRig() {
+CameraRig FiveCameraRig() {
   sim::RigOptions options;
   options.num_cameras = 5;
   options.k3 = {-0.01, 0.01};
@@ -43,7 +43,7 @@ double MaxDifference(const CameraRig& a, const CameraRig& b) {
   return max;
 }
 
-std::string ErrorOf(const std::string& text) {
+std::string TomlErrorOf(const std::string& text) {
   try {
     TomlCalibrationFromText(text, "bad.toml");
   } catch (const Error& e) {
@@ -71,7 +71,7 @@ std::string Replace(std::string text, const std::string& from, const std::string
 }
 
 TEST(TomlCalibration, RoundTripIsExact) {
-  const CameraRig rig = ExampleRig();
+  const CameraRig rig = FiveCameraRig();
   for (const UpAxis up : {UpAxis::kY, UpAxis::kZ}) {
     for (const LengthUnit unit : {LengthUnit::kMetre, LengthUnit::kMillimetre}) {
       const TomlCalibrationOptions options{.up_axis = up, .length_unit = unit};
@@ -83,14 +83,14 @@ TEST(TomlCalibration, RoundTripIsExact) {
 }
 
 TEST(TomlCalibration, WritesAndReadsAFile) {
-  const CameraRig rig = ExampleRig();
+  const CameraRig rig = FiveCameraRig();
   const std::string path = (testing::ScratchDir("toml_calibration") / "rig.toml").string();
   WriteTomlCalibration(path, rig);
   EXPECT_LT(MaxDifference(rig, ReadTomlCalibration(path)), kRoundTripTolerance);
 }
 
 TEST(TomlCalibration, KeepsTheCameraOrderOfTheFile) {
-  CameraRig rig = ExampleRig();
+  CameraRig rig = FiveCameraRig();
   rig.cameras.resize(3);
   rig.cameras[0].name = "zeta";
   rig.cameras[1].name = "alpha";
@@ -123,40 +123,41 @@ TEST(TomlCalibration, ReadsCaliscopeStyleTables) {
 }
 
 TEST(TomlCalibration, CameraWithoutMatrixNamesTheKey) {
-  EXPECT_THAT(ErrorOf(Replace(kOneCamera, "matrix", "matrux")),
+  EXPECT_THAT(TomlErrorOf(Replace(kOneCamera, "matrix", "matrux")),
               AllOf(HasSubstr("bad.toml:line 1, cam_01.matrix"), HasSubstr("missing key")));
 }
 
 TEST(TomlCalibration, NonFiniteNumbersNameTheEntry) {
-  EXPECT_THAT(ErrorOf(Replace(kOneCamera, "0.956", "nan")),
+  EXPECT_THAT(TomlErrorOf(Replace(kOneCamera, "0.956", "nan")),
               AllOf(HasSubstr("bad.toml:line 7, cam_01.translation[1]"), HasSubstr("not a finite number")));
-  EXPECT_THAT(ErrorOf(Replace(kOneCamera, "1681.25", "inf")), HasSubstr("cam_01.matrix[0][0]: not a finite"));
+  EXPECT_THAT(TomlErrorOf(Replace(kOneCamera, "1681.25", "inf")),
+              HasSubstr("cam_01.matrix[0][0]: not a finite"));
 }
 
 TEST(TomlCalibration, BadShapesAndValuesAreErrors) {
-  EXPECT_THAT(ErrorOf(Replace(kOneCamera, "[ 0.0, 0.0, 1.0]]", "[ 0.0, 0.0, 2.0]]")),
+  EXPECT_THAT(TomlErrorOf(Replace(kOneCamera, "[ 0.0, 0.0, 1.0]]", "[ 0.0, 0.0, 2.0]]")),
               HasSubstr("cam_01.matrix: not a pinhole intrinsic matrix"));
-  EXPECT_THAT(ErrorOf(Replace(kOneCamera, "[ 1088.0, 1920.0]", "[ 1088.5, 1920.0]")),
+  EXPECT_THAT(TomlErrorOf(Replace(kOneCamera, "[ 1088.0, 1920.0]", "[ 1088.5, 1920.0]")),
               HasSubstr("cam_01.size[0]: expected an integer"));
-  EXPECT_THAT(ErrorOf(Replace(kOneCamera, ", 1.07e-05]", "]")),
+  EXPECT_THAT(TomlErrorOf(Replace(kOneCamera, ", 1.07e-05]", "]")),
               HasSubstr("cam_01.distortions: expected [k1"));
-  EXPECT_THAT(ErrorOf(Replace(kOneCamera, "[ 0.321, 0.956, 2.890]", "\"far\"")),
+  EXPECT_THAT(TomlErrorOf(Replace(kOneCamera, "[ 0.321, 0.956, 2.890]", "\"far\"")),
               HasSubstr("cam_01.translation: expected an array"));
-  EXPECT_THAT(ErrorOf(Replace(kOneCamera, "fisheye = false", "fisheye = true")),
+  EXPECT_THAT(TomlErrorOf(Replace(kOneCamera, "fisheye = false", "fisheye = true")),
               HasSubstr("cam_01.fisheye: the fisheye model is not supported"));
-  EXPECT_THAT(ErrorOf(Replace(kOneCamera, "rotation = [ 1.688, 1.048, -0.4195]",
-                              "rotation = [[1, 0, 0], [0, 1, 0], [0, 0, 2]]")),
+  EXPECT_THAT(TomlErrorOf(Replace(kOneCamera, "rotation = [ 1.688, 1.048, -0.4195]",
+                                  "rotation = [[1, 0, 0], [0, 1, 0], [0, 0, 2]]")),
               HasSubstr("cam_01.rotation: not a rotation matrix"));
 }
 
 TEST(TomlCalibration, SyntaxErrorsAndEmptyFilesAreErrors) {
-  EXPECT_THAT(ErrorOf(std::string(kOneCamera).substr(0, 60)),
+  EXPECT_THAT(TomlErrorOf(std::string(kOneCamera).substr(0, 60)),
               AllOf(HasSubstr("bad.toml:line 4, column"), HasSubstr("invalid TOML")));
-  EXPECT_THAT(ErrorOf("[metadata]\nadjusted = false\n"), HasSubstr("no camera tables"));
+  EXPECT_THAT(TomlErrorOf("[metadata]\nadjusted = false\n"), HasSubstr("no camera tables"));
 }
 
 TEST(TomlCalibration, RefusesACameraNamedMetadata) {
-  CameraRig rig = ExampleRig();
+  CameraRig rig = FiveCameraRig();
   rig.cameras[0].name = "metadata";
   EXPECT_THROW(TomlCalibrationText(rig), std::invalid_argument);
 }

@@ -15,7 +15,7 @@ constexpr double kExactTol = 1e-12;
 // Central differences with step h have truncation error h^2 |f'''| / 6; with h = 1e-6 and |f'''| of order 10
 // (the test functions) that is ~1e-11, and rounding eps |f| / h ~ 2e-10: 1e-8 bounds both.
 constexpr double kFiniteDifferenceTol = 1e-8;
-constexpr double kStep = 1e-6;
+constexpr double kDerivativeStep = 1e-6;
 
 double Cubic(double x) { return 0.5 - 1.25 * x + 0.75 * x * x + 0.2 * x * x * x; }
 
@@ -78,7 +78,7 @@ TEST(CoordinateFunction, SplinesContinueAsLinesOutsideTheirKnots) {
   const CoordinateFunction f = CoordinateFunction::Spline(0, x, y);
   for (double end : {x.front(), x.back()}) {
     const double sign = end == x.front() ? -1 : 1;
-    const double slope = (Eval(f, end) - Eval(f, end - sign * kStep)) / kStep * sign;
+    const double slope = (Eval(f, end) - Eval(f, end - sign * kDerivativeStep)) / kDerivativeStep * sign;
     for (double d : {0.1, 0.5, 2.0}) {
       EXPECT_NEAR(Eval(f, end + sign * d), Eval(f, end) + slope * sign * d, 1e-6) << end << " " << d;
     }
@@ -95,10 +95,10 @@ TEST(CoordinateFunction, JetDerivativeMatchesFiniteDifferences) {
       using Jet = ceres::Jet<double, 2>;
       const Jet qj[2] = {Jet(0.7, 0), Jet(q, 1)};
       const Jet value = f(qj);
-      const double qa[2] = {0.7, q + kStep}, qb[2] = {0.7, q - kStep};
+      const double qa[2] = {0.7, q + kDerivativeStep}, qb[2] = {0.7, q - kDerivativeStep};
       const double qd[2] = {0.7, q};
       EXPECT_EQ(value.a, f(qd));
-      EXPECT_NEAR(value.v[1], (f(qa) - f(qb)) / (2 * kStep), kFiniteDifferenceTol) << q;
+      EXPECT_NEAR(value.v[1], (f(qa) - f(qb)) / (2 * kDerivativeStep), kFiniteDifferenceTol) << q;
       EXPECT_EQ(value.v[0], 0);
     }
   }

@@ -20,7 +20,7 @@ namespace {
 constexpr double kExactTolM = 1e-12;
 // Central differences with step 1e-6 on functions whose third derivatives are of order 1 to 10:
 // truncation ~1e-11, rounding ~1e-10.
-constexpr double kFiniteDifferenceTol = 1e-8;
+constexpr double kJointFiniteDifferenceTol = 1e-8;
 
 double KneeSlide(double angle) { return 0.002 - 0.004 * angle + 0.001 * angle * angle * angle; }
 
@@ -159,7 +159,7 @@ TEST(CoordinateJoint, JetJacobianMatchesFiniteDifferences) {
                                           MarkerPositionsInWorld(model, SegmentPosesInWorld(model, qb))[1]) /
                                          (2 * kStep);
       for (int k = 0; k < 3; ++k)
-        EXPECT_NEAR(ankle[k].v[i], derivative[k], kFiniteDifferenceTol) << knee << " " << i;
+        EXPECT_NEAR(ankle[k].v[i], derivative[k], kJointFiniteDifferenceTol) << knee << " " << i;
     }
   }
 }

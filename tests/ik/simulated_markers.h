@@ -10,12 +10,9 @@
 #include "core/forward_kinematics.h"
 #include "core/io/model_json.h"
 #include "core/marker_trajectories.h"
+#include "tests/testing/test_data.h"
 
 namespace mocap::testing {
-
-inline KinematicModel FullBody() {
-  return ReadModelJson(std::string(MOCAP_SOURCE_DIR) + "/data/models/fullbody.json");
-}
 
 // The markers of a motion, with Gaussian noise of noise_m per axis.
 inline MarkerTrajectories MarkersOf(const KinematicModel& model, const Motion& motion, double noise_m,

@@ -70,14 +70,14 @@ TEST(BlobDetection, FindsGaussianSpotsAtTheirSubPixelCentres) {
 
 // Renders isolated discs (one per 24 px cell, random sub-pixel centre and diameter) with the simulator's
 // renderer and returns the image with its truth.
-struct Scene {
+struct BlobScene {
   GreyImage image;
   std::vector<sim::Disc> discs;
 };
 
-Scene IsolatedDiscs(std::mt19937_64& rng, double min_d, double max_d) {
+BlobScene IsolatedDiscs(std::mt19937_64& rng, double min_d, double max_d) {
   constexpr int kCell = 24, kCols = 12, kRows = 8;
-  Scene s;
+  BlobScene s;
   for (int r = 0; r < kRows; ++r) {
     for (int col = 0; col < kCols; ++col) {
       s.discs.push_back({Eigen::Vector2d(col * kCell + 12 + sim::Uniform(rng, -0.5, 0.5),
@@ -114,7 +114,7 @@ TEST(BlobDetection, CentresRenderedDiscsWithinTheNoiseBound) {
   double sum_sq = 0, worst_diameter = 0;
   int n = 0, false_merged = 0;
   for (int image = 0; image < 6; ++image) {
-    const Scene s = IsolatedDiscs(rng, 3, 8);
+    const BlobScene s = IsolatedDiscs(rng, 3, 8);
     const std::vector<DetectedBlob> blobs = DetectBlobs(s.image, {});
     ASSERT_EQ(blobs.size(), s.discs.size());
     for (const sim::Disc& d : s.discs) {

@@ -20,7 +20,7 @@ struct LabelledScene {
   std::vector<std::vector<Eigen::Vector3d>> truth;  // [frame][label].
 };
 
-LabelledScene Scene(double noise_px = 0, int num_frames = 5) {
+LabelledScene MakeLabelledScene(double noise_px = 0, int num_frames = 5) {
   LabelledScene s;
   s.take.frame_rate_hz = 100;
   s.take.num_frames = num_frames;
@@ -49,7 +49,7 @@ LabelledScene Scene(double noise_px = 0, int num_frames = 5) {
 }
 
 TEST(LabelledTriangulation, NoiseFreeViewsGiveTheTruthToMachinePrecision) {
-  const LabelledScene s = Scene();
+  const LabelledScene s = MakeLabelledScene();
   const LabelledTrajectories r = TriangulateLabelledTake(s.take, s.rig, {});
   ASSERT_TRUE(r.summary.IsUsable()) << r.summary.message;
   // Points within 2 m of the origin, coordinates of a few metres: the DLT's SVD loses a few ulps per step.
@@ -70,7 +70,7 @@ TEST(LabelledTriangulation, NoiseFreeViewsGiveTheTruthToMachinePrecision) {
 
 TEST(LabelledTriangulation, NoisyViewsLandWithinWhatTheNoiseAllows) {
   constexpr double kNoisePx = 0.5;
-  const LabelledScene s = Scene(kNoisePx, 200);
+  const LabelledScene s = MakeLabelledScene(kNoisePx, 200);
   const LabelledTrajectories r = TriangulateLabelledTake(s.take, s.rig, {});
   double sum_sq = 0;
   for (int f = 0; f < 200; ++f) {
@@ -87,7 +87,7 @@ TEST(LabelledTriangulation, NoisyViewsLandWithinWhatTheNoiseAllows) {
 }
 
 TEST(LabelledTriangulation, ACameraFarOffIsExcludedAndTheRestGiveThePoint) {
-  LabelledScene s = Scene();
+  LabelledScene s = MakeLabelledScene();
   // Camera 2 sees frame 1's head 60 px off: the mean error of all six is about 60 / 6 px or more.
   for (Observation2d& o : s.take.observations.Frame(1)) {
     if (o.camera == 2 && o.label == 0) o.pixel_px.x() += 60;
@@ -104,7 +104,7 @@ TEST(LabelledTriangulation, ACameraFarOffIsExcludedAndTheRestGiveThePoint) {
 }
 
 TEST(LabelledTriangulation, WeakViewsAndASingleCameraGiveAGapNotAGuess) {
-  LabelledScene s = Scene();
+  LabelledScene s = MakeLabelledScene();
   for (Observation2d& o : s.take.observations.Frame(2)) {
     if (o.label == 1 && o.camera != 0) o.weight = 0.1f;  // Only camera 0 sees the toe confidently.
   }
@@ -116,7 +116,7 @@ TEST(LabelledTriangulation, WeakViewsAndASingleCameraGiveAGapNotAGuess) {
 }
 
 TEST(LabelledTriangulation, ViewsThatDisagreeEverywhereGiveAGap) {
-  LabelledScene s = Scene();
+  LabelledScene s = MakeLabelledScene();
   int k = 0;
   for (Observation2d& o : s.take.observations.Frame(3)) {
     if (o.label == 0) o.pixel_px.y() += 100.0 * (k++ % 3);  // No two cameras agree with the third.
@@ -129,7 +129,7 @@ TEST(LabelledTriangulation, ViewsThatDisagreeEverywhereGiveAGap) {
 }
 
 TEST(LabelledTriangulation, ACameraTheRigLacksIsAnError) {
-  LabelledScene s = Scene();
+  LabelledScene s = MakeLabelledScene();
   s.take.cameras[4] = "cam99";
   try {
     TriangulateLabelledTake(s.take, s.rig, {}, "walk");
@@ -153,7 +153,7 @@ TEST(LabelledTriangulation, AnEmptyTakeIsAnError) {
 }
 
 TEST(LabelledTriangulation, BadOptionsAreRejected) {
-  const LabelledScene s = Scene();
+  const LabelledScene s = MakeLabelledScene();
   EXPECT_THROW(TriangulateLabelledTake(s.take, s.rig, {.min_weight = 2}), std::invalid_argument);
   EXPECT_THROW(TriangulateLabelledTake(s.take, s.rig, {.max_reprojection_px = 0}), std::invalid_argument);
   EXPECT_THROW(TriangulateLabelledTake(s.take, s.rig, {.min_num_cameras = 1}), std::invalid_argument);

@@ -17,20 +17,17 @@
 #include "reconstruct/track_labelling.h"
 #include "sim/procedural_motions.h"
 #include "sim/subject.h"
+#include "tests/testing/test_data.h"
 
 namespace mocap {
 namespace {
-
-KinematicModel FullBody() {
-  return ReadModelJson(std::string(MOCAP_SOURCE_DIR) + "/data/models/fullbody.json");
-}
 
 // A subject as the built-in scenarios make it: segments +-10%, markers up to 2 cm off the template's places.
 sim::Subject VariedSubject(std::uint64_t seed) {
   sim::SubjectOptions options;
   options.segment_length_variation = 0.1;
   options.marker_offset_variation_m = 0.02;
-  return sim::MakeSubject(FullBody(), options, seed);
+  return sim::MakeSubject(testing::FullBody(), options, seed);
 }
 
 std::vector<Eigen::Vector3d> MarkersAt(const KinematicModel& model, const Motion& motion, int frame) {
@@ -40,7 +37,7 @@ std::vector<Eigen::Vector3d> MarkersAt(const KinematicModel& model, const Motion
 // The model's own markers in a walking pose are found again from a start 0.2 rad off in every joint, to the
 // noise: 1 mm per axis on 40 markers.
 TEST(ModelPoseFit, RecoversAPoseFromItsMarkers) {
-  const KinematicModel model = FullBody();
+  const KinematicModel model = testing::FullBody();
   const Motion walk = sim::Walk(model, {}, 120);
   Eigen::VectorXd q_true = Neutral(model);
   // The configuration of frame 40 by fitting the exact markers is the test's subject; the truth is its FK.
@@ -66,7 +63,7 @@ TEST(ModelPoseFit, RecoversAPoseFromItsMarkers) {
 // A varied subject's static markers, turned to a random heading and moved, shuffled, with two ghosts and one
 // marker missing: the template finds every present marker's point and reports the missing one.
 TEST(TemplateFit, PlacesEveryMarkerOfAVariedSubject) {
-  const KinematicModel model = FullBody();
+  const KinematicModel model = testing::FullBody();
   for (std::uint64_t seed : {1, 2, 3}) {
     const sim::Subject subject = VariedSubject(seed);
     const Motion standing = sim::StaticPose(subject.model, {}, 120);
@@ -116,7 +113,7 @@ TEST(TemplateFit, PlacesEveryMarkerOfAVariedSubject) {
 // gap), with a ghost track: every piece is named after its marker, the ghost is left unnamed, and the named
 // trajectories are the truth wherever a piece was.
 TEST(TrackLabelling, NamesTheTracksOfAWalk) {
-  const KinematicModel model = FullBody();
+  const KinematicModel model = testing::FullBody();
   const sim::Subject subject = VariedSubject(5);
   const Motion standing = sim::StaticPose(subject.model, {}, 120);
   const Motion walk = sim::Walk(subject.model, {}, 120);
@@ -174,7 +171,7 @@ TEST(TrackLabelling, NamesTheTracksOfAWalk) {
 // Three tracks (a wand's markers, say) against the model's dozens of markers: not this marker set. The
 // labelling fails, naming the counts, instead of giving three points body names.
 TEST(TrackLabelling, FailsOnATakeWithFarFewerPointsThanMarkers) {
-  const KinematicModel model = FullBody();
+  const KinematicModel model = testing::FullBody();
   const sim::Subject subject = VariedSubject(5);
   const Motion standing = sim::StaticPose(subject.model, {}, 120);
   const std::vector<Eigen::Vector3d> static_markers = MarkersAt(subject.model, standing, 0);

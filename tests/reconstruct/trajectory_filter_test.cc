@@ -12,7 +12,7 @@
 namespace mocap {
 namespace {
 
-constexpr double kRateHz = 120;
+constexpr double kFilterRateHz = 120;
 
 ButterworthFilterOptions SixHz() {
   ButterworthFilterOptions options;
@@ -23,7 +23,7 @@ ButterworthFilterOptions SixHz() {
 
 std::vector<double> Sinusoid(double frequency_hz, int n) {
   std::vector<double> x(n);
-  for (int i = 0; i < n; ++i) x[i] = std::sin(2 * std::numbers::pi * frequency_hz * i / kRateHz + 0.3);
+  for (int i = 0; i < n; ++i) x[i] = std::sin(2 * std::numbers::pi * frequency_hz * i / kFilterRateHz + 0.3);
   return x;
 }
 
@@ -33,7 +33,7 @@ std::pair<double, double> Component(const std::vector<double>& x, double frequen
   Eigen::MatrixXd a(last - first, 2);
   Eigen::VectorXd b(last - first);
   for (int i = first; i < last; ++i) {
-    const double phase = 2 * std::numbers::pi * frequency_hz * i / kRateHz + 0.3;
+    const double phase = 2 * std::numbers::pi * frequency_hz * i / kFilterRateHz + 0.3;
     a(i - first, 0) = std::sin(phase);
     a(i - first, 1) = std::cos(phase);
     b(i - first) = x[i];
@@ -46,7 +46,7 @@ std::pair<double, double> Component(const std::vector<double>& x, double frequen
 std::pair<double, double> MeasuredGain(const ButterworthFilterOptions& options, double frequency_hz) {
   constexpr int kFrames = 2400, kEdge = 240;
   std::vector<double> x = Sinusoid(frequency_hz, kFrames);
-  FiltFilt(options, kRateHz, x);
+  FiltFilt(options, kFilterRateHz, x);
   return Component(x, frequency_hz, kEdge, kFrames - kEdge);
 }
 
@@ -57,7 +57,7 @@ TEST(TrajectoryFilter, PassbandSinusoidPassesWithinOnePercent) {
   constexpr double kPhaseTolRad = 1e-9;  // Zero phase, to rounding over 2000 samples.
   const auto [gain, phase] = MeasuredGain(SixHz(), 2);
   EXPECT_NEAR(gain, 1, kPassbandTolerance);
-  EXPECT_NEAR(gain, ButterworthGain(SixHz(), kRateHz, 2), 1e-6);
+  EXPECT_NEAR(gain, ButterworthGain(SixHz(), kFilterRateHz, 2), 1e-6);
   EXPECT_NEAR(phase, 0, kPhaseTolRad);
 }
 
@@ -66,17 +66,17 @@ TEST(TrajectoryFilter, PassbandSinusoidPassesWithinOnePercent) {
 TEST(TrajectoryFilter, AttenuationFollowsTheCorrectedResponse) {
   constexpr double kGainTol = 1e-6;  // Steady state in the middle of the run: the response is exact.
   EXPECT_NEAR(MeasuredGain(SixHz(), 6).first, 1 / std::sqrt(2.0), kGainTol);
-  EXPECT_NEAR(ButterworthGain(SixHz(), kRateHz, 6), 1 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(ButterworthGain(SixHz(), kFilterRateHz, 6), 1 / std::sqrt(2.0), 1e-12);
   for (int order : {1, 2, 3, 4}) {
     ButterworthFilterOptions options = SixHz();
     options.order = order;
-    const double predicted = ButterworthGain(options, kRateHz, 24);
+    const double predicted = ButterworthGain(options, kFilterRateHz, 24);
     EXPECT_NEAR(MeasuredGain(options, 24).first, predicted, kGainTol) << "order " << order;
     EXPECT_NEAR(MeasuredGain(options, 6).first, 1 / std::sqrt(2.0), kGainTol) << "order " << order;
   }
   // Order 2 at 24 Hz: 1 / (1 + (0.802 tan(pi / 5) / tan(pi / 20))^4) = 1 / (1 + 3.68^4).
   EXPECT_NEAR(
-      ButterworthGain(SixHz(), kRateHz, 24),
+      ButterworthGain(SixHz(), kFilterRateHz, 24),
       1 / (1 + std::pow(0.8022 * std::tan(std::numbers::pi / 5) / std::tan(std::numbers::pi / 20), 4)), 1e-5);
 }
 
@@ -87,7 +87,7 @@ TEST(TrajectoryFilter, StepResponseIsSymmetric) {
   constexpr double kSymmetryTol = 1e-9;  // The ringing from the far ends has decayed below this.
   std::vector<double> x(kFrames, 0);
   for (int i = kStep; i < kFrames; ++i) x[i] = 1;
-  FiltFilt(SixHz(), kRateHz, x);
+  FiltFilt(SixHz(), kFilterRateHz, x);
   for (int k = 0; k < 200; ++k) {
     EXPECT_NEAR(x[kStep + k] - 0.5, 0.5 - x[kStep - 1 - k], kSymmetryTol) << "k " << k;
   }
@@ -108,14 +108,14 @@ TEST(TrajectoryFilter, NoiseFallsByTheBandwidthRatio) {
   std::normal_distribution<double> noise(0, kSigmaM);
   std::vector<double> x(kFrames);
   for (double& v : x) v = noise(rng);
-  FiltFilt(SixHz(), kRateHz, x);
+  FiltFilt(SixHz(), kFilterRateHz, x);
   double sum = 0;
   for (double v : x) sum += v * v;
   const double rms_ratio = std::sqrt(sum / kFrames) / kSigmaM;
   constexpr int kSteps = 100000;
   double power = 0;
   for (int i = 0; i < kSteps; ++i) {
-    const double g = ButterworthGain(SixHz(), kRateHz, (i + 0.5) / kSteps * kRateHz / 2);
+    const double g = ButterworthGain(SixHz(), kFilterRateHz, (i + 0.5) / kSteps * kFilterRateHz / 2);
     power += g * g / kSteps;
   }
   const double predicted = std::sqrt(power);
@@ -128,7 +128,7 @@ TEST(TrajectoryFilter, NoiseFallsByTheBandwidthRatio) {
 
 // Gaps stay gaps: each run is filtered alone, missing samples stay missing, flags are kept.
 TEST(TrajectoryFilter, RunsAreFilteredApartAndGapsStay) {
-  MarkerTrajectories t({"A", "B"}, 300, kRateHz);
+  MarkerTrajectories t({"A", "B"}, 300, kFilterRateHz);
   for (int f = 0; f < 300; ++f) {
     if (f >= 100 && f < 110) continue;
     MarkerSample s;
@@ -137,7 +137,7 @@ TEST(TrajectoryFilter, RunsAreFilteredApartAndGapsStay) {
     t.Set(f, 0, s);
   }
   t.Set(7, 1, MarkerSample{{1, 2, 3}, 0.001, CameraSet{2}});
-  MarkerTrajectories first_run({"A"}, 100, kRateHz);
+  MarkerTrajectories first_run({"A"}, 100, kFilterRateHz);
   for (int f = 0; f < 100; ++f) first_run.Set(f, 0, *t.At(f, 0));
   const TrajectoryFilterSummary summary = FilterTrajectories(t, SixHz());
   FilterTrajectories(first_run, SixHz());
@@ -157,7 +157,7 @@ TEST(TrajectoryFilter, RunsAreFilteredApartAndGapsStay) {
 }
 
 TEST(TrajectoryFilter, RejectsBadOptionsAndCutoffsAboveNyquist) {
-  MarkerTrajectories t({"A"}, 10, kRateHz);
+  MarkerTrajectories t({"A"}, 10, kFilterRateHz);
   ButterworthFilterOptions options = SixHz();
   options.cutoff_hz = 60;  // The Nyquist frequency at 120 Hz.
   EXPECT_THROW(FilterTrajectories(t, options), std::invalid_argument);

@@ -10,12 +10,8 @@
 namespace mocap::sim {
 namespace {
 
-KinematicModel Fullbody() {
-  return ReadModelJson((testing::SourceRoot() / "data/models/fullbody.json").string());
-}
-
 TEST(MotionModifiers, TimeWarpIsMonotoneAndSamplesTakeA) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   WalkOptions walk;
   walk.num_steps = 2;
   const Motion a = Walk(model, walk, 120);
@@ -42,7 +38,7 @@ TEST(MotionModifiers, TimeWarpIsMonotoneAndSamplesTakeA) {
 }
 
 TEST(MotionModifiers, RotateTranslateMovesEveryMarkerRigidly) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   const Motion a = StaticPose(model, {0.1}, 120);
   const Motion b = RotateTranslate(a, 30, {0.4, 0, -0.3});
   const Eigen::Quaterniond r(Eigen::AngleAxisd(30 * M_PI / 180, Eigen::Vector3d::UnitY()));
@@ -54,7 +50,7 @@ TEST(MotionModifiers, RotateTranslateMovesEveryMarkerRigidly) {
 }
 
 TEST(MotionModifiers, ScaleScalesEveryLength) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   const Motion a = StaticPose(model, {0.1}, 120);
   const KinematicModel big = ScaleModel(model, 1.1);
   const auto ma = MarkerPositionsInWorld(model, SegmentPosesInWorld(model, a, 0));
@@ -63,7 +59,7 @@ TEST(MotionModifiers, ScaleScalesEveryLength) {
 }
 
 TEST(MotionModifiers, HoldFrameIsStatic) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   WalkOptions walk;
   walk.num_steps = 1;
   const Motion m = HoldFrame(Walk(model, walk, 120), 10, 0.5);
@@ -72,7 +68,7 @@ TEST(MotionModifiers, HoldFrameIsStatic) {
 }
 
 TEST(MotionModifiers, RangeOfMotionExercisesEachListedJointWithinItsLimits) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   RangeOfMotionOptions options;
   options.joints = {"l_knee", "r_hip"};
   options.seconds_per_axis = 0.5;
@@ -90,7 +86,7 @@ TEST(MotionModifiers, RangeOfMotionExercisesEachListedJointWithinItsLimits) {
 }
 
 TEST(MotionModifiers, RangeOfMotionRejectsAnUnknownJoint) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   RangeOfMotionOptions options;
   options.joints = {"l_kneee"};
   try {

@@ -10,10 +10,6 @@
 namespace mocap::sim {
 namespace {
 
-KinematicModel Fullbody() {
-  return ReadModelJson((testing::SourceRoot() / "data/models/fullbody.json").string());
-}
-
 // Lowest capsule point of a frame.
 double LowestPointY(const KinematicModel& model, const Motion& motion, int frame) {
   const auto poses = SegmentPosesInWorld(model, motion, frame);
@@ -30,7 +26,7 @@ double LowestPointY(const KinematicModel& model, const Motion& motion, int frame
 constexpr double kFloorTolM = 1e-9;
 
 TEST(ProceduralMotions, WalkMovesAtTheConfiguredSpeedWithTheFeetOnTheFloor) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   WalkOptions options;
   options.speed_m_s = 1.4;
   options.cadence_steps_per_min = 120;
@@ -56,7 +52,7 @@ TEST(ProceduralMotions, WalkMovesAtTheConfiguredSpeedWithTheFeetOnTheFloor) {
 }
 
 TEST(ProceduralMotions, FastWalkSwingsMoreThanSlowWalk) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   WalkOptions fast, slow;
   fast.speed_m_s = 1.6, fast.cadence_steps_per_min = 125, fast.knee_swing_flexion_deg = 65;
   slow.speed_m_s = 0.8, slow.cadence_steps_per_min = 90, slow.knee_swing_flexion_deg = 50;
@@ -74,7 +70,7 @@ TEST(ProceduralMotions, FastWalkSwingsMoreThanSlowWalk) {
 }
 
 TEST(ProceduralMotions, MotionsInPlaceStayOnTheFloorWithoutSliding) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   const std::vector<Motion> motions = {JumpingJacks(model, {}, 120), StepsInPlace(model, {}, 120),
                                        Squats(model, {}, 120),       KneeToElbow(model, {}, 120),
                                        ArmCircles(model, {}, 120),   StaticPose(model, {}, 120)};
@@ -94,7 +90,7 @@ TEST(ProceduralMotions, MotionsInPlaceStayOnTheFloorWithoutSliding) {
 }
 
 TEST(ProceduralMotions, HopsLeaveTheFloor) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   HopsOptions options;
   options.num_hops = 2;
   options.height_m = 0.15;
@@ -105,7 +101,7 @@ TEST(ProceduralMotions, HopsLeaveTheFloor) {
 }
 
 TEST(ProceduralMotions, ArmCirclesTurnTheShoulderFullCircles) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   ArmCirclesOptions options;
   options.forward = 2;
   options.backward = 1;
@@ -122,7 +118,7 @@ TEST(ProceduralMotions, ArmCirclesTurnTheShoulderFullCircles) {
 }
 
 TEST(ProceduralMotions, SequenceConcatenatesTheGymnasticsParts) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   JumpingJacksOptions jacks;
   StepsInPlaceOptions steps;
   SquatsOptions squats;

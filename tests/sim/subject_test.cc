@@ -9,10 +9,6 @@
 namespace mocap::sim {
 namespace {
 
-KinematicModel Fullbody() {
-  return ReadModelJson((testing::SourceRoot() / "data/models/fullbody.json").string());
-}
-
 double DistanceToCapsuleAxis(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
   const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-30), 0.0, 1.0);
@@ -38,7 +34,7 @@ double MinClearanceM(const KinematicModel& model) {
 }
 
 TEST(FullbodyModel, HasTheDocumentedChainAndMarkerSet) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   EXPECT_EQ(model.NumJoints(), 23);
   EXPECT_EQ(model.NumMarkers(), 40);
   EXPECT_EQ(model.joint(0).type, JointType::kFree);
@@ -57,11 +53,11 @@ TEST(FullbodyModel, HasTheDocumentedChainAndMarkerSet) {
 TEST(FullbodyModel, MarkersSitOutsideEveryCapsuleAtRest) {
   // Markers on the skin: a marker inside a capsule would never be occluded correctly.
   constexpr double kMinClearanceM = 0.0;
-  EXPECT_GT(MinClearanceM(Fullbody()), kMinClearanceM);
+  EXPECT_GT(MinClearanceM(testing::FullBody()), kMinClearanceM);
 }
 
 TEST(FullbodyModel, StandsAboutOneSeventyFiveTall) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   const Motion rest(model.JointNames(), 1, 1.0);
   const auto poses = SegmentPosesInWorld(model, rest, 0);
   const auto markers = MarkerPositionsInWorld(model, poses);
@@ -78,7 +74,7 @@ TEST(FullbodyModel, StandsAboutOneSeventyFiveTall) {
 }
 
 TEST(Subject, DefaultVariationScalesSegmentsAndMovesMarkers) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   SubjectOptions options;
   options.segment_length_variation = 0.1;
   options.marker_offset_variation_m = 0.02;
@@ -109,7 +105,7 @@ TEST(Subject, DefaultVariationScalesSegmentsAndMovesMarkers) {
 }
 
 TEST(Subject, SameSeedSameSubjectOtherSeedOtherSubject) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   SubjectOptions options;
   options.segment_length_variation = 0.1;
   options.marker_offset_variation_m = 0.02;
@@ -121,7 +117,7 @@ TEST(Subject, SameSeedSameSubjectOtherSeedOtherSubject) {
 }
 
 TEST(Subject, NoVariationReproducesTheTemplate) {
-  const KinematicModel model = Fullbody();
+  const KinematicModel model = testing::FullBody();
   const Subject subject = MakeSubject(model, {}, 1);
   for (int i = 0; i < model.NumMarkers(); ++i) {
     EXPECT_EQ(subject.model.marker(i).offset_in_segment, model.marker(i).offset_in_segment);
@@ -132,7 +128,7 @@ TEST(Subject, NoVariationReproducesTheTemplate) {
 TEST(Subject, SoftTissueMovesMarkersSmoothlyByAFewMillimetres) {
   SubjectOptions options;
   options.soft_tissue_amplitude_m = 0.004;
-  const Subject subject = MakeSubject(Fullbody(), options, 2);
+  const Subject subject = MakeSubject(testing::FullBody(), options, 2);
   double largest = 0, largest_step = 0;
   for (int f = 0; f < 240; ++f) {
     const Eigen::Vector3d o = subject.SoftTissueOffset(3, f / 120.0);
@@ -148,7 +144,7 @@ TEST(Subject, SoftTissueMovesMarkersSmoothlyByAFewMillimetres) {
 TEST(Subject, RejectsBadOptions) {
   SubjectOptions options;
   options.segment_length_variation = 0.7;
-  EXPECT_THROW(MakeSubject(Fullbody(), options, 1), std::invalid_argument);
+  EXPECT_THROW(MakeSubject(testing::FullBody(), options, 1), std::invalid_argument);
 }
 
 }  // namespace

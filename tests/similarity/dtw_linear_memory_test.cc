@@ -10,7 +10,7 @@ namespace mocap {
 namespace {
 
 // Forward and backward sums add the same costs in another order than the full DTW.
-constexpr double kCostTolerance = 1e-10;
+constexpr double kLinearMemoryCostTolerance = 1e-10;
 
 TEST(DtwLinearMemory, PathEqualsTheFullMatrixPathOnRandomMatrices) {
   LinearMemoryDtwOptions small;
@@ -26,7 +26,7 @@ TEST(DtwLinearMemory, PathEqualsTheFullMatrixPathOnRandomMatrices) {
       LinearMemoryDtwSummary summary;
       const DtwResult linear = DtwLinearMemory(*MakeMatrixCost(c), options, small, &summary);
       EXPECT_EQ(linear.path, full.path) << rows << "x" << cols;
-      EXPECT_NEAR(linear.total_cost, full.total_cost, kCostTolerance) << rows << "x" << cols;
+      EXPECT_NEAR(linear.total_cost, full.total_cost, kLinearMemoryCostTolerance) << rows << "x" << cols;
       if (rows * cols > 64) {
         EXPECT_GT(summary.max_depth, 1);
       }
@@ -44,7 +44,7 @@ TEST(DtwLinearMemory, HonoursTheBand) {
   const DtwResult full = Dtw(c, options);
   const DtwResult linear = DtwLinearMemory(*MakeMatrixCost(c), options, small);
   EXPECT_EQ(linear.path, full.path);
-  EXPECT_NEAR(linear.total_cost, full.total_cost, kCostTolerance);
+  EXPECT_NEAR(linear.total_cost, full.total_cost, kLinearMemoryCostTolerance);
 }
 
 TEST(DtwLinearMemory, WorksOnLocalCostsComputedOnDemand) {

@@ -2,6 +2,8 @@
 
 #include <cstdlib>
 
+#include "core/io/model_json.h"
+
 namespace mocap::testing {
 
 std::filesystem::path SourceRoot() {
@@ -13,6 +15,8 @@ std::filesystem::path TestDataRoot() {
   if (const char* env = std::getenv("MOCAP_TEST_DATA"); env && *env) return env;
   return SourceRoot().parent_path() / "shared" / "data";
 }
+
+KinematicModel FullBody() { return ReadModelJson((SourceRoot() / "data/models/fullbody.json").string()); }
 
 std::filesystem::path ScratchDir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();

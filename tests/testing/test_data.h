@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/kinematic_model.h"
+
 namespace mocap::testing {
 
 // $MOCAP_TEST_DATA if set, else ../shared/data beside the source tree.
@@ -15,6 +17,8 @@ std::filesystem::path TestDataRoot();
 std::filesystem::path SourceRoot();
 // A fresh, empty folder under the build tree for this test's outputs.
 std::filesystem::path ScratchDir(const std::string& name);
+// The project's default model, data/models/fullbody.json.
+KinematicModel FullBody();
 
 }  // namespace mocap::testing
 

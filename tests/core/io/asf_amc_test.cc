@@ -15,6 +15,7 @@ namespace mocap {
 namespace {
 
 using testing::ExpectFileError;
+using testing::MaxJointDistanceM;
 
 // A small skeleton that exercises what CMU's files do not: a root order with rotations in ZYX order, a root
 // axis and orientation, bone axes in other orders, 2-dof bones in non-xyz order, radians, CRLF, comments,
@@ -217,18 +218,6 @@ TEST(AsfAmc, AsfAloneGivesRestPose) {
   EXPECT_LT((positions[*file.model.JointIndex("arm")] - Eigen::Vector3d(0, 4 * to_m, 0)).norm(), kMaxErrorM);
   EXPECT_LT((positions[*file.model.JointIndex("leg_end")] - Eigen::Vector3d(0, -3 * to_m, 0)).norm(),
             kMaxErrorM);
-}
-
-double MaxJointDistanceM(const MotionFile& a, const MotionFile& b) {
-  double max_m = 0;
-  for (int f = 0; f < a.motion.NumFrames(); ++f) {
-    const auto pa = JointPositionsInWorld(a.model, a.motion, f);
-    const auto pb = JointPositionsInWorld(b.model, b.motion, f);
-    for (int j = 0; j < a.model.NumJoints(); ++j) {
-      max_m = std::max(max_m, (pa[j] - pb[*b.model.JointIndex(a.model.joint(j).name)]).norm());
-    }
-  }
-  return max_m;
 }
 
 struct RealCase {

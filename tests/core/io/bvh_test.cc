@@ -13,6 +13,7 @@ namespace mocap {
 namespace {
 
 using testing::ExpectFileError;
+using testing::MaxJointDistanceM;
 
 // A two-joint arm with mixed channel orders and a root offset, in centimetres-free unit 1 (length_to_m = 1).
 constexpr char kArmBvh[] =
@@ -39,26 +40,6 @@ constexpr char kArmBvh[] =
 
 Eigen::Quaterniond Rot(const Eigen::Vector3d& axis, double deg) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(deg * M_PI / 180, axis));
-}
-
-// Positions of every joint of every frame; the largest distance between two motions on models with the same
-// joint names (matched by name).
-double MaxJointDistanceM(const MotionFile& a, const MotionFile& b) {
-  EXPECT_EQ(a.motion.NumFrames(), b.motion.NumFrames());
-  double max_m = 0;
-  for (int f = 0; f < std::min(a.motion.NumFrames(), b.motion.NumFrames()); ++f) {
-    const auto pa = JointPositionsInWorld(a.model, a.motion, f);
-    const auto pb = JointPositionsInWorld(b.model, b.motion, f);
-    for (int j = 0; j < a.model.NumJoints(); ++j) {
-      const auto jb = b.model.JointIndex(a.model.joint(j).name);
-      if (!jb) {
-        ADD_FAILURE() << "joint " << a.model.joint(j).name << " missing";
-        return 1e9;
-      }
-      max_m = std::max(max_m, (pa[j] - pb[*jb]).norm());
-    }
-  }
-  return max_m;
 }
 
 TEST(Bvh, ComposesChannelsInFileOrder) {

@@ -9,7 +9,9 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/forward_kinematics.h"
 #include "core/io/file_util.h"
+#include "core/io/motion_file.h"
 #include "tests/testing/test_data.h"
 
 namespace mocap::testing {
@@ -46,6 +48,26 @@ inline std::string WriteScratchFile(const std::string& folder, const std::string
   const std::string path = (ScratchDir(folder) / name).string();
   WriteFileAtomically(path, bytes);
   return path;
+}
+
+// Positions of every joint of every frame; the largest distance between two motions on models with the same
+// joint names (matched by name).
+inline double MaxJointDistanceM(const MotionFile& a, const MotionFile& b) {
+  EXPECT_EQ(a.motion.NumFrames(), b.motion.NumFrames());
+  double max_m = 0;
+  for (int f = 0; f < std::min(a.motion.NumFrames(), b.motion.NumFrames()); ++f) {
+    const auto pa = JointPositionsInWorld(a.model, a.motion, f);
+    const auto pb = JointPositionsInWorld(b.model, b.motion, f);
+    for (int j = 0; j < a.model.NumJoints(); ++j) {
+      const auto jb = b.model.JointIndex(a.model.joint(j).name);
+      if (!jb) {
+        ADD_FAILURE() << "joint " << a.model.joint(j).name << " missing";
+        return 1e9;
+      }
+      max_m = std::max(max_m, (pa[j] - pb[*jb]).norm());
+    }
+  }
+  return max_m;
 }
 
 }  // namespace mocap::testing

@@ -87,7 +87,7 @@ TEST(MarkersCsv, FileWithoutCamerasColumnReads) {
   EXPECT_FALSE(ReadMarkersCsv(path, 100).At(0, 0)->cameras.has_value());
 }
 
-std::string ErrorOf(const std::string& text) {
+std::string MarkersCsvErrorOf(const std::string& text) {
   const std::string path = (testing::ScratchDir("bad") / "markers.csv").string();
   WriteFileAtomically(path, text);
   try {
@@ -99,34 +99,36 @@ std::string ErrorOf(const std::string& text) {
 }
 
 TEST(MarkersCsv, DuplicateSampleNamesLine) {
-  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,2,3\n0,A,1,2,3\n"),
+  EXPECT_THAT(MarkersCsvErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,2,3\n0,A,1,2,3\n"),
               HasSubstr("markers.csv:line 3: marker 'A' appears twice in frame 0"));
 }
 
 TEST(MarkersCsv, BadCameraListNamesLineAndColumn) {
-  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m,cameras\n0,A,1,2,3,0;x\n"),
+  EXPECT_THAT(MarkersCsvErrorOf("frame,marker,x_m,y_m,z_m,cameras\n0,A,1,2,3,0;x\n"),
               HasSubstr("line 2, column 'cameras': expected camera indices"));
-  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m,cameras\n0,A,1,2,3,-1\n"), HasSubstr("found '-1'"));
-  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m,cameras\n0,A,1,2,3,1;;2\n"), HasSubstr("found '1;;2'"));
+  EXPECT_THAT(MarkersCsvErrorOf("frame,marker,x_m,y_m,z_m,cameras\n0,A,1,2,3,-1\n"), HasSubstr("found '-1'"));
+  EXPECT_THAT(MarkersCsvErrorOf("frame,marker,x_m,y_m,z_m,cameras\n0,A,1,2,3,1;;2\n"),
+              HasSubstr("found '1;;2'"));
 }
 
 TEST(MarkersCsv, NegativeFrameAndNanAreRejected) {
-  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m\n-1,A,1,2,3\n"), HasSubstr("negative frame"));
-  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,inf,3\n"), HasSubstr("line 2, column 'y_m'"));
+  EXPECT_THAT(MarkersCsvErrorOf("frame,marker,x_m,y_m,z_m\n-1,A,1,2,3\n"), HasSubstr("negative frame"));
+  EXPECT_THAT(MarkersCsvErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,inf,3\n"),
+              HasSubstr("line 2, column 'y_m'"));
 }
 
 TEST(MarkersCsv, FrameNumberFarBeyondTheRowsIsAnErrorWithoutFrameCount) {
   // One corrupt frame number would otherwise size the trajectories (2e9 frames x 2 markers, or INT_MAX + 1).
-  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,2,3\n0,B,1,2,3\n2000000000,A,1,2,3\n"),
+  EXPECT_THAT(MarkersCsvErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,2,3\n0,B,1,2,3\n2000000000,A,1,2,3\n"),
               HasSubstr("markers.csv:line 4: frame 2000000000 leaves"));
-  EXPECT_THAT(ErrorOf("frame,marker,x_m,y_m,z_m\n2147483647,A,1,2,3\n"),
+  EXPECT_THAT(MarkersCsvErrorOf("frame,marker,x_m,y_m,z_m\n2147483647,A,1,2,3\n"),
               HasSubstr("line 2: frame 2147483647"));
   // Sparse but small: kept (1000 frames x 1 marker is under the 2^20-sample floor).
-  EXPECT_EQ(ErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,2,3\n999,A,1,2,3\n"), "no error");
+  EXPECT_EQ(MarkersCsvErrorOf("frame,marker,x_m,y_m,z_m\n0,A,1,2,3\n999,A,1,2,3\n"), "no error");
 }
 
 TEST(MarkersCsv, BinaryGarbageIsRejected) {
-  EXPECT_THAT(ErrorOf(std::string("\x89PNG\r\n\x1a\n\0\0\0", 11)), HasSubstr("not a text file"));
+  EXPECT_THAT(MarkersCsvErrorOf(std::string("\x89PNG\r\n\x1a\n\0\0\0", 11)), HasSubstr("not a text file"));
 }
 
 }  // namespace

@@ -68,7 +68,7 @@ TEST(ModelJson, RoundTrip) {
   EXPECT_EQ(back.marker(1).placement_sd_m, Eigen::Vector3d::Zero());
 }
 
-std::string ErrorOf(const nlohmann::json& json) {
+std::string ModelErrorOf(const nlohmann::json& json) {
   try {
     ModelFromJson(json, "model.json");
   } catch (const Error& e) {
@@ -80,48 +80,49 @@ std::string ErrorOf(const nlohmann::json& json) {
 TEST(ModelJson, UnknownParentNamesTheJoint) {
   nlohmann::json json = ModelToJson(Leg());
   json["joints"][2]["parent"] = "femur";
-  EXPECT_THAT(ErrorOf(json), HasSubstr("model.json:joints[2].parent: parent 'femur' is not listed before"));
+  EXPECT_THAT(ModelErrorOf(json),
+              HasSubstr("model.json:joints[2].parent: parent 'femur' is not listed before"));
 }
 
 TEST(ModelJson, UnknownJointTypeIsRejected) {
   nlohmann::json json = ModelToJson(Leg());
   json["joints"][1]["type"] = "spherical";
-  EXPECT_THAT(ErrorOf(json), HasSubstr("joints[1].type"));
+  EXPECT_THAT(ModelErrorOf(json), HasSubstr("joints[1].type"));
 }
 
 TEST(ModelJson, MarkerOnUnknownSegmentIsRejected) {
   nlohmann::json json = ModelToJson(Leg());
   json["markers"][0]["segment"] = "tibia";
-  EXPECT_THAT(ErrorOf(json), HasSubstr("markers[0].segment: unknown segment 'tibia'"));
+  EXPECT_THAT(ModelErrorOf(json), HasSubstr("markers[0].segment: unknown segment 'tibia'"));
 }
 
 TEST(ModelJson, HingeNeedsOneAxis) {
   nlohmann::json json = ModelToJson(Leg());
   json["joints"][2]["axes"].push_back({0, 1, 0});
   // The model's constructor checks the axes; the reader adds the file and where the joints are.
-  EXPECT_THAT(ErrorOf(json), HasSubstr("model.json:joints: "));
-  EXPECT_THAT(ErrorOf(json), HasSubstr("needs 1 axes, has 2"));
+  EXPECT_THAT(ModelErrorOf(json), HasSubstr("model.json:joints: "));
+  EXPECT_THAT(ModelErrorOf(json), HasSubstr("needs 1 axes, has 2"));
 }
 
 TEST(ModelJson, WhatTheModelRejectsIsAnErrorNamingTheFile) {
   nlohmann::json json = ModelToJson(Leg());
   json["joints"][3]["name"] = json["joints"][1]["name"];
-  EXPECT_THAT(ErrorOf(json), HasSubstr("model.json:joints: "));
-  EXPECT_THAT(ErrorOf(json), HasSubstr("used twice"));
+  EXPECT_THAT(ModelErrorOf(json), HasSubstr("model.json:joints: "));
+  EXPECT_THAT(ModelErrorOf(json), HasSubstr("used twice"));
   json = ModelToJson(Leg());
   json["markers"][1]["weight"] = -1;
-  EXPECT_THAT(ErrorOf(json), HasSubstr("model.json:markers: "));
-  EXPECT_THAT(ErrorOf(json), HasSubstr("RKNE"));
+  EXPECT_THAT(ModelErrorOf(json), HasSubstr("model.json:markers: "));
+  EXPECT_THAT(ModelErrorOf(json), HasSubstr("RKNE"));
   json = ModelToJson(Leg());
   json["joints"] = nlohmann::json::array();
-  EXPECT_THAT(ErrorOf(json), HasSubstr("model.json:joints: "));
+  EXPECT_THAT(ModelErrorOf(json), HasSubstr("model.json:joints: "));
 }
 
 TEST(ModelJson, NonFiniteOffsetIsRejected) {
   // JSON has no NaN; nlohmann writes it as null, which must not read back as a number.
   nlohmann::json json = ModelToJson(Leg());
   json["joints"][1]["offset_m"][0] = std::nan("");
-  EXPECT_THAT(ErrorOf(nlohmann::json::parse(json.dump())),
+  EXPECT_THAT(ModelErrorOf(nlohmann::json::parse(json.dump())),
               HasSubstr("joints[1].offset_m[0]: expected a number"));
 }
 

@@ -57,7 +57,7 @@ std::string WriteText(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::string ErrorOf(const std::string& path) {
+std::string RigErrorOf(const std::string& path) {
   try {
     ReadRigJson(path);
   } catch (const Error& e) {
@@ -69,7 +69,7 @@ std::string ErrorOf(const std::string& path) {
 TEST(RigJson, TruncatedFileNamesFileAndLine) {
   std::string text = RigToJson(TwoCameras()).dump(2);
   const std::string path = WriteText("rig.json", text.substr(0, text.size() / 2));
-  const std::string message = ErrorOf(path);
+  const std::string message = RigErrorOf(path);
   EXPECT_THAT(message, HasSubstr(path));
   EXPECT_THAT(message, HasSubstr("line "));
 }
@@ -77,7 +77,7 @@ TEST(RigJson, TruncatedFileNamesFileAndLine) {
 TEST(RigJson, WrongTypeNamesTheField) {
   nlohmann::json json = RigToJson(TwoCameras());
   json["cameras"][1]["fx_px"] = "fast";
-  const std::string message = ErrorOf(WriteText("rig.json", json.dump()));
+  const std::string message = RigErrorOf(WriteText("rig.json", json.dump()));
   EXPECT_THAT(message, HasSubstr("cameras[1].fx_px"));
   EXPECT_THAT(message, HasSubstr("expected a number"));
 }
@@ -85,13 +85,13 @@ TEST(RigJson, WrongTypeNamesTheField) {
 TEST(RigJson, NotARotationIsRejected) {
   nlohmann::json json = RigToJson(TwoCameras());
   json["cameras"][0]["cam_from_world"]["R"][0][0] = 2.0;
-  EXPECT_THAT(ErrorOf(WriteText("rig.json", json.dump())), HasSubstr("cameras[0].cam_from_world.R"));
+  EXPECT_THAT(RigErrorOf(WriteText("rig.json", json.dump())), HasSubstr("cameras[0].cam_from_world.R"));
 }
 
 TEST(RigJson, DuplicateCameraNameIsRejected) {
   nlohmann::json json = RigToJson(TwoCameras());
   json["cameras"][1]["name"] = "cam01";
-  EXPECT_THAT(ErrorOf(WriteText("rig.json", json.dump())), HasSubstr("used twice"));
+  EXPECT_THAT(RigErrorOf(WriteText("rig.json", json.dump())), HasSubstr("used twice"));
 }
 
 TEST(RigJson, WritesTheCameraModel) { EXPECT_EQ(RigToJson(TwoCameras())["cameras"][1]["model"], "opencv"); }
@@ -107,14 +107,14 @@ TEST(RigJson, CameraWithoutModelIsOpenCv) {
 TEST(RigJson, UnknownModelNamesTheJsonPath) {
   nlohmann::json json = RigToJson(TwoCameras());
   json["cameras"][1]["model"] = "kannala-brandt";
-  const std::string message = ErrorOf(WriteText("rig.json", json.dump()));
+  const std::string message = RigErrorOf(WriteText("rig.json", json.dump()));
   EXPECT_THAT(message, HasSubstr("cameras[1].model"));
   EXPECT_THAT(message, HasSubstr("unknown camera model 'kannala-brandt'"));
 }
 
 TEST(RigJson, EmptyAndMissingFilesAreErrors) {
-  EXPECT_THAT(ErrorOf(WriteText("empty.json", "")), HasSubstr("invalid JSON"));
-  EXPECT_THAT(ErrorOf("/nonexistent/rig.json"), HasSubstr("cannot open"));
+  EXPECT_THAT(RigErrorOf(WriteText("empty.json", "")), HasSubstr("invalid JSON"));
+  EXPECT_THAT(RigErrorOf("/nonexistent/rig.json"), HasSubstr("cannot open"));
 }
 
 }  // namespace

@@ -13,13 +13,10 @@
 #include "sim/scenario.h"
 #include "sim/session.h"
 #include "tests/reconstruct/labelling_truth.h"
+#include "tests/testing/test_data.h"
 
 namespace mocap {
 namespace {
-
-KinematicModel FullBody() {
-  return ReadModelJson(std::string(MOCAP_SOURCE_DIR) + "/data/models/fullbody.json");
-}
 
 struct LabelledTake {
   std::string name;
@@ -39,7 +36,7 @@ std::vector<LabelledTake> LabelScenario(const std::string& scenario_name,
   sim::SimulationOptions quiet;
   quiet.show_progress = false;
   const sim::SimulatedSession session = sim::SimulateSession(scenario, quiet);
-  const KinematicModel model = FullBody();
+  const KinematicModel model = testing::FullBody();
   const sim::SimulatedTake* standing = nullptr;
   for (const sim::SimulatedTake& t : session.takes)
     if (t.name == "static") standing = &t;
