@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <vector>
 
+#include <tbb/parallel_for.h>
+
 #include "core/error.h"
 #include "similarity/dtw_kernel.h"
 
@@ -31,9 +33,13 @@ class DivideAndConquer {
   // Appends the path from (i0, j0) to (i1, j1), with each cell's cost, to path_ and costs_.
   void Solve(int i0, int j0, int i1, int j1, int depth) {
     summary_.max_depth = std::max(summary_.max_depth, depth);
+    // The first level's passes (the two halves, or the base case) compute every cell of the window's rows
+    // once: the observer sees them.
+    observing_ = depth == 0 && static_cast<bool>(options_.observe_first_pass);
     const std::int64_t box = static_cast<std::int64_t>(i1 - i0 + 1) * (j1 - j0 + 1);
     if (i1 - i0 <= 1 || box <= options_.base_case_cells) {
       BaseCase(i0, j0, i1, j1);
+      observing_ = false;
       return;
     }
     const int mid = (i0 + i1) / 2;
@@ -66,6 +72,7 @@ class DivideAndConquer {
       }
     }
     MOCAP_CHECK(best_j >= 0, "linear-memory DTW: no path crosses row " << mid << " (window not connected?)");
+    observing_ = false;
     Solve(i0, j0, mid, best_j, depth + 1);
     Solve(mid + 1, best_j1, i1, j1, depth + 1);
   }
@@ -79,13 +86,27 @@ class DivideAndConquer {
 
   // Costs of rows [r0, r1) over columns [c0, c1] into chunk_; returns the pointer for row i at absolute
   // column 0.
+  // With options_.parallel, rows in blocks of kParallelBlockRows on all cores (the fast cost evaluators'
+  // own block size, so that d^p's window overhead stays as in ComputeCostMatrix).
   void Fetch(int r0, int r1, int c0, int c1) {
+    constexpr int kParallelBlockRows = 64;
     chunk_r0_ = r0;
     chunk_c0_ = c0;
     chunk_width_ = c1 - c0 + 1;
     chunk_.resize(static_cast<std::size_t>(r1 - r0) * chunk_width_);
-    cost_.Block(r0, r1, c0, c1 + 1, chunk_.data(), chunk_width_);
+    const int blocks = (r1 - r0 + kParallelBlockRows - 1) / kParallelBlockRows;
+    auto block = [&](int b) {
+      const int b0 = r0 + b * kParallelBlockRows, b1 = std::min(r1, b0 + kParallelBlockRows);
+      cost_.Block(b0, b1, c0, c1 + 1, chunk_.data() + static_cast<std::ptrdiff_t>(b0 - r0) * chunk_width_,
+                  chunk_width_);
+    };
+    if (options_.parallel && blocks > 1) {
+      tbb::parallel_for(0, blocks, block);
+    } else {
+      for (int b = 0; b < blocks; ++b) block(b);
+    }
     summary_.cost_cells_evaluated += static_cast<std::int64_t>(r1 - r0) * chunk_width_;
+    if (observing_) options_.observe_first_pass(r0, r1, c0, c1 + 1, chunk_.data(), chunk_width_);
   }
   const double* Row(int i) const {
     return chunk_.data() + static_cast<std::ptrdiff_t>(i - chunk_r0_) * chunk_width_ - chunk_c0_;
@@ -201,23 +222,35 @@ class DivideAndConquer {
     }
   }
 
+  // Full DTW over the box with costs streamed by chunks of rows: two bits per cell for the backtrack, no
+  // cost matrix. The path's costs are fetched again afterwards, chunk by chunk over the columns it spans.
   void BaseCase(int i0, int j0, int i1, int j1) {
     const int rows = i1 - i0 + 1, width = j1 - j0 + 1;
-    Fetch(i0, i1 + 1, j0, j1);
     // Two bits per cell (dtw_kernel.h), rows at a fixed stride, row i's first byte holding column Lo(i, j0).
     const std::size_t stride = internal::DirBytes(width);
-    std::vector<std::uint8_t> dirs(rows * stride);
-    auto dir_row = [&](int i) { return dirs.data() + (i - i0) * stride; };
-    internal::DtwFirstRow(Row(i0), ring_.Last(), j0, Hi(i0, j1), w_, 0.0, dir_row(i0));
-    internal::DtwRows(
-        i0 + 1, i1 + 1, [&](int i) { return Lo(i, j0); }, [&](int i) { return Hi(i, j1); },
-        [&](int i) { return Row(i); }, dir_row, w_, ring_);
+    dirs_.resize(static_cast<std::size_t>(rows) * stride);
+    auto dir_row = [&](int i) { return dirs_.data() + static_cast<std::size_t>(i - i0) * stride; };
+    for (int r = i0; r <= i1; r += options_.chunk_rows) {
+      const int r1 = std::min(i1 + 1, r + options_.chunk_rows);
+      Fetch(r, r1, Lo(r, j0), Hi(r1 - 1, j1));
+      if (r == i0) internal::DtwFirstRow(Row(i0), ring_.Last(), j0, Hi(i0, j1), w_, 0.0, dir_row(i0));
+      internal::DtwRows(
+          r == i0 ? i0 + 1 : r, r1, [&](int i) { return Lo(i, j0); }, [&](int i) { return Hi(i, j1); },
+          [&](int i) { return Row(i); }, dir_row, w_, ring_);
+    }
+    observing_ = false;
     const DtwPath sub = internal::Backtrack(
         i1, j1, [&](int i, int j) { return internal::DirOfCell(dir_row(i), Lo(i, j0), j); });
     MOCAP_CHECK(sub.front() == (PathCell{i0, j0}), "linear-memory DTW: base case did not reach its start");
-    for (const PathCell& cell : sub) {
-      path_.push_back(cell);
-      costs_.push_back(Row(cell.a)[cell.b]);
+    for (std::size_t k = 0; k < sub.size();) {
+      const int r = sub[k].a, r1 = std::min(i1 + 1, r + options_.chunk_rows);
+      std::size_t end = k;
+      while (end < sub.size() && sub[end].a < r1) ++end;
+      Fetch(r, r1, sub[k].b, sub[end - 1].b);
+      for (; k < end; ++k) {
+        path_.push_back(sub[k]);
+        costs_.push_back(Row(sub[k].a)[sub[k].b]);
+      }
     }
   }
 
@@ -230,11 +263,37 @@ class DivideAndConquer {
   std::vector<double> forward_;
   std::vector<double> next_b_, next_c_, row_b_, row_c_;
   std::vector<double> chunk_, reversed_;
+  std::vector<std::uint8_t> dirs_;
+  bool observing_ = false;
   int chunk_r0_ = 0, chunk_c0_ = 0, chunk_rows_ = 0;
   Eigen::Index chunk_width_ = 0;
 };
 
 }  // namespace
+
+std::int64_t LinearMemoryDtwBytes(int rows, int cols, const LinearMemoryDtwOptions& options) {
+  const std::int64_t m = rows, n = cols;
+  const std::int64_t row_vectors = 10 * (n + 1) * 8;           // The ring (5 rows) and 5 rows of the split.
+  const std::int64_t chunks = 2 * options.chunk_rows * n * 8;  // Costs and their reversed copy.
+  const std::int64_t path = (m + n) * (16 + 8);                // Cells and costs, with the base case's copy.
+  const std::int64_t window = 2 * m * 4;
+  const std::int64_t base = std::min(options.base_case_cells, m * n);
+  const std::int64_t base_rows = std::min(m, base);  // Each row's directions round up to whole bytes.
+  return row_vectors + chunks + path + window + internal::DirBytes(base) + base_rows;
+}
+
+LinearMemoryDtwOptions LinearMemoryDtwOptionsForBudget(int rows, int cols, std::int64_t budget_bytes,
+                                                       LinearMemoryDtwOptions options) {
+  const std::int64_t needed = LinearMemoryDtwBytes(rows, cols, options);
+  MOCAP_CHECK(needed <= budget_bytes, "linear-memory DTW of " << rows << " x " << cols << " frames needs "
+                                                              << needed << " bytes, the budget is "
+                                                              << budget_bytes);
+  // Four cells per spare byte (the byte per row that rounding may add is counted in `needed`).
+  const std::int64_t cells = options.base_case_cells + 4 * (budget_bytes - needed);
+  options.base_case_cells = std::min(cells, static_cast<std::int64_t>(rows) * cols);
+  options.base_case_cells = std::max<std::int64_t>(options.base_case_cells, 4);
+  return options;
+}
 
 DtwResult DtwLinearMemory(const LocalCost& cost, const DtwOptions& options,
                           const LinearMemoryDtwOptions& linear_options, LinearMemoryDtwSummary* summary) {
