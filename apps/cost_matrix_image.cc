@@ -1,70 +1,83 @@
 #include "apps/cost_matrix_image.h"
 
 #include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <utility>
 #include <vector>
 
+#include "apps/exit_status.h"
 #include "core/error.h"
 #include "similarity/joint_weights.h"
 
 namespace mocap::apps {
 
-PooledMatrix PoolByMean(const CostMatrix& cost, int max_side) {
-  MOCAP_CHECK(max_side >= 1, "max_side must be at least 1, got " << max_side);
-  const int rows = static_cast<int>(cost.rows()), cols = static_cast<int>(cost.cols());
-  const int larger = std::max(rows, cols);
-  PooledMatrix pooled;
-  pooled.factor = (larger + max_side - 1) / max_side;
-  const int f = std::max(1, pooled.factor);
-  pooled.factor = f;
-  pooled.rows = (rows + f - 1) / f;
-  pooled.cols = (cols + f - 1) / f;
-  pooled.values.assign(static_cast<std::size_t>(pooled.rows) * pooled.cols, 0);
-  std::vector<int> counts(pooled.values.size(), 0);
-  for (int i = 0; i < rows; ++i) {
-    const std::size_t row = static_cast<std::size_t>(i / f) * pooled.cols;
-    for (int j = 0; j < cols; ++j) {
-      pooled.values[row + j / f] += cost(i, j);
-      ++counts[row + j / f];
-    }
-  }
-  for (std::size_t k = 0; k < pooled.values.size(); ++k) pooled.values[k] /= counts[k];
-  return pooled;
+int CostFigureSize::MaxCells() const {
+  return std::max(1, kMaxCostImageCells * std::max(width_px, height_px) / kCostFigureWidthPx);
 }
 
-PlotFigure CostMatrixFigure(const CostMatrix& cost, const DtwPath& path_cells,
-                            const CostFigureLabels& labels) {
-  const int rows = static_cast<int>(cost.rows()), cols = static_cast<int>(cost.cols());
+CostFigureSize ParseCostFigureSize(const std::string& text, const std::string& option) {
+  CostFigureSize size;
+  char x = 0, extra = 0;
+  std::istringstream in(text);
+  if (!(in >> size.width_px >> x >> size.height_px) || (x != 'x' && x != 'X') || (in >> extra) ||
+      size.width_px < 200 || size.width_px > 8000 || size.height_px < 200 || size.height_px > 8000) {
+    throw UsageError(option + ": expected WxH in pixels, each 200-8000 (e.g. 1000x900), got '" + text + "'");
+  }
+  return size;
+}
+
+namespace {
+
+std::string AxisTitle(const char* which, const std::string& name, int frames, double rate_hz) {
+  std::ostringstream title;
+  title << which << ": " << name << " (frame";
+  if (rate_hz > 0)
+    title << "; " << rate_hz << " Hz, " << std::fixed << std::setprecision(1) << frames / rate_hz << " s";
+  title << ")";
+  return title.str();
+}
+
+}  // namespace
+
+PlotFigure CostMatrixFigure(const PooledCostMatrix& pooled, const DtwPath& path_cells,
+                            const CostFigureLabels& labels, const CostFigureSize& size) {
+  const int rows = pooled.source_rows, cols = pooled.source_cols;
   // Both commands reject empty motions before they compute a cost matrix.
-  MOCAP_INTERNAL_CHECK(rows > 0 && cols > 0, "empty cost matrix");
+  MOCAP_INTERNAL_CHECK(rows > 0 && cols > 0 && !pooled.values.empty(), "empty cost matrix");
   PlotImage image;
   {
-    PooledMatrix pooled = PoolByMean(cost, kMaxCostImageCells);
     image.rows = pooled.rows;
     image.cols = pooled.cols;
     // A pooled cell covers factor frames; the last may reach past the matrix, and the window clips it.
     image.x_min = image.y_min = -0.5;
     image.x_max = pooled.cols * pooled.factor - 0.5;
     image.y_max = pooled.rows * pooled.factor - 0.5;
-    std::vector<double> sorted(pooled.values);
+    std::vector<double> sorted;
+    sorted.reserve(pooled.values.size());
+    for (double v : pooled.values)
+      if (!std::isnan(v)) sorted.push_back(v);
+    if (sorted.empty()) sorted.push_back(0);
     const std::size_t p99 = std::min(sorted.size() - 1, sorted.size() * 99 / 100);
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(p99), sorted.end());
-    image.value_min = *std::min_element(pooled.values.begin(), pooled.values.end());
     image.value_max = sorted[p99];
+    image.value_min = *std::min_element(sorted.begin(), sorted.end());
     if (!(image.value_max > image.value_min)) image.value_max = image.value_min + 1;  // A constant matrix.
-    image.values = std::move(pooled.values);
+    image.values = pooled.values;
     image.colour_map = HeatColourMap();
     image.colour_bar_label = labels.cost_label.empty() ? "cost" : labels.cost_label;
     if (pooled.factor > 1) {
       const std::string f = std::to_string(pooled.factor);
-      image.colour_bar_label += ", mean of " + f + " x " + f + " cells";
+      image.colour_bar_label +=
+          std::string(", ") + CostPoolingName(pooled.pooling) + " of " + f + " x " + f + " cells";
     }
   }
   PlotPanel panel;
   panel.title =
       labels.title.empty() ? "Cost matrix, A = " + labels.a_name + ", B = " + labels.b_name : labels.title;
-  panel.x_label = "B: " + labels.b_name + " (frame)";
-  panel.y_label = "A: " + labels.a_name + " (frame)";
+  panel.x_label = AxisTitle("B", labels.b_name, cols, labels.b_rate_hz);
+  panel.y_label = AxisTitle("A", labels.a_name, rows, labels.a_rate_hz);
   panel.x_min = -0.5;
   panel.x_max = cols - 0.5;
   panel.y_min = -0.5;
@@ -85,15 +98,27 @@ PlotFigure CostMatrixFigure(const CostMatrix& cost, const DtwPath& path_cells,
     panel.lines.push_back(std::move(line));
   }
   PlotFigure figure;
-  figure.width_px = kCostFigureWidthPx;
-  figure.height_px = kCostFigureHeightPx;
+  figure.width_px = size.width_px;
+  figure.height_px = size.height_px;
   figure.panels.push_back(std::move(panel));
   return figure;
 }
 
+PlotFigure CostMatrixFigure(const CostMatrix& cost, const DtwPath& path_cells, const CostFigureLabels& labels,
+                            const CostFigureSize& size) {
+  return CostMatrixFigure(PoolCostMatrix(cost, size.MaxCells(), CostPooling::kMean), path_cells, labels,
+                          size);
+}
+
+void WriteCostMatrixPng(const std::filesystem::path& path, const PooledCostMatrix& pooled,
+                        const DtwPath& path_cells, const CostFigureLabels& labels,
+                        const CostFigureSize& size) {
+  WritePlotPng(path, CostMatrixFigure(pooled, path_cells, labels, size));
+}
+
 void WriteCostMatrixPng(const std::filesystem::path& path, const CostMatrix& cost, const DtwPath& path_cells,
-                        const CostFigureLabels& labels) {
-  WritePlotPng(path, CostMatrixFigure(cost, path_cells, labels));
+                        const CostFigureLabels& labels, const CostFigureSize& size) {
+  WritePlotPng(path, CostMatrixFigure(cost, path_cells, labels, size));
 }
 
 std::string TakeName(const std::filesystem::path& motion_path) {

@@ -6,10 +6,11 @@
 // (a, b) is centred on (x = b, y = a), so the window is [-0.5, N_B - 0.5] x [-0.5, N_A - 0.5]. Colour is the
 // cost from black (the minimum) through red to yellow (the 99th percentile and above), with a colour bar
 // labelled with the measure and its unit. A warping path is a white polyline through the cells' centres, at
-// full precision whatever the raster's resolution. Matrices larger than kMaxCostImageCells a side are pooled
-// by the mean of f x f blocks (f the smallest integer that brings them within it; the last block of a row or
-// column averages the cells it has), which the title says: the panel has about as many pixels, so a finer
-// raster would not show more.
+// full precision whatever the raster's resolution. Matrices larger than the figure's raster (CostFigureSize::
+// MaxCells, 700 cells a side at the default 1000 x 900 pixels) are pooled in f x f blocks by the mean or the
+// minimum (similarity/cost_pooling.h), which the colour bar's label says: the panel has about as many pixels,
+// so a finer raster would not show more. With the frame rates known, the axis titles give each take's
+// duration in seconds.
 #pragma once
 
 #include <filesystem>
@@ -20,6 +21,7 @@
 
 #include "apps/plot.h"
 #include "similarity/cost_matrix.h"
+#include "similarity/cost_pooling.h"
 #include "similarity/dtw.h"
 
 namespace mocap::apps {
@@ -27,28 +29,36 @@ namespace mocap::apps {
 inline constexpr int kMaxCostImageCells = 700;
 inline constexpr int kCostFigureWidthPx = 1000, kCostFigureHeightPx = 900;
 
-struct PooledMatrix {
-  int rows = 0, cols = 0;
-  int factor = 1;              // Each cell is the mean of up to factor x factor cells of the input.
-  std::vector<double> values;  // rows * cols, row-major; row 0 is the input's row 0.
+// A figure's size in pixels and the largest pooled raster that goes with it (about the panel's pixels: a
+// finer raster would not show more).
+struct CostFigureSize {
+  int width_px = kCostFigureWidthPx, height_px = kCostFigureHeightPx;
+  int MaxCells() const;  // kMaxCostImageCells at the default size, in proportion otherwise.
 };
-
-// Pools by the mean so that neither side exceeds max_side (>= 1); factor 1 (a copy) when it already fits.
-PooledMatrix PoolByMean(const CostMatrix& cost, int max_side);
+// "WxH" (each 200-8000) -> a size; UsageError naming the option otherwise.
+CostFigureSize ParseCostFigureSize(const std::string& text, const std::string& option);
 
 struct CostFigureLabels {
-  std::string a_name, b_name;  // The takes, as the axis titles name them.
-  std::string cost_label;      // The colour bar's label: the measure and its unit.
-  std::string title;           // Empty: "Cost matrix, A = <a_name>, B = <b_name>".
+  std::string a_name, b_name;           // The takes, as the axis titles name them.
+  std::string cost_label;               // The colour bar's label: the measure and its unit.
+  std::string title;                    // Empty: "Cost matrix, A = <a_name>, B = <b_name>".
+  double a_rate_hz = 0, b_rate_hz = 0;  // > 0: the axis titles add the rate and the duration in seconds.
 };
 
-// The figure of a non-empty cost matrix with an optional warping path (cells of the matrix).
-PlotFigure CostMatrixFigure(const CostMatrix& cost, const DtwPath& path_cells,
-                            const CostFigureLabels& labels);
+// The figure of a pooled cost matrix (similarity/cost_pooling.h) with an optional warping path (cells of the
+// matrix pooled); cells never computed (NaN) are white.
+PlotFigure CostMatrixFigure(const PooledCostMatrix& pooled, const DtwPath& path_cells,
+                            const CostFigureLabels& labels, const CostFigureSize& size = {});
+// A whole matrix, pooled by the mean to size.MaxCells().
+PlotFigure CostMatrixFigure(const CostMatrix& cost, const DtwPath& path_cells, const CostFigureLabels& labels,
+                            const CostFigureSize& size = {});
 
 // Writes CostMatrixFigure as a PNG, atomically. Throws mocap::Error naming path when it cannot.
+void WriteCostMatrixPng(const std::filesystem::path& path, const PooledCostMatrix& pooled,
+                        const DtwPath& path_cells, const CostFigureLabels& labels,
+                        const CostFigureSize& size = {});
 void WriteCostMatrixPng(const std::filesystem::path& path, const CostMatrix& cost, const DtwPath& path_cells,
-                        const CostFigureLabels& labels);
+                        const CostFigureLabels& labels, const CostFigureSize& size = {});
 
 // The name of the take a motion file holds, for titles: its stem, or, for the fixed file names mocap writes
 // into a stage folder (DIR/takes/<take>/ik/motion.bvh, .../warped.bvh), the take folder's name.

@@ -110,6 +110,7 @@ int IkRun(IkCommandOptions o) {
   report["stage"] = "ik";
   report["model"] = o.model;
   report["markers_file"] = o.markers;
+  report["frame_rate_hz"] = markers.FrameRateHz();
   report["num_frames"] = s.num_frames;
   report["num_solved"] = s.num_solved;
   report["marker_rms_m"] = s.rms_m;

@@ -86,6 +86,7 @@ void SetColourMap(const PlotImage& image) {
 }
 
 PlotColour MapColour(const PlotImage& image, double value) {
+  if (std::isnan(value)) return image.missing_colour;
   const double t = std::clamp((value - image.value_min) / (image.value_max - image.value_min), 0.0, 1.0) *
                    static_cast<double>(image.colour_map.size() - 1);
   const std::size_t k = std::min(static_cast<std::size_t>(t), image.colour_map.size() - 2);
@@ -317,8 +318,9 @@ void PlotFigure::Check() const {
                       m.values.size() == static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.cols),
                   "figure: panels[" << k << "].images: values must hold rows * cols = " << m.rows << " * "
                                     << m.cols << " numbers, got " << m.values.size());
-      MOCAP_CHECK(std::all_of(m.values.begin(), m.values.end(), [](double v) { return std::isfinite(v); }),
-                  "figure: panels[" << k << "].images: values must be finite");
+      MOCAP_CHECK(std::all_of(m.values.begin(), m.values.end(),
+                              [](double v) { return std::isfinite(v) || std::isnan(v); }),
+                  "figure: panels[" << k << "].images: values must be finite or NaN (no value)");
       MOCAP_CHECK(std::isfinite(m.x_min) && std::isfinite(m.x_max) && std::isfinite(m.y_min) &&
                       std::isfinite(m.y_max) && m.x_min != m.x_max && m.y_min != m.y_max,
                   "figure: panels[" << k << "].images: the rectangle must be finite and not empty");

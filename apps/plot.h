@@ -64,7 +64,8 @@ struct PlotBars {
 // its centre (nearest cell), beneath every other layer and the axes.
 struct PlotImage {
   int rows = 0, cols = 0;
-  std::vector<double> values;  // rows * cols, row-major; finite.
+  std::vector<double> values;  // rows * cols, row-major; finite, or NaN for a cell with no value.
+  PlotColour missing_colour{255, 255, 255};  // NaN cells.
   double x_min = 0, x_max = 1, y_min = 0, y_max = 1;
   double value_min = 0, value_max = 1;  // value_min < value_max.
   std::vector<PlotColour> colour_map;   // At least two control colours, for value_min first.

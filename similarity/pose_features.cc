@@ -47,6 +47,63 @@ PoseFeatures ComputePoseFeatures(const KinematicModel& model, const Motion& moti
   return f;
 }
 
+PoseFeatures MarkerPoseFeatures(const MarkerTrajectories& markers, MarkerFeatureReport* report) {
+  MOCAP_CHECK(markers.NumFrames() > 0, "empty marker take: no frames to compare");
+  const int frames = markers.NumFrames();
+  MarkerFeatureReport local;
+  std::vector<int> kept;
+  for (int m = 0; m < markers.NumMarkers(); ++m) {
+    bool any = false;
+    for (int i = 0; i < frames && !any; ++i) any = markers.At(i, m).has_value();
+    if (any) {
+      kept.push_back(m);
+    } else {
+      local.left_out.push_back(markers.MarkerNames()[m]);
+    }
+  }
+  MOCAP_CHECK(!kept.empty(), "no marker of the take has a sample");
+  PoseFeatures f;
+  f.frame_rate_hz = markers.FrameRateHz();
+  const int n = static_cast<int>(kept.size());
+  f.x_m.resize(frames, n);
+  f.y_m.resize(frames, n);
+  f.z_m.resize(frames, n);
+  f.rotations_wxyz = Eigen::MatrixXd::Zero(frames, 4 * n);
+  for (int k = 0; k < n; ++k) {
+    const int m = kept[k];
+    f.joint_names.push_back(markers.MarkerNames()[m]);
+    f.rotates.push_back(false);
+    f.rotations_wxyz.col(4 * k).setOnes();
+    int previous = -1;  // The last measured frame before i.
+    for (int i = 0; i < frames; ++i) {
+      if (!markers.At(i, m)) continue;
+      const Eigen::Vector3d p = markers.At(i, m)->position_in_world;
+      MOCAP_CHECK(p.allFinite(),
+                  "marker '" << f.joint_names[k] << "' has a non-finite position in frame " << i);
+      // Frames previous+1 .. i-1 between two samples (or before the first one: held).
+      const Eigen::Vector3d from = previous < 0 ? p : markers.At(previous, m)->position_in_world;
+      for (int g = previous + 1; g <= i; ++g) {
+        const double t = previous < 0 ? 1.0 : static_cast<double>(g - previous) / (i - previous);
+        const Eigen::Vector3d q = from + t * (p - from);
+        f.x_m(g, k) = q.x();
+        f.y_m(g, k) = q.y();
+        f.z_m(g, k) = q.z();
+      }
+      local.filled_samples += i - previous - 1;
+      previous = i;
+    }
+    const Eigen::Vector3d last = markers.At(previous, m)->position_in_world;  // Held to the end.
+    for (int g = previous + 1; g < frames; ++g) {
+      f.x_m(g, k) = last.x();
+      f.y_m(g, k) = last.y();
+      f.z_m(g, k) = last.z();
+    }
+    local.filled_samples += frames - 1 - previous;
+  }
+  if (report) *report = std::move(local);
+  return f;
+}
+
 PoseFeatures SliceFrames(const PoseFeatures& features, int first, int count) {
   MOCAP_CHECK(
       first >= 0 && count > 0 && first + count <= features.NumFrames(),

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "core/kinematic_model.h"
+#include "core/marker_trajectories.h"
 #include "core/motion.h"
 
 namespace mocap {
@@ -38,6 +39,17 @@ struct PoseFeatures {
 // Features of every frame. Throws std::invalid_argument when the motion does not match the model, has no
 // frames, or holds a non-finite or non-unit value (the message names the frame and the joint).
 PoseFeatures ComputePoseFeatures(const KinematicModel& model, const Motion& motion);
+
+// Labelled 3-D markers as point features for d^p (a point-cloud distance needs no skeleton): one "joint" per
+// marker, named as the marker, at its position; no rotations (rotates false, identity rotations), so d^q does
+// not apply. Gaps are filled by linear interpolation in time between the nearest measured samples of the same
+// marker, and held at the take's ends; a marker never measured in the take is left out. The report counts
+// both, for the command to say.
+struct MarkerFeatureReport {
+  std::vector<std::string> left_out;  // Markers with no sample at all.
+  long long filled_samples = 0;       // Missing (frame, marker) samples filled by interpolation.
+};
+PoseFeatures MarkerPoseFeatures(const MarkerTrajectories& markers, MarkerFeatureReport* report = nullptr);
 
 // Frames [first, first + count).
 PoseFeatures SliceFrames(const PoseFeatures& features, int first, int count);

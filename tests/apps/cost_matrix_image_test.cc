@@ -19,7 +19,8 @@ TEST(CostMatrixImage, PoolsByTheMeanOfBlocksAndOfTheCellsAtTheEdge) {
   CostMatrix cost(5, 7);
   for (int i = 0; i < 5; ++i)
     for (int j = 0; j < 7; ++j) cost(i, j) = 10 * i + j;
-  const PooledMatrix pooled = PoolByMean(cost, 4);  // 7 > 4: factor 2, 3 x 4 blocks.
+  const PooledCostMatrix pooled =
+      PoolCostMatrix(cost, 4, CostPooling::kMean);  // 7 > 4: factor 2, 3 x 4 blocks.
   ASSERT_EQ(pooled.factor, 2);
   ASSERT_EQ(pooled.rows, 3);
   ASSERT_EQ(pooled.cols, 4);
@@ -28,7 +29,7 @@ TEST(CostMatrixImage, PoolsByTheMeanOfBlocksAndOfTheCellsAtTheEdge) {
   EXPECT_NEAR(pooled.values[3], (6 + 16) / 2.0, kExact);           // Last column: one column of cells.
   EXPECT_NEAR(pooled.values[2 * 4 + 3], 46, kExact);               // The corner: one cell.
   EXPECT_NEAR(pooled.values[2 * 4 + 0], (40 + 41) / 2.0, kExact);  // Last row.
-  const PooledMatrix same = PoolByMean(cost, 7);
+  const PooledCostMatrix same = PoolCostMatrix(cost, 7, CostPooling::kMean);
   EXPECT_EQ(same.factor, 1);
   EXPECT_EQ(same.values[5 * 7 - 1], 46);
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
@@ -19,6 +20,7 @@
 namespace mocap {
 namespace {
 
+using ::testing::HasSubstr;
 using testing::ReadFile;
 using testing::RunMocap;
 
@@ -115,6 +117,76 @@ TEST(SimilarityCommands, CompareMatchesEachFrameToItsCopiesInASlowedDownTake) {
   EXPECT_EQ(path.size(), 30u);
   for (const auto& [fa, fb] : path) EXPECT_EQ(fb / 2, fa) << fa << "," << fb;
   EXPECT_NE(ReadFile(out / "warped.bvh").find("Frames: 15"), std::string::npos);
+}
+
+// The linear-memory strategy (forced, and chosen when the matrix is over the budget) finds the full
+// strategy's path; report.json says which ran and why.
+TEST(SimilarityCommands, CompareInLinearMemoryFindsTheFullMatrixPath) {
+  const fs::path dir = testing::ScratchDir("in");
+  const fs::path a = WriteText(dir, "a.bvh", SmallBvh(600)), b = WriteText(dir, "b.bvh", SmallBvh(300, 2));
+  const fs::path full = testing::ScratchDir("full"), linear = testing::ScratchDir("linear"),
+                 budget = testing::ScratchDir("budget");
+  std::string output;
+  const std::string ab = "compare " + Quote(a) + " " + Quote(b) + " --cost points";
+  ASSERT_EQ(RunMocap(ab + " --out " + Quote(full), &output), 0) << output;
+  ASSERT_EQ(RunMocap(ab + " --strategy linear --out " + Quote(linear), &output), 0) << output;
+  // 600 x 600 cells: 2.9 MB as a matrix, over a 2 MiB budget; the linear path needs about 1.7 MB.
+  ASSERT_EQ(RunMocap(ab + " --max-memory 2M --out " + Quote(budget), &output), 0) << output;
+  const nlohmann::json rf = nlohmann::json::parse(ReadFile(full / "report.json"));
+  const nlohmann::json rl = nlohmann::json::parse(ReadFile(linear / "report.json"));
+  const nlohmann::json rb = nlohmann::json::parse(ReadFile(budget / "report.json"));
+  EXPECT_EQ(rf["strategy"]["name"], "full");
+  EXPECT_EQ(rl["strategy"]["name"], "linear");
+  EXPECT_EQ(rb["strategy"]["name"], "linear") << rb["strategy"].dump();
+  EXPECT_THAT(rb["strategy"]["reason"].get<std::string>(), HasSubstr("over the budget"));
+  EXPECT_EQ(ReadPath(linear / "path.csv"), ReadPath(full / "path.csv"));
+  EXPECT_EQ(ReadPath(budget / "path.csv"), ReadPath(full / "path.csv"));
+  EXPECT_NEAR(rl["total_cost"].get<double>(), rf["total_cost"].get<double>(),
+              1e-9 * rf["total_cost"].get<double>());
+  EXPECT_EQ(rl["cost_min"], rf["cost_min"]);
+  EXPECT_EQ(rl["cost_max"], rf["cost_max"]);
+  for (const char* stage : {"read", "cost_matrix", "dtw", "figure", "write", "total"})
+    EXPECT_TRUE(rb["timings_s"].contains(stage)) << stage;
+}
+
+// A budget that not even the linear-memory path fits, or a full matrix forced over the budget: exit 1 with
+// the sizes and the option that helps, never an allocation failure.
+TEST(SimilarityCommands, CompareOverTheMemoryBudgetSaysWhatItNeeds) {
+  const fs::path dir = testing::ScratchDir("in");
+  const fs::path a = WriteText(dir, "a.bvh", SmallBvh(3000)), b = WriteText(dir, "b.bvh", SmallBvh(3000));
+  std::string output;
+  const std::string ab =
+      "compare " + Quote(a) + " " + Quote(b) + " --out " + Quote(testing::ScratchDir("out"));
+  EXPECT_EQ(RunMocap(ab + " --strategy full --max-memory 16M", &output), 1) << output;
+  EXPECT_THAT(output, HasSubstr("3000 x 3000 cost matrix needs"));
+  EXPECT_THAT(output, HasSubstr("raise --max-memory"));
+  EXPECT_EQ(RunMocap(ab + " --subsequence --max-memory 16M", &output), 1) << output;
+  EXPECT_THAT(output, HasSubstr("--subsequence needs the whole matrix"));
+  EXPECT_EQ(RunMocap(ab + " --max-memory 1M", &output), 1) << output;
+  EXPECT_THAT(output, HasSubstr("even in linear memory"));
+  EXPECT_EQ(RunMocap(ab + " --max-memory lots", &output), 2) << output;
+  EXPECT_THAT(output, HasSubstr("--max-memory"));
+}
+
+// --multiscale with --check-exact reports the deviation from the exact path (none on this easy pair).
+TEST(SimilarityCommands, CompareMultiscaleReportsItsDeviationFromTheExactPath) {
+  const fs::path dir = testing::ScratchDir("in");
+  const fs::path a = WriteText(dir, "a.bvh", SmallBvh(600)), b = WriteText(dir, "b.bvh", SmallBvh(600, 2));
+  const fs::path out = testing::ScratchDir("out");
+  std::string output;
+  ASSERT_EQ(
+      RunMocap("compare " + Quote(a) + " " + Quote(b) + " --multiscale --check-exact --out " + Quote(out),
+               &output),
+      0)
+      << output;
+  const nlohmann::json r = nlohmann::json::parse(ReadFile(out / "report.json"));
+  EXPECT_EQ(r["strategy"]["name"], "multiscale");
+  EXPECT_GT(r["strategy"]["levels"].get<int>(), 1);
+  ASSERT_TRUE(r["strategy"].contains("exact")) << r["strategy"].dump();
+  EXPECT_GE(r["strategy"]["exact"]["cost_excess_rel"].get<double>(), -1e-12);
+  EXPECT_LE(r["strategy"]["exact"]["mean_abs_frames"].get<double>(), 0.5);
+  EXPECT_EQ(RunMocap("compare " + Quote(a) + " " + Quote(b) + " --check-exact --out " + Quote(out), &output),
+            2);
 }
 
 TEST(SimilarityCommands, CompareOfDifferentSkeletonsFailsListingTheMismatch) {
