@@ -203,10 +203,13 @@ int RunCompare(const CompareArgs& args) {
   const bool fits_full = full_bytes <= budget;
   std::string strategy, reason;
   std::ostringstream why;
-  if (args.strategy == "full" || (args.strategy == "auto" && (fits_full || args.subsequence))) {
+  // The streamed exact path is the default: it computes each cost once when the budget holds the M N / 4
+  // bytes of directions, and never pays for the 8-byte matrix (on this machine, first-touching a 1 GB
+  // matrix costs about as much as computing it). The full matrix is for --subsequence, or when asked for.
+  if (args.strategy == "full" || (args.strategy == "auto" && args.subsequence)) {
     strategy = "full";
     why << "the " << m << " x " << n << " matrix and its DTW take " << FormatBytes(full_bytes)
-        << (args.strategy == "full" ? " (--strategy full)" : ", within the budget of " + FormatBytes(budget));
+        << (args.subsequence ? " (--subsequence needs the whole matrix)" : " (--strategy full)");
     if (!fits_full) {
       throw Error(
           args.out, "",
@@ -219,10 +222,8 @@ int RunCompare(const CompareArgs& args) {
     }
   } else {
     strategy = "linear";
-    why << "the " << m << " x " << n << " matrix would take " << FormatBytes(full_bytes)
-        << (args.strategy == "linear" ? " (--strategy linear)"
-                                      : ", over the budget of " + FormatBytes(budget))
-        << ": exact path with costs on demand";
+    why << "exact path with the costs computed on demand by chunks of rows (the " << m << " x " << n
+        << " matrix, " << FormatBytes(full_bytes) << ", is never held); a budget of " << FormatBytes(budget);
     if (linear_floor > budget) {
       throw Error(args.out, "",
                   "comparing " + std::to_string(m) + " x " + std::to_string(n) + " frames needs at least " +
@@ -338,6 +339,11 @@ int RunCompare(const CompareArgs& args) {
       cost_s = exact.cost_s;
       dtw_s = exact.dtw_s;
       if (strategy == "linear") {
+        strategy_json["reason"] =
+            reason + (exact.linear.max_depth == 0
+                          ? " holds the directions of every cell: one pass, each cost computed once"
+                          : " holds the directions of " + std::to_string(exact.base_case_cells) +
+                                " cells: divided " + std::to_string(exact.linear.max_depth) + " levels deep");
         strategy_json["cells_evaluated"] = exact.linear.cost_cells_evaluated;
         strategy_json["max_depth"] = exact.linear.max_depth;
         strategy_json["base_case_cells"] = exact.base_case_cells;

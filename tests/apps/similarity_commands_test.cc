@@ -119,26 +119,29 @@ TEST(SimilarityCommands, CompareMatchesEachFrameToItsCopiesInASlowedDownTake) {
   EXPECT_NE(ReadFile(out / "warped.bvh").find("Frames: 15"), std::string::npos);
 }
 
-// The linear-memory strategy (forced, and chosen when the matrix is over the budget) finds the full
-// strategy's path; report.json says which ran and why.
+// The linear-memory strategy (the default: one pass when the budget allows, divided when it does not) finds
+// the full matrix's path; report.json says which ran and why.
 TEST(SimilarityCommands, CompareInLinearMemoryFindsTheFullMatrixPath) {
   const fs::path dir = testing::ScratchDir("in");
-  const fs::path a = WriteText(dir, "a.bvh", SmallBvh(600)), b = WriteText(dir, "b.bvh", SmallBvh(300, 2));
+  const fs::path a = WriteText(dir, "a.bvh", SmallBvh(3000)), b = WriteText(dir, "b.bvh", SmallBvh(1500, 2));
   const fs::path full = testing::ScratchDir("full"), linear = testing::ScratchDir("linear"),
                  budget = testing::ScratchDir("budget");
   std::string output;
   const std::string ab = "compare " + Quote(a) + " " + Quote(b) + " --cost points";
-  ASSERT_EQ(RunMocap(ab + " --out " + Quote(full), &output), 0) << output;
-  ASSERT_EQ(RunMocap(ab + " --strategy linear --out " + Quote(linear), &output), 0) << output;
-  // 600 x 600 cells: 2.9 MB as a matrix, over a 2 MiB budget; the linear path needs about 1.7 MB.
-  ASSERT_EQ(RunMocap(ab + " --max-memory 2M --out " + Quote(budget), &output), 0) << output;
+  ASSERT_EQ(RunMocap(ab + " --strategy full --out " + Quote(full), &output), 0) << output;
+  ASSERT_EQ(RunMocap(ab + " --out " + Quote(linear), &output), 0) << output;
+  // 3000 x 3000 cells: 72 MB as a matrix. The linear path needs about 9 MB (two 128-row chunks of costs, the
+  // features), so a 10 MiB budget leaves too little for the 2.25 MB of directions of one pass: it divides.
+  ASSERT_EQ(RunMocap(ab + " --max-memory 10M --out " + Quote(budget), &output), 0) << output;
   const nlohmann::json rf = nlohmann::json::parse(ReadFile(full / "report.json"));
   const nlohmann::json rl = nlohmann::json::parse(ReadFile(linear / "report.json"));
   const nlohmann::json rb = nlohmann::json::parse(ReadFile(budget / "report.json"));
   EXPECT_EQ(rf["strategy"]["name"], "full");
   EXPECT_EQ(rl["strategy"]["name"], "linear");
   EXPECT_EQ(rb["strategy"]["name"], "linear") << rb["strategy"].dump();
-  EXPECT_THAT(rb["strategy"]["reason"].get<std::string>(), HasSubstr("over the budget"));
+  EXPECT_EQ(rl["strategy"]["max_depth"], 0);
+  EXPECT_GT(rb["strategy"]["max_depth"].get<int>(), 0) << rb["strategy"].dump();
+  EXPECT_THAT(rb["strategy"]["reason"].get<std::string>(), HasSubstr("levels deep"));
   EXPECT_EQ(ReadPath(linear / "path.csv"), ReadPath(full / "path.csv"));
   EXPECT_EQ(ReadPath(budget / "path.csv"), ReadPath(full / "path.csv"));
   EXPECT_NEAR(rl["total_cost"].get<double>(), rf["total_cost"].get<double>(),
