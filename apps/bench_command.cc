@@ -73,6 +73,8 @@ Command BenchCommand() {
             app.add_option("--frames", options->frames,
                            "Motion length for the similarity kernels (default 2000, 200 with --quick)")
                 ->check(CLI::Range(40, 100000));
+            app.add_flag("--long", options->long_takes,
+                         "similarity: also two 72,000-frame walks (exact path in 2 GiB, multiscale; ~1 min)");
             return [stage, json, options]() {
               nlohmann::json out = nlohmann::json::object();
               const std::vector<double> load = LoadAverage();

@@ -32,6 +32,10 @@ struct BenchFigure {
 struct BenchOptions {
   int frames = 0;      // Motion length for the similarity kernels; 0 = the stage's default (2000).
   bool quick = false;  // Small sizes (frames default 200), one timed run per figure.
+  // Similarity: also two simulated 10-minute walks at two speeds (72,000 frames each at 120 Hz): the exact
+  // path in a 2 GiB budget on 1 and 2 threads with its peak memory, and the multiscale path beside it (about
+  // a minute).
+  bool long_takes = false;
 };
 
 struct BenchStage {

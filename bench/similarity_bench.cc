@@ -2,8 +2,10 @@
 // linear memory, multiscale) against plain loops, with this machine's measured GEMM rate and memory bandwidth
 // as the limits the kernels are compared with.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <random>
@@ -12,11 +14,15 @@
 #include <Eigen/Core>
 
 #include "bench/bench.h"
+#include "core/data_dir.h"
 #include "core/error.h"
+#include "core/io/model_json.h"
+#include "sim/procedural_motions.h"
 #include "similarity/cost_matrix.h"
 #include "similarity/dtw.h"
 #include "similarity/dtw_linear_memory.h"
 #include "similarity/multiscale_dtw.h"
+#include "similarity/pose_features.h"
 #include "similarity/subsequence_dtw.h"
 
 namespace mocap::bench {
@@ -169,6 +175,77 @@ Eigen::VectorXd PlainSubsequenceDtw(const CostMatrix& c) {
 }
 
 }  // namespace
+
+// Peak resident memory of the process since the last ResetPeakResidentBytes(), from /proc (0 if unknown).
+std::int64_t PeakResidentBytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoll(line.substr(6)) * 1024;
+  }
+  return 0;
+}
+void ResetPeakResidentBytes() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+// Two 10-minute walks at two speeds (72,000 frames each at 120 Hz) on the full-body model; d^q.
+std::vector<BenchFigure> RunLongTakeBench() {
+  constexpr int kFrames = 72000;
+  constexpr double kRateHz = 120;
+  const KinematicModel model = ReadModelJson((DataDir() / "models" / "fullbody.json").string());
+  auto walk = [&](double cadence, double speed) {
+    sim::WalkOptions w;
+    w.cadence_steps_per_min = cadence;
+    w.speed_m_s = speed;
+    w.num_steps = static_cast<int>(std::ceil(kFrames / (kRateHz * 60 / cadence))) + 1;
+    return SliceFrames(ComputePoseFeatures(model, sim::Walk(model, w, kRateHz)), 0, kFrames);
+  };
+  const PoseFeatures fast = walk(110, 1.3), slow = walk(90, 1.0);
+  const double cells = static_cast<double>(kFrames) * kFrames;
+  const std::string size = "72000x72000";
+  constexpr std::int64_t kBudget = std::int64_t{2} << 30;
+  std::vector<BenchFigure> figures;
+  DtwResult exact[2];
+  double seconds[2] = {0, 0};
+  for (int threads = 1; threads <= 2; ++threads) {
+    CostOptions options;
+    options.parallel = threads > 1;
+    LinearMemoryDtwOptions linear = LinearMemoryDtwOptionsForBudget(kFrames, kFrames, kBudget);
+    linear.parallel = threads > 1;
+    const auto cost = MakeLocalCost(fast, slow, options);
+    LinearMemoryDtwSummary summary;
+    ResetPeakResidentBytes();
+    const auto start = std::chrono::steady_clock::now();
+    exact[threads - 1] = DtwLinearMemory(*cost, {}, linear, &summary);
+    seconds[threads - 1] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    figures.push_back(
+        {"long takes: exact DTW path, d^q streamed, 2 GiB budget (" + std::to_string(threads) +
+             (threads == 1 ? " thread) " : " threads) ") + size,
+         seconds[threads - 1],
+         cells,
+         "cell",
+         threads == 1 ? "" : "the same on 1 thread",
+         threads == 1 ? 0 : seconds[0],
+         Format("depth %.0f, %.3f cost evaluations per cell; ", summary.max_depth,
+                summary.cost_cells_evaluated / cells) +
+             Format("peak resident memory of the process %.2f GiB", PeakResidentBytes() / 1073741824.0),
+         {{"peak_resident_bytes", static_cast<double>(PeakResidentBytes())}}});
+  }
+  CostOptions options;
+  MultiscaleDtwSummary ms;
+  DtwResult approx;
+  const auto start = std::chrono::steady_clock::now();
+  approx = MultiscaleDtw(fast, slow, options, {}, {}, &ms);
+  const double s_ms = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const PathDeviation dev = ComparePaths(exact[1].path, approx.path, kFrames);
+  figures.push_back(
+      {"long takes: multiscale DTW path, d^q (2 threads) " + size, s_ms, cells, "cell",
+       "exact path (2 threads)", seconds[1],
+       Format("cost excess %.2e relative; path deviation mean %.3f max %.1f frames",
+              approx.total_cost / exact[1].total_cost - 1, dev.mean_abs_frames, dev.max_abs_frames) +
+           Format("; %.0f levels; the 1- and 2-thread exact paths are ", ms.levels) +
+           (exact[0].path == exact[1].path ? "equal" : "NOT equal")});
+  return figures;
+}
 
 std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& bench_options) {
   std::vector<BenchFigure> figures;
@@ -391,6 +468,41 @@ std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& bench_options) {
                        "d^q matrix + full DTW (1 thread)", s_matrix_dtw,
                        std::string("path equal: ") + (linear.path == full.path ? "yes" : "NO") +
                            Format("; %.2f d^q evaluations per cell", summary.cost_cells_evaluated / cells)});
+    // The streamed path (one pass: the base case holds every cell's directions, costs by chunks of rows) is
+    // what mocap compare runs: against the plain loop on stored costs, and against the d^q matrix + the plain
+    // loop, the way every comparison was done before (1 thread each, then 2 threads).
+    {
+      LinearMemoryDtwOptions one_pass =
+          LinearMemoryDtwOptionsForBudget(kFrames, kFrames, std::int64_t{1} << 30);
+      one_pass.parallel = false;
+      DtwResult streamed;
+      LinearMemoryDtwSummary streamed_summary;
+      const double s_stream =
+          timed([&] { streamed = DtwLinearMemory(*matrix_cost, {}, one_pass, &streamed_summary); }, 4, 0.3);
+      figures.push_back({"DTW linear memory streamed, one pass (stored costs) " + size, s_stream, cells,
+                         "cell", "plain loop, full D matrix", s_plain,
+                         std::string("path equal to the full path: ") +
+                             (streamed.path == full.path ? "yes" : "NO") +
+                             Format("; depth %.0f, %.3f cost fetches per cell", streamed_summary.max_depth,
+                                    streamed_summary.cost_cells_evaluated / cells)});
+      DtwPath matrix_plain_path;
+      const double s_matrix_plain =
+          timed([&] { PlainDtw(ComputeCostMatrix(fa, fb, serial), &matrix_plain_path); }, 2, 0.3);
+      const double s_stream_q =
+          timed([&] { streamed = DtwLinearMemory(*on_demand, {}, one_pass, &streamed_summary); }, 2, 0.3);
+      figures.push_back({"DTW linear memory streamed, d^q on demand (1 thread) " + size, s_stream_q, cells,
+                         "cell", "d^q matrix + plain loop (1 thread)", s_matrix_plain,
+                         std::string("path equal to the plain loop's: ") +
+                             (streamed.path == matrix_plain_path ? "yes" : "NO")});
+      one_pass.parallel = true;
+      const auto on_demand_parallel = MakeLocalCost(fa, fb, options);
+      const double s_stream_q2 = timed(
+          [&] { streamed = DtwLinearMemory(*on_demand_parallel, {}, one_pass, &streamed_summary); }, 2, 0.3);
+      figures.push_back(
+          {"DTW linear memory streamed, d^q on demand (all threads) " + size, s_stream_q2, cells, "cell",
+           "the same on 1 thread", s_stream_q,
+           "costs of each 128-row chunk in 64-row blocks on all cores; the DTW sweep is serial"});
+    }
     // Multiscale: on a pair with a real correspondence (B a time-warped copy of A's features).
     std::vector<int> take;
     for (double t = 0; t < kFrames - 1; t += 0.8 + 0.4 * std::sin(take.size() * 0.01))
@@ -419,6 +531,10 @@ std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& bench_options) {
          Format("cost excess %.2e relative; path deviation mean %.3f max %.1f frames; ",
                 approx.total_cost / exact.total_cost - 1, dev.mean_abs_frames, dev.max_abs_frames) +
              Format("%.0f levels, %.3f of the cells evaluated", ms.levels, ms.cells_evaluated / pair_cells)});
+  }
+  if (bench_options.long_takes && !quick) {
+    std::vector<BenchFigure> long_figures = RunLongTakeBench();
+    figures.insert(figures.end(), long_figures.begin(), long_figures.end());
   }
   return figures;
 }

@@ -223,7 +223,7 @@ class DivideAndConquer {
   }
 
   // Full DTW over the box with costs streamed by chunks of rows: two bits per cell for the backtrack, no
-  // cost matrix. The path's costs are fetched again afterwards, chunk by chunk over the columns it spans.
+  // cost matrix. The path's costs are fetched again afterwards, row by row over the columns it takes.
   void BaseCase(int i0, int j0, int i1, int j1) {
     const int rows = i1 - i0 + 1, width = j1 - j0 + 1;
     // Two bits per cell (dtw_kernel.h), rows at a fixed stride, row i's first byte holding column Lo(i, j0).
@@ -242,11 +242,11 @@ class DivideAndConquer {
     const DtwPath sub = internal::Backtrack(
         i1, j1, [&](int i, int j) { return internal::DirOfCell(dir_row(i), Lo(i, j0), j); });
     MOCAP_CHECK(sub.front() == (PathCell{i0, j0}), "linear-memory DTW: base case did not reach its start");
-    for (std::size_t k = 0; k < sub.size();) {
-      const int r = sub[k].a, r1 = std::min(i1 + 1, r + options_.chunk_rows);
+    for (std::size_t k = 0; k < sub.size();) {  // Row by row, the columns the path takes in that row.
+      const int r = sub[k].a;
       std::size_t end = k;
-      while (end < sub.size() && sub[end].a < r1) ++end;
-      Fetch(r, r1, sub[k].b, sub[end - 1].b);
+      while (end < sub.size() && sub[end].a == r) ++end;
+      Fetch(r, r + 1, sub[k].b, sub[end - 1].b);
       for (; k < end; ++k) {
         path_.push_back(sub[k]);
         costs_.push_back(Row(sub[k].a)[sub[k].b]);

@@ -77,10 +77,9 @@ TEST(DtwLinearMemory, StreamedBaseCaseEqualsTheFullDtw) {
     EXPECT_EQ(linear.path, full.path) << rows << "x" << cols;
     EXPECT_EQ(linear.total_cost, full.total_cost) << rows << "x" << cols;  // Same sums in the same order.
     EXPECT_EQ(summary.max_depth, 0);
-    // Every cell once, then the path's chunks again (at most chunk_rows rows over the columns each spans).
-    EXPECT_GE(summary.cost_cells_evaluated, static_cast<std::int64_t>(rows) * cols);
-    EXPECT_LE(summary.cost_cells_evaluated,
-              static_cast<std::int64_t>(rows) * cols + one_case.chunk_rows * (rows + cols));
+    // Every cell once, then the path's cells again.
+    EXPECT_EQ(summary.cost_cells_evaluated,
+              static_cast<std::int64_t>(rows) * cols + static_cast<std::int64_t>(linear.path.size()));
   }
 }
 
