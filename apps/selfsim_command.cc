@@ -1,5 +1,7 @@
-// mocap selfsim A --out DIR: the self-similarity matrix of one motion as selfsim.png and selfsim.bin, with
-// report.json.
+// mocap selfsim A --out DIR: the self-similarity matrix of one motion (or marker take, for d^p) as selfsim.png
+// and selfsim.bin, with report.json. When the matrix is over the memory budget (--max-memory, default half
+// the machine's memory), its rows are computed in blocks and pooled into selfsim.png as they go, and
+// selfsim.bin is not written (report.json says why).
 //
 // selfsim.bin format (little-endian): bytes 0-7 the magic "MOCAPMAT", then uint32 version (1), uint32 rows,
 // uint32 cols, uint32 element type (1 = float64), then rows * cols float64 values, row-major: value (i, j) is
@@ -13,11 +15,13 @@
 #include <memory>
 
 #include "apps/command.h"
+#include "apps/compare_input.h"
 #include "apps/cost_matrix_image.h"
+#include "apps/memory_budget.h"
 #include "core/error.h"
 #include "core/io/file_util.h"
 #include "core/io/json_util.h"
-#include "core/io/motion_file.h"
+#include "similarity/cost_pooling.h"
 #include "similarity/pose_features.h"
 
 namespace mocap::apps {
@@ -40,56 +44,113 @@ std::string EncodeMatrix(const CostMatrix& m) {
   return bytes;
 }
 
+struct SelfsimArgs {
+  std::string a, skeleton, model, out, max_memory, image_size = "1000x900", pooling = "mean";
+  double rate_hz = 0;
+  CostCommandOptions cost;
+};
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+int RunSelfsim(const SelfsimArgs& args) {
+  namespace fs = std::filesystem;
+  const auto start = std::chrono::steady_clock::now();
+  const std::int64_t budget =
+      args.max_memory.empty() ? DefaultMemoryBudget() : ParseMemorySize(args.max_memory, "--max-memory");
+  const CostFigureSize figure_size = ParseCostFigureSize(args.image_size, "--image-size");
+  const CostPooling pooling = args.pooling == "min" ? CostPooling::kMin : CostPooling::kMean;
+  const CompareInput input = ReadCompareInput(args.a, {args.skeleton, args.model, args.rate_hz});
+  if (!input.HasRotations() && args.cost.cost != "points")
+    throw UsageError("marker takes have no joint rotations, which d^q compares: use --cost points (d^p)");
+  const PoseFeatures& f = input.features;
+  const CostOptions options = args.cost.Resolve(f.joint_names);
+  const int n = f.NumFrames();
+  const std::int64_t matrix_bytes = static_cast<std::int64_t>(n) * n * 8 * 2;  // The matrix and its file.
+  const bool whole = matrix_bytes <= budget;
+  const auto t_cost = std::chrono::steady_clock::now();
+  PooledCostMatrix pooled;
+  CostMatrix s;
+  if (whole) {
+    s = ComputeSelfSimilarityMatrix(f, options);
+    pooled = PoolCostMatrix(s, figure_size.MaxCells(), pooling);
+  } else {
+    const std::unique_ptr<LocalCost> cost = MakeLocalCost(f, f, options);
+    CostPooler pooler(n, n, figure_size.MaxCells(), pooling);
+    constexpr int kRows = 64;
+    std::vector<double> block;
+    for (int i0 = 0; i0 < n; i0 += kRows) {
+      const int i1 = std::min(n, i0 + kRows);
+      block.resize(static_cast<std::size_t>(i1 - i0) * n);
+      cost->Block(i0, i1, 0, n, block.data(), n);
+      pooler.Add(i0, i1, 0, n, block.data(), n);
+    }
+    pooled = pooler.Result();
+  }
+  const double cost_s = SecondsSince(t_cost);
+  fs::create_directories(args.out);
+  const std::string name = TakeName(args.a);
+  CostFigureLabels labels{name, name, CostLabel(options), "Self-similarity of " + name};
+  labels.a_rate_hz = labels.b_rate_hz = f.frame_rate_hz;
+  const auto t_figure = std::chrono::steady_clock::now();
+  WriteCostMatrixPng(fs::path(args.out) / "selfsim.png", pooled, {}, labels, figure_size);
+  const double figure_s = SecondsSince(t_figure);
+  if (whole) WriteFileAtomically(fs::path(args.out) / "selfsim.bin", EncodeMatrix(s));
+  nlohmann::json report = {
+      {"a", args.a},
+      {"a_kind", CompareInputKindName(input.kind)},
+      {"frames", n},
+      {"num_joints", f.NumJoints()},
+      {"measure", CostMeasureName(options.measure)},
+      {"rho", args.cost.rho},
+      {"cost_min", pooled.cost_min},
+      {"cost_max", pooled.cost_max},
+      {"binary", whole ? nlohmann::json("selfsim.bin") : nlohmann::json(nullptr)},
+      {"strategy",
+       {{"name", whole ? "full" : "streamed"},
+        {"reason", whole
+                       ? "the matrix and its file take " + FormatBytes(matrix_bytes) +
+                             ", within the budget of " + FormatBytes(budget)
+                       : "the matrix and its file would take " + FormatBytes(matrix_bytes) +
+                             ", over the budget of " + FormatBytes(budget) +
+                             ": rows computed in blocks and pooled into selfsim.png; selfsim.bin not written "
+                             "(raise --max-memory to write it)"},
+        {"memory_budget_bytes", budget}}},
+      {"figure",
+       {{"file", "selfsim.png"}, {"pooling", CostPoolingName(pooled.pooling)}, {"factor", pooled.factor}}},
+      {"timings_s", {{"cost_matrix", cost_s}, {"figure", figure_s}, {"total", SecondsSince(start)}}}};
+  WriteJsonFile((fs::path(args.out) / "report.json").string(), report);
+  std::cout << "self-similarity " << n << " x " << n << " (" << CostMeasureName(options.measure) << ", "
+            << (whole ? "full" : "streamed, no selfsim.bin") << ") in " << cost_s << " s\n";
+  return kExitSuccess;
+}
+
 }  // namespace
 
 Command SelfsimCommand() {
   return {
-      "selfsim", "Self-similarity matrix of one motion: selfsim.png, selfsim.bin, report.json",
+      "selfsim", "Self-similarity matrix of one motion or marker take: selfsim.png, selfsim.bin, report.json",
       [](CLI::App& app) {
-        auto a = std::make_shared<std::string>();
-        auto skeleton = std::make_shared<std::string>();
-        auto out = std::make_shared<std::string>();
-        auto cost = std::make_shared<CostCommandOptions>();
-        app.add_option("A", *a, "Motion (.bvh or .amc)")->required();
-        app.add_option("--skeleton", *skeleton, "ASF skeleton (default: the .asf beside the .amc)");
-        cost->Add(app);
-        app.add_option("--out", *out, "Output folder")->required();
+        auto args = std::make_shared<SelfsimArgs>();
+        app.add_option("A", args->a, "Motion (.bvh, .amc, angles.csv) or markers (.c3d, .trc, .csv)")
+            ->required();
+        app.add_option("--skeleton", args->skeleton, "ASF skeleton (default: the .asf beside the .amc)");
+        app.add_option("--model", args->model, "Model (mocap-model/1) of an angles.csv");
+        app.add_option("--rate", args->rate_hz, "Frame rate (Hz) of an angles.csv or markers.csv");
+        args->cost.Add(app);
+        app.add_option("--max-memory", args->max_memory,
+                       "Memory budget, e.g. 2G (default: half the machine's memory)");
+        app.add_option("--image-size", args->image_size, "selfsim.png size in pixels, WxH")
+            ->capture_default_str();
+        app.add_option("--pooling", args->pooling, "Large matrices in selfsim.png: mean or min of each block")
+            ->check(CLI::IsMember({"mean", "min"}))
+            ->capture_default_str();
+        app.add_option("--out", args->out, "Output folder")->required();
         app.footer(
             "selfsim.bin: \"MOCAPMAT\", uint32 version 1, uint32 rows, uint32 cols, uint32 type 1 (float64), "
             "then rows*cols little-endian float64, row-major.");
-        return [a, skeleton, out, cost]() {
-          namespace fs = std::filesystem;
-          const auto start = std::chrono::steady_clock::now();
-          const MotionFile file = ReadMotionFile(*a, *skeleton);
-          if (file.motion.NumFrames() == 0) throw Error(*a, "", "empty motion (no frames)");
-          const PoseFeatures f =
-              WithInputContext(*a, "", [&] { return ComputePoseFeatures(file.model, file.motion); });
-          const CostOptions options = cost->Resolve(f.joint_names);
-          const auto t_cost = std::chrono::steady_clock::now();
-          const CostMatrix s = ComputeSelfSimilarityMatrix(f, options);
-          const double cost_s =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cost).count();
-          fs::create_directories(*out);
-          const std::string name = TakeName(*a);
-          WriteCostMatrixPng(fs::path(*out) / "selfsim.png", s, {},
-                             {name, name, CostLabel(options), "Self-similarity of " + name});
-          WriteFileAtomically(fs::path(*out) / "selfsim.bin", EncodeMatrix(s));
-          const double total_s =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          WriteJsonFile((fs::path(*out) / "report.json").string(),
-                        {{"a", *a},
-                         {"frames", f.NumFrames()},
-                         {"num_joints", f.NumJoints()},
-                         {"measure", CostMeasureName(options.measure)},
-                         {"rho", cost->rho},
-                         {"cost_min", s.minCoeff()},
-                         {"cost_max", s.maxCoeff()},
-                         {"binary", "selfsim.bin"},
-                         {"timings_s", {{"cost_matrix", cost_s}, {"total", total_s}}}});
-          std::cout << "self-similarity " << f.NumFrames() << " x " << f.NumFrames() << " ("
-                    << CostMeasureName(options.measure) << ") in " << cost_s << " s\n";
-          return kExitSuccess;
-        };
+        return [args]() { return RunSelfsim(*args); };
       }};
 }
 

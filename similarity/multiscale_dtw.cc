@@ -13,6 +13,7 @@ namespace mocap {
 
 void MultiscaleDtwOptions::Check() const {
   MOCAP_CHECK(coarsest_frames >= 2, "coarsest_frames must be >= 2, got " << coarsest_frames);
+  MOCAP_CHECK(max_factor >= 1, "max_factor must be >= 1, got " << max_factor);
   MOCAP_CHECK(corridor_radius >= 0, "corridor_radius must be >= 0, got " << corridor_radius);
 }
 
@@ -58,7 +59,8 @@ DtwResult MultiscaleDtw(const PoseFeatures& a, const PoseFeatures& b, const Cost
   MOCAP_CHECK(a.NumFrames() > 0 && b.NumFrames() > 0, "empty motion");
   std::vector<PoseFeatures> levels_a{a}, levels_b{b};
   while (std::max(levels_a.back().NumFrames(), levels_b.back().NumFrames()) > options.coarsest_frames &&
-         std::min(levels_a.back().NumFrames(), levels_b.back().NumFrames()) >= 4) {
+         std::min(levels_a.back().NumFrames(), levels_b.back().NumFrames()) >= 4 &&
+         (2 << (levels_a.size() - 1)) <= options.max_factor) {
     levels_a.push_back(SubsampleFrames(levels_a.back(), 2));
     levels_b.push_back(SubsampleFrames(levels_b.back(), 2));
   }

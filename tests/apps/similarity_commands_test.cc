@@ -263,6 +263,30 @@ TEST(SimilarityCommands, SelfsimWritesItsImageMatrixAndReport) {
   EXPECT_DOUBLE_EQ(report["cost_max"].get<double>(), at(11, 0));
 }
 
+// Over the budget, selfsim pools its figure from blocks of rows and writes no selfsim.bin, saying why; the
+// figure's extremes equal the full matrix's.
+TEST(SimilarityCommands, SelfsimOverTheBudgetStreamsItsFigureWithoutTheMatrix) {
+  const fs::path dir = testing::ScratchDir("in");
+  const fs::path a = WriteText(dir, "a.bvh", SmallBvh(700));
+  const fs::path full = testing::ScratchDir("full"), streamed = testing::ScratchDir("streamed");
+  std::string output;
+  ASSERT_EQ(RunMocap("selfsim " + Quote(a) + " --out " + Quote(full), &output), 0) << output;
+  // 700 x 700 cells: 7.8 MB for the matrix and its file, over 2 MiB.
+  ASSERT_EQ(RunMocap("selfsim " + Quote(a) + " --max-memory 2M --out " + Quote(streamed), &output), 0)
+      << output;
+  const nlohmann::json rf = nlohmann::json::parse(ReadFile(full / "report.json"));
+  const nlohmann::json rs = nlohmann::json::parse(ReadFile(streamed / "report.json"));
+  EXPECT_EQ(rf["strategy"]["name"], "full");
+  EXPECT_EQ(rs["strategy"]["name"], "streamed");
+  EXPECT_THAT(rs["strategy"]["reason"].get<std::string>(), HasSubstr("selfsim.bin not written"));
+  EXPECT_TRUE(rs["binary"].is_null());
+  EXPECT_FALSE(fs::exists(streamed / "selfsim.bin"));
+  EXPECT_EQ(ReadFile(streamed / "selfsim.png").substr(1, 3), "PNG");
+  EXPECT_NEAR(rs["cost_max"].get<double>(), rf["cost_max"].get<double>(),
+              1e-12 * rf["cost_max"].get<double>());
+  EXPECT_NEAR(rs["cost_min"].get<double>(), rf["cost_min"].get<double>(), 1e-12);
+}
+
 TEST(SimilarityCommands, BenchQuickJsonHasTheDocumentedKeys) {
   std::string output;
   ASSERT_EQ(RunMocap("bench similarity --json --quick", &output), 0) << output;
