@@ -498,10 +498,10 @@ std::vector<BenchFigure> RunSimilarityBench(const BenchOptions& bench_options) {
       const auto on_demand_parallel = MakeLocalCost(fa, fb, options);
       const double s_stream_q2 = timed(
           [&] { streamed = DtwLinearMemory(*on_demand_parallel, {}, one_pass, &streamed_summary); }, 2, 0.3);
-      figures.push_back(
-          {"DTW linear memory streamed, d^q on demand (all threads) " + size, s_stream_q2, cells, "cell",
-           "the same on 1 thread", s_stream_q,
-           "costs of each 128-row chunk in 64-row blocks on all cores; the DTW sweep is serial"});
+      figures.push_back({"DTW linear memory streamed, d^q on demand (all threads) " + size, s_stream_q2,
+                         cells, "cell", "the same on 1 thread", s_stream_q,
+                         "costs of each 128-row chunk in 32-row blocks on all cores, computed while the "
+                         "previous chunk is swept"});
     }
     // Multiscale: on a pair with a real correspondence (B a time-warped copy of A's features).
     std::vector<int> take;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include "core/error.h"
 #include "similarity/dtw_kernel.h"
@@ -84,55 +85,88 @@ class DivideAndConquer {
   int Lo(int i, int j0) const { return std::max(window_.first[i], j0); }
   int Hi(int i, int j1) const { return std::min(window_.last[i], j1); }
 
-  // Costs of rows [r0, r1) over columns [c0, c1] into chunk_; returns the pointer for row i at absolute
-  // column 0.
-  // With options_.parallel, rows in blocks of kParallelBlockRows on all cores (the fast cost evaluators'
-  // own block size, so that d^p's window overhead stays as in ComputeCostMatrix).
-  void Fetch(int r0, int r1, int c0, int c1) {
-    constexpr int kParallelBlockRows = 64;
-    chunk_r0_ = r0;
-    chunk_c0_ = c0;
-    chunk_width_ = c1 - c0 + 1;
-    chunk_.resize(static_cast<std::size_t>(r1 - r0) * chunk_width_);
+  // Costs of rows [r0, r1) over columns [c0, c1] of the LocalCost, and where they are.
+  struct Chunk {
+    std::vector<double> data;
+    int r0 = 0, c0 = 0;
+    Eigen::Index width = 0;
+    // Row i's costs, indexed by absolute column.
+    const double* Row(int i) const { return data.data() + static_cast<std::ptrdiff_t>(i - r0) * width - c0; }
+  };
+
+  // Computes rows [r0, r1) over columns [c0, c1] into `chunk`. With options_.parallel, in blocks of
+  // kParallelBlockRows on all cores (four blocks per default chunk, so that a thread that finishes its sweep
+  // early can take one; d^p pays its window of 2 rho rows per block). Counts the cells and shows them to the
+  // observer; called by one thread at a time.
+  void FetchInto(Chunk& chunk, int r0, int r1, int c0, int c1) {
+    constexpr int kParallelBlockRows = 32;
+    chunk.r0 = r0;
+    chunk.c0 = c0;
+    chunk.width = c1 - c0 + 1;
+    chunk.data.resize(static_cast<std::size_t>(r1 - r0) * chunk.width);
     const int blocks = (r1 - r0 + kParallelBlockRows - 1) / kParallelBlockRows;
     auto block = [&](int b) {
       const int b0 = r0 + b * kParallelBlockRows, b1 = std::min(r1, b0 + kParallelBlockRows);
-      cost_.Block(b0, b1, c0, c1 + 1, chunk_.data() + static_cast<std::ptrdiff_t>(b0 - r0) * chunk_width_,
-                  chunk_width_);
+      cost_.Block(b0, b1, c0, c1 + 1, chunk.data.data() + static_cast<std::ptrdiff_t>(b0 - r0) * chunk.width,
+                  chunk.width);
     };
     if (options_.parallel && blocks > 1) {
       tbb::parallel_for(0, blocks, block);
     } else {
       for (int b = 0; b < blocks; ++b) block(b);
     }
-    summary_.cost_cells_evaluated += static_cast<std::int64_t>(r1 - r0) * chunk_width_;
-    if (observing_) options_.observe_first_pass(r0, r1, c0, c1 + 1, chunk_.data(), chunk_width_);
+    summary_.cost_cells_evaluated += static_cast<std::int64_t>(r1 - r0) * chunk.width;
+    if (observing_) options_.observe_first_pass(r0, r1, c0, c1 + 1, chunk.data.data(), chunk.width);
   }
-  const double* Row(int i) const {
-    return chunk_.data() + static_cast<std::ptrdiff_t>(i - chunk_r0_) * chunk_width_ - chunk_c0_;
+  void Fetch(int r0, int r1, int c0, int c1) {
+    FetchInto(chunk_, r0, r1, c0, c1);
+    chunk_r0_ = chunk_.r0;
   }
+  const double* Row(int i) const { return chunk_.Row(i); }
+
+  // Rows i0..i1 over the box's columns [j0, j1], chunk by chunk: sweep(r, r1) runs on rows [r, r1) (read
+  // through Row()) while, with options_.parallel, the next chunk's costs are computed on the other cores; a
+  // thread that finishes its sweep first joins that computation (TBB's wait steals its blocks).
+  template <typename Sweep>
+  void StreamRows(int i0, int j0, int i1, int j1, Sweep&& sweep) {
+    auto end_of = [&](int r) { return std::min(i1 + 1, r + options_.chunk_rows); };
+    Fetch(i0, end_of(i0), Lo(i0, j0), Hi(end_of(i0) - 1, j1));
+    for (int r = i0; r <= i1; r = end_of(r)) {
+      const int r1 = end_of(r);
+      tbb::task_group prefetch;
+      const bool more = r1 <= i1;
+      if (more && options_.parallel)
+        prefetch.run([&] { FetchInto(next_, r1, end_of(r1), Lo(r1, j0), Hi(end_of(r1) - 1, j1)); });
+      sweep(r, r1);
+      prefetch.wait();
+      if (more) {
+        if (!options_.parallel) FetchInto(next_, r1, end_of(r1), Lo(r1, j0), Hi(end_of(r1) - 1, j1));
+        std::swap(chunk_, next_);
+        chunk_r0_ = chunk_.r0;
+      }
+    }
+  }
+
   // Row pointer for any row, fetching chunks backward (rows descending).
   const double* RowDescending(int i, int i_first, int j0, int j1) {
-    if (chunk_.empty() || i < chunk_r0_ || i >= chunk_r0_ + chunk_rows_) {
+    if (chunk_.data.empty() || i < chunk_r0_ || i >= chunk_r0_ + chunk_rows_) {
       const int r0 = std::max(i_first, i - options_.chunk_rows + 1);
       Fetch(r0, i + 1, Lo(r0, j0), Hi(i, j1));
       chunk_rows_ = i + 1 - r0;
     }
     return Row(i);
   }
-  void ResetChunk() { chunk_.clear(); }
+  void ResetChunk() { chunk_.data.clear(); }
 
   // F over rows i0..i1 from (i0, j0); leaves row i1 as ring_.Last() (shifted layout). Costs by chunks of
   // rows, each swept in strips (dtw_kernel.h).
   void Forward(int i0, int j0, int i1, int j1) {
-    for (int r = i0; r <= i1; r += options_.chunk_rows) {
-      const int r1 = std::min(i1 + 1, r + options_.chunk_rows);
-      Fetch(r, r1, Lo(r, j0), Hi(r1 - 1, j1));
+    StreamRows(i0, j0, i1, j1, [&](int r, int r1) {
       if (r == i0) internal::DtwFirstRow(Row(i0), ring_.Last(), j0, Hi(i0, j1), w_, 0.0, nullptr);
       internal::DtwRows(
           r == i0 ? i0 + 1 : r, r1, [&](int i) { return Lo(i, j0); }, [&](int i) { return Hi(i, j1); },
           [&](int i) { return Row(i); }, [](int) { return static_cast<std::uint8_t*>(nullptr); }, w_, ring_);
-    }
+    });
   }
 
   // Backward() for unit step weights, in strips: with G(i, j) = c(i, j) + B(i, j) the cost-to-go recursion
@@ -230,14 +264,12 @@ class DivideAndConquer {
     const std::size_t stride = internal::DirBytes(width);
     dirs_.resize(static_cast<std::size_t>(rows) * stride);
     auto dir_row = [&](int i) { return dirs_.data() + static_cast<std::size_t>(i - i0) * stride; };
-    for (int r = i0; r <= i1; r += options_.chunk_rows) {
-      const int r1 = std::min(i1 + 1, r + options_.chunk_rows);
-      Fetch(r, r1, Lo(r, j0), Hi(r1 - 1, j1));
+    StreamRows(i0, j0, i1, j1, [&](int r, int r1) {
       if (r == i0) internal::DtwFirstRow(Row(i0), ring_.Last(), j0, Hi(i0, j1), w_, 0.0, dir_row(i0));
       internal::DtwRows(
           r == i0 ? i0 + 1 : r, r1, [&](int i) { return Lo(i, j0); }, [&](int i) { return Hi(i, j1); },
           [&](int i) { return Row(i); }, dir_row, w_, ring_);
-    }
+    });
     observing_ = false;
     const DtwPath sub = internal::Backtrack(
         i1, j1, [&](int i, int j) { return internal::DirOfCell(dir_row(i), Lo(i, j0), j); });
@@ -262,11 +294,11 @@ class DivideAndConquer {
   internal::DtwRowRing ring_;
   std::vector<double> forward_;
   std::vector<double> next_b_, next_c_, row_b_, row_c_;
-  std::vector<double> chunk_, reversed_;
+  Chunk chunk_, next_;
+  std::vector<double> reversed_;
   std::vector<std::uint8_t> dirs_;
   bool observing_ = false;
-  int chunk_r0_ = 0, chunk_c0_ = 0, chunk_rows_ = 0;
-  Eigen::Index chunk_width_ = 0;
+  int chunk_r0_ = 0, chunk_rows_ = 0;
 };
 
 }  // namespace
@@ -274,7 +306,7 @@ class DivideAndConquer {
 std::int64_t LinearMemoryDtwBytes(int rows, int cols, const LinearMemoryDtwOptions& options) {
   const std::int64_t m = rows, n = cols;
   const std::int64_t row_vectors = 10 * (n + 1) * 8;           // The ring (5 rows) and 5 rows of the split.
-  const std::int64_t chunks = 2 * options.chunk_rows * n * 8;  // Costs and their reversed copy.
+  const std::int64_t chunks = 3 * options.chunk_rows * n * 8;  // Costs, the next chunk's, a reversed copy.
   const std::int64_t path = (m + n) * (16 + 8);                // Cells and costs, with the base case's copy.
   const std::int64_t window = 2 * m * 4;
   const std::int64_t base = std::min(options.base_case_cells, m * n);

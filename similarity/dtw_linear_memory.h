@@ -36,17 +36,19 @@ namespace mocap {
 struct LinearMemoryDtwOptions {
   std::int64_t base_case_cells = 1 << 16;  // Subproblems up to this bounding-box size use the full DTW.
   int chunk_rows = 128;                    // Rows of costs requested from the LocalCost at a time.
-  bool parallel = true;                    // A chunk's costs on all cores (TBB), in blocks of 64 rows.
+  // A chunk's costs on all cores (TBB, blocks of 32 rows), computed while the previous chunk is swept.
+  bool parallel = true;
   // When set, called with every block of costs the first level computes: rows [i0, i1) x columns [j0, j1),
   // block(i - i0, j - j0) at block[(i - i0) * stride + (j - j0)]. Together the blocks cover each cell of
   // every row's window range exactly once (and possibly cells beside a band), so a figure can be pooled from
-  // them (similarity/cost_pooling.h) without a second pass. Called from the solving thread.
+  // them (similarity/cost_pooling.h) without a second pass. Called by one thread at a time, not always the
+  // caller's (the next chunk's costs are computed while the current one is swept).
   std::function<void(int i0, int i1, int j0, int j1, const double* block, Eigen::Index stride)>
       observe_first_pass;
 };
 
 // The memory DtwLinearMemory() takes for an M x N problem besides the LocalCost's own (bytes): rows of
-// accumulated costs, two chunks of costs, the path, and the largest base case's directions.
+// accumulated costs, three chunks of costs, the path, and the largest base case's directions.
 std::int64_t LinearMemoryDtwBytes(int rows, int cols, const LinearMemoryDtwOptions& options);
 // options with base_case_cells as large as budget_bytes allows (at least the default). Throws
 // std::invalid_argument when even the default base case does not fit (LinearMemoryDtwBytes says how much
