@@ -96,13 +96,34 @@ mocap_library(mocap_ik DIRS ik PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS 
 mocap_library(mocap_similarity DIRS similarity PUBLIC_DEPS mocap_core PRIVATE_DEPS TBB::tbb)
 mocap_library(mocap_sim DIRS sim PUBLIC_DEPS mocap_core PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
+# The browser viewer (viewer/): three.js and src/ bundled by esbuild from viewer/node_modules (`./run.sh deps`
+# installs them from the lock file) into viewer/dist/viewer.js, and embedded with index.html into the binary
+# (viewer_bundle.cc), which serves it (`mocap view`) or writes it into a page (`mocap view --export`).
+find_program(MOCAP_NODE node REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+file(GLOB viewer_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/viewer/src/*.js)
+set(viewer_bundle_cc ${CMAKE_BINARY_DIR}/generated/viewer_bundle.cc)
+add_custom_command(OUTPUT ${CMAKE_SOURCE_DIR}/viewer/dist/viewer.js ${viewer_bundle_cc}
+                   COMMAND ${MOCAP_NODE} ${CMAKE_SOURCE_DIR}/viewer/build.mjs ${CMAKE_SOURCE_DIR}/viewer/dist/viewer.js
+                           ${viewer_bundle_cc}
+                   DEPENDS ${viewer_sources} ${CMAKE_SOURCE_DIR}/viewer/index.html ${CMAKE_SOURCE_DIR}/viewer/build.mjs
+                           ${CMAKE_SOURCE_DIR}/viewer/package-lock.json
+                   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/viewer
+                   COMMENT "Bundling the viewer (esbuild)" VERBATIM)
+add_custom_target(viewer_bundle DEPENDS ${viewer_bundle_cc})
+
 # The commands and benchmarks are a library that the binary (apps/main.cc) and the command tests link.
 file(GLOB apps_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/*.cc ${CMAKE_SOURCE_DIR}/bench/*.cc)
 list(REMOVE_ITEM apps_sources ${CMAKE_SOURCE_DIR}/apps/main.cc)
 add_library(mocap_apps STATIC ${apps_sources})
+target_sources(mocap_apps PRIVATE ${viewer_bundle_cc})
+# httplib.h (with OpenSSL) stays out of the batches; the generated bundle is one large array of its own.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/apps/view_command.cc ${viewer_bundle_cc} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+add_dependencies(mocap_apps viewer_bundle)
 target_include_directories(mocap_apps PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(mocap_apps PUBLIC mocap_core mocap_calib mocap_reconstruct mocap_ik mocap_similarity mocap_sim
-                      CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS} TBB::tbb PkgConfig::PLPLOT)
+                      CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS} TBB::tbb PkgConfig::PLPLOT
+                      PkgConfig::HTTPLIB)
 add_executable(mocap ${CMAKE_SOURCE_DIR}/apps/main.cc)
 target_link_libraries(mocap PRIVATE mocap_apps)
 
@@ -231,3 +252,8 @@ set_tests_properties(cli.ImportCalibReadsQualisysAndToml PROPERTIES SKIP_RETURN_
 add_test(NAME cli.ExportCalibWritesTomlAndOpenCvYaml COMMAND ${CMAKE_SOURCE_DIR}/tools/export_calib_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/export-calib)
 set_tests_properties(cli.ExportCalibWritesTomlAndOpenCvYaml PROPERTIES SKIP_RETURN_CODE 77)
+# The viewer in headless Chromium on a small pipeline output, served (with the server's path and loopback
+# checks) and exported; screenshots in test-scratch/viewer. Skipped (77) only without chromium.
+add_test(NAME cli.ViewerPlaysTheDemoInHeadlessChromium COMMAND ${CMAKE_SOURCE_DIR}/tools/viewer_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/viewer)
+set_tests_properties(cli.ViewerPlaysTheDemoInHeadlessChromium PROPERTIES SKIP_RETURN_CODE 77 LABELS integration)

@@ -5,19 +5,33 @@ cd "$(dirname "$0")"
 
 PACKAGES=(cmake ninja-build pkg-config g++ libeigen3-dev libceres-dev libopencv-dev libgtest-dev libgmock-dev
           libbenchmark-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libtbb-dev libtinyxml2-dev
-          libplplot-dev plplot-driver-cairo clang-format chromium)
+          libplplot-dev plplot-driver-cairo clang-format chromium libcpp-httplib-dev)
 
 deps() {
   local missing=()
   for p in "${PACKAGES[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
-  ((${#missing[@]} == 0)) && return 0
-  echo "run.sh: installing ${missing[*]}" >&2
-  local sudo=""
-  [[ $(id -u) -ne 0 ]] && sudo="sudo"
-  $sudo apt-get update -qq >/dev/null
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  # node and npm (Debian 12: the nodejs package, node 20 with npm) bundle the viewer (viewer/).
+  command -v node >/dev/null || missing+=(nodejs)
+  command -v npm >/dev/null || missing+=(npm)
+  if ((${#missing[@]} > 0)); then
+    echo "run.sh: installing ${missing[*]}" >&2
+    local sudo=""
+    [[ $(id -u) -ne 0 ]] && sudo="sudo"
+    $sudo apt-get update -qq >/dev/null
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  fi
+  viewer_deps
+}
+
+# The viewer's npm packages (three.js, esbuild, puppeteer-core for its test), exactly as the lock file says;
+# reinstalled only when node_modules is missing or older than the lock file.
+viewer_deps() {
+  local lock=viewer/package-lock.json stamp=viewer/node_modules/.package-lock.json
+  [[ -f $stamp && ! $stamp -ot $lock ]] && return 0
+  echo "run.sh: installing the viewer's npm packages" >&2
+  (cd viewer && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
 }
 
 build() {

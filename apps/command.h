@@ -42,5 +42,6 @@ Command ReportCommand();
 Command PipelineCommand();
 Command ValidateCommand();
 Command ImportModelCommand();
+Command ViewCommand();
 
 }  // namespace mocap::apps

@@ -23,6 +23,7 @@ const std::vector<Command>& Commands() {
       ValidateCommand(),
       ReportCommand(),
       ImportModelCommand(),
+      ViewCommand(),
   };
   return commands;
 }

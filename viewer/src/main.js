@@ -1,0 +1,514 @@
+// The mocap viewer: 3-D playback of a take's markers, its skeleton and the rig's cameras, and two takes side by
+// side driven by one scrubber through their DTW path (path.csv of `mocap compare`), with the cost matrix beside.
+//
+// Data: `mocap view` serves /api/index and /api/take/<id>/frames?first=F&count=N (apps/view_command.cc); an
+// exported page carries the same in window.MOCAP_EMBEDDED = {index, frames: [one all-frames reply per take]}.
+// Frames are fetched in chunks of kChunkFrames around the shown frame, so a long take starts at once.
+// World: Y up, metres (the project's frame); the floor grid has 1 m cells, the axes are 1 m long (x red,
+// y green, z blue).
+//
+// Time: the scrubber holds A's frame k. With a comparison, B's frame is the b of the first path cell whose
+// a is k (without such a cell, of the last cell before it, or at the start the first after it); without one, B shows the
+// frame at the same time, round(k / rate_A * rate_B), clamped to B's frames.
+//
+// The test hook, window.mocapViewer (read by tools/viewer_browser_test.mjs):
+//   index                      the /api/index reply (takes, comparisons, cameras)
+//   ready                      true once the index is loaded and the shown frames of A and B are drawn
+//   frameA, frameB             the frames shown (frameB null without B)
+//   numFrames                  A's frame count
+//   markersVisibleA, markersVisibleB   marker spheres drawn (markers present in the shown frame)
+//   jointsPxA, jointsPxB       per joint [x, y] in CSS pixels of the page, or null when behind the camera
+//                              or outside its view: where the joint's projection lies on the screen
+//   skeletonColour, backgroundColour   [r, g, b] (0-255) of the skeleton (unlit) and of the background
+//   errors                     messages of failed requests
+//   seek(k)                    shows A's frame k (and B's by the rule above); resolves once drawn
+//   setMarkersVisible(bool), setCamerasVisible(bool)   hide markers / camera frusta (for pixel checks)
+import * as THREE from 'three';
+import {OrbitControls} from 'three/addons/controls/OrbitControls.js';
+
+const kChunkFrames = 512;
+const kBackground = 0x1c1f26;
+const kSkeletonColour = 0xffc830;
+const kMarkerRadiusM = 0.015;
+const kJointRadiusM = 0.022;
+const kBoneRadiusM = 0.011;
+const kResidualRedM = 0.005;  // Residual colour scale: green at 0, red at this and above.
+
+const hook = {
+  ready: false, frameA: 0, frameB: null, numFrames: 0, markersVisibleA: 0, markersVisibleB: 0,
+  jointsPxA: [], jointsPxB: [], errors: [],
+  skeletonColour: hexToRgb(kSkeletonColour), backgroundColour: hexToRgb(kBackground),
+};
+window.mocapViewer = hook;
+
+function hexToRgb(c) {
+  return [(c >> 16) & 255, (c >> 8) & 255, c & 255];
+}
+
+// ---------- data ----------
+
+const embedded = window.MOCAP_EMBEDDED || null;
+
+async function fetchJson(url) {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url}: HTTP ${response.status}`);
+  return response.json();
+}
+
+function toFloat32(values) {
+  const out = new Float32Array(values ? values.length : 0);
+  if (values) for (let i = 0; i < values.length; ++i) out[i] = values[i] === null ? NaN : values[i];
+  return out;
+}
+
+// A take's frames, fetched by chunks and kept.
+class FrameSource {
+  constructor(take, embeddedFrames) {
+    this.take = take;
+    this.chunks = new Map();    // chunk index -> {markers, residuals, joints} (Float32Array, NaN = missing)
+    this.pending = new Map();   // chunk index -> Promise
+    if (embeddedFrames) this.whole = this.convert(embeddedFrames);
+  }
+  convert(reply) {
+    return {first: reply.first, markers: toFloat32(reply.markers), residuals: toFloat32(reply.residuals_m),
+            joints: toFloat32(reply.joints)};
+  }
+  load(chunk) {
+    if (this.whole || this.chunks.has(chunk)) return Promise.resolve();
+    if (!this.pending.has(chunk)) {
+      const first = chunk * kChunkFrames;
+      this.pending.set(chunk, fetchJson(`/api/take/${this.take.id}/frames?first=${first}&count=${kChunkFrames}`)
+          .then((reply) => { this.chunks.set(chunk, this.convert(reply)); })
+          .catch((e) => { hook.errors.push(String(e)); })
+          .finally(() => this.pending.delete(chunk)));
+    }
+    return this.pending.get(chunk);
+  }
+  // Ensures frame f and the next chunk; resolves once f is available.
+  ensure(f) {
+    const chunk = Math.floor(f / kChunkFrames);
+    if ((chunk + 1) * kChunkFrames < this.take.num_frames) this.load(chunk + 1);
+    return this.load(chunk);
+  }
+  // {markers, residuals, joints, offset: index of the frame in them} or null when not loaded yet.
+  frame(f) {
+    if (this.whole) return {...this.whole, offset: f};
+    const chunk = this.chunks.get(Math.floor(f / kChunkFrames));
+    return chunk ? {...chunk, offset: f - chunk.first} : null;
+  }
+}
+
+// ---------- scene ----------
+
+const views = document.getElementById('views');
+const renderer = new THREE.WebGLRenderer({antialias: true, preserveDrawingBuffer: true});
+renderer.setPixelRatio(1);
+views.appendChild(renderer.domElement);
+renderer.setScissorTest(true);
+
+const camera = new THREE.PerspectiveCamera(45, 1, 0.05, 200);
+camera.position.set(4.5, 2.8, 5.5);
+const controls = new OrbitControls(camera, renderer.domElement);
+controls.target.set(0, 0.9, 0);
+controls.update();
+
+const sphere = new THREE.SphereGeometry(1, 12, 8);
+const cylinder = new THREE.CylinderGeometry(1, 1, 1, 8);
+const skeletonMaterial = new THREE.MeshBasicMaterial({color: kSkeletonColour});
+
+function segmentColour(name) {
+  let h = 0;
+  for (let i = 0; i < name.length; ++i) h = (h * 31 + name.charCodeAt(i)) >>> 0;
+  return new THREE.Color().setHSL((h % 360) / 360, 0.75, 0.6);
+}
+
+function textSprite(text) {
+  const canvas = document.createElement('canvas');
+  canvas.width = 256;
+  canvas.height = 64;
+  const g = canvas.getContext('2d');
+  g.fillStyle = '#cfe';
+  g.font = '36px sans-serif';
+  g.fillText(text, 4, 44);
+  const sprite = new THREE.Sprite(new THREE.SpriteMaterial({map: new THREE.CanvasTexture(canvas), depthWrite: false}));
+  sprite.scale.set(0.8, 0.2, 1);
+  return sprite;
+}
+
+// Frusta of the rig's cameras, 0.4 m deep, with their names.
+function cameraGroup(cameras) {
+  const group = new THREE.Group();
+  const depth = 0.4;
+  for (const c of cameras) {
+    const R = c.world_from_cam_R;
+    const toWorld = (p) => new THREE.Vector3(
+        R[0][0] * p[0] + R[0][1] * p[1] + R[0][2] * p[2] + c.centre_m[0],
+        R[1][0] * p[0] + R[1][1] * p[1] + R[1][2] * p[2] + c.centre_m[1],
+        R[2][0] * p[0] + R[2][1] * p[1] + R[2][2] * p[2] + c.centre_m[2]);
+    const [w, h] = c.image_size_px;
+    const corners = [[0, 0], [w - 1, 0], [w - 1, h - 1], [0, h - 1]].map(
+        ([u, v]) => toWorld([(u - c.cx_px) / c.fx_px * depth, (v - c.cy_px) / c.fy_px * depth, depth]));
+    const centre = toWorld([0, 0, 0]);
+    const points = [];
+    for (let i = 0; i < 4; ++i) points.push(centre, corners[i], corners[i], corners[(i + 1) % 4]);
+    const geometry = new THREE.BufferGeometry().setFromPoints(points);
+    group.add(new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({color: 0x88aaff})));
+    const label = textSprite(c.name);
+    label.position.copy(centre).add(new THREE.Vector3(0, 0.2, 0));
+    group.add(label);
+  }
+  return group;
+}
+
+// One take in its own scene: markers, skeleton, cameras, floor.
+class TakeView {
+  constructor(take, cameras, source) {
+    this.take = take;
+    this.source = source;
+    this.scene = new THREE.Scene();
+    this.scene.background = new THREE.Color(kBackground);
+    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x303040, 2.5));
+    const grid = new THREE.GridHelper(10, 10, 0x556070, 0x3a404c);
+    this.scene.add(grid);
+    this.scene.add(new THREE.AxesHelper(1));
+    this.cameras = cameraGroup(cameras);
+    this.scene.add(this.cameras);
+    this.markers = [];
+    this.markerGroup = new THREE.Group();
+    this.scene.add(this.markerGroup);
+    if (take.markers) {
+      take.markers.names.forEach((name, i) => {
+        const segment = take.markers.segments[i];
+        const material = new THREE.MeshLambertMaterial({color: segment ? segmentColour(segment) : 0xdddddd});
+        const mesh = new THREE.Mesh(sphere, material);
+        mesh.scale.setScalar(kMarkerRadiusM);
+        mesh.userData = {name, segment, material, byName: material.color.clone()};
+        mesh.visible = false;
+        this.markers.push(mesh);
+        this.markerGroup.add(mesh);
+      });
+    }
+    this.joints = [];
+    this.bones = [];
+    this.jointPositions = [];
+    if (take.skeleton) {
+      take.skeleton.joints.forEach((name, j) => {
+        const mesh = new THREE.Mesh(sphere, skeletonMaterial);
+        mesh.scale.setScalar(kJointRadiusM);
+        mesh.visible = false;
+        this.joints.push(mesh);
+        this.scene.add(mesh);
+        this.jointPositions.push(null);
+        if (take.skeleton.parents[j] >= 0) {
+          const bone = new THREE.Mesh(cylinder, skeletonMaterial);
+          bone.visible = false;
+          this.bones.push({bone, joint: j, parent: take.skeleton.parents[j]});
+          this.scene.add(bone);
+        }
+      });
+    }
+  }
+  // Draws frame f; false when its data is not loaded yet.
+  show(f, colourMode) {
+    const data = this.source.frame(f);
+    if (!data) return false;
+    let visible = 0;
+    this.markers.forEach((mesh, m) => {
+      const i = (data.offset * this.markers.length + m) * 3;
+      const x = data.markers[i];
+      mesh.visible = Number.isFinite(x);
+      if (!mesh.visible) return;
+      ++visible;
+      mesh.position.set(x, data.markers[i + 1], data.markers[i + 2]);
+      const r = data.residuals[data.offset * this.markers.length + m];
+      if (colourMode === 'residual' && Number.isFinite(r)) {
+        mesh.userData.material.color.setRGB(Math.min(1, r / kResidualRedM), 1 - Math.min(1, r / kResidualRedM), 0.2);
+      } else {
+        mesh.userData.material.color.copy(mesh.userData.byName);
+      }
+    });
+    this.numMarkersVisible = visible;
+    const nj = this.joints.length;
+    this.joints.forEach((mesh, j) => {
+      const i = (data.offset * nj + j) * 3;
+      const x = data.joints[i];
+      mesh.visible = Number.isFinite(x);
+      this.jointPositions[j] = mesh.visible ? new THREE.Vector3(x, data.joints[i + 1], data.joints[i + 2]) : null;
+      if (mesh.visible) mesh.position.copy(this.jointPositions[j]);
+    });
+    const up = new THREE.Vector3(0, 1, 0);
+    for (const {bone, joint, parent} of this.bones) {
+      const a = this.jointPositions[joint], b = this.jointPositions[parent];
+      bone.visible = !!(a && b) && a.distanceTo(b) > 1e-6;
+      if (!bone.visible) continue;
+      const d = new THREE.Vector3().subVectors(a, b);
+      bone.position.copy(a).add(b).multiplyScalar(0.5);
+      bone.quaternion.setFromUnitVectors(up, d.clone().normalize());
+      bone.scale.set(kBoneRadiusM, d.length(), kBoneRadiusM);
+    }
+    return true;
+  }
+}
+
+// ---------- the page ----------
+
+let index = null;
+let viewA = null, viewB = null, comparison = null;
+let frameA = 0;
+let playing = false, playTimeS = 0;
+const ui = {
+  pick: document.getElementById('pick'), play: document.getElementById('play'),
+  scrub: document.getElementById('scrub'), status: document.getElementById('status'),
+  speed: document.getElementById('speed'), loop: document.getElementById('loop'),
+  colour: document.getElementById('colour'), side: document.getElementById('side'),
+  cost: document.getElementById('cost'), cursor: document.getElementById('cursor'),
+  costinfo: document.getElementById('costinfo'), labelA: document.getElementById('labelA'),
+  labelB: document.getElementById('labelB'), hover: document.getElementById('hover'),
+};
+
+// B's frame for each frame of A by the rule in the header.
+function pathLookup(cells, numFramesA) {
+  const bOfA = new Int32Array(numFramesA).fill(-1);
+  for (const [a, b] of cells) if (a >= 0 && a < numFramesA && bOfA[a] < 0) bOfA[a] = b;
+  for (let a = 1; a < numFramesA; ++a) if (bOfA[a] < 0) bOfA[a] = bOfA[a - 1];
+  for (let a = numFramesA - 2; a >= 0; --a) if (bOfA[a] < 0) bOfA[a] = bOfA[a + 1];
+  return bOfA;
+}
+
+function frameOfB(k) {
+  if (!viewB) return null;
+  if (comparison) return comparison.bOfA[k];
+  const b = Math.round(k / viewA.take.frame_rate_hz * viewB.take.frame_rate_hz);
+  return Math.max(0, Math.min(viewB.take.num_frames - 1, b));
+}
+
+function layout() {
+  const w = views.clientWidth, h = views.clientHeight;
+  renderer.setSize(w, h);
+  camera.aspect = (viewB ? w / 2 : w) / h;
+  camera.updateProjectionMatrix();
+}
+
+function projectJoints(view, left, width, height) {
+  const rect = renderer.domElement.getBoundingClientRect();
+  return view.jointPositions.map((p) => {
+    if (!p) return null;
+    const v = p.clone().project(camera);
+    if (v.z < -1 || v.z > 1 || Math.abs(v.x) > 1 || Math.abs(v.y) > 1) return null;
+    return [rect.left + left + (v.x + 1) / 2 * width, rect.top + (1 - v.y) / 2 * height];
+  });
+}
+
+function render() {
+  const w = views.clientWidth, h = views.clientHeight;
+  const half = viewB ? Math.floor(w / 2) : w;
+  for (const [view, left] of [[viewA, 0], [viewB, half]]) {
+    if (!view) continue;
+    renderer.setViewport(left, 0, half, h);
+    renderer.setScissor(left, 0, half, h);
+    renderer.render(view.scene, camera);
+  }
+  hook.jointsPxA = viewA ? projectJoints(viewA, 0, half, h) : [];
+  hook.jointsPxB = viewB ? projectJoints(viewB, half, half, h) : [];
+}
+
+function updateStatus() {
+  const t = frameA / viewA.take.frame_rate_hz;
+  let text = `A ${frameA} / ${viewA.take.num_frames - 1}  ${t.toFixed(3)} s`;
+  if (viewB) text += `   B ${hook.frameB}`;
+  ui.status.textContent = text;
+  ui.scrub.value = String(frameA);
+  if (comparison && ui.cost.naturalWidth) {
+    const vp = index.cost_plot_viewport;
+    const na = viewA.take.num_frames, nb = viewB.take.num_frames;
+    const x = vp[0] + (vp[1] - vp[0]) * (hook.frameB + 0.5) / nb;
+    const y = 1 - (vp[2] + (vp[3] - vp[2]) * (frameA + 0.5) / na);
+    ui.cursor.style.left = `${x * ui.cost.clientWidth}px`;
+    ui.cursor.style.top = `${y * ui.cost.clientHeight}px`;
+  }
+}
+
+let drawn = false;
+function draw() {
+  const colour = ui.colour.value;
+  const fb = frameOfB(frameA);
+  const okA = viewA.show(frameA, colour);
+  const okB = viewB ? viewB.show(fb, colour) : true;
+  hook.frameA = frameA;
+  hook.frameB = fb;
+  hook.markersVisibleA = viewA.numMarkersVisible || 0;
+  hook.markersVisibleB = viewB ? viewB.numMarkersVisible || 0 : 0;
+  render();
+  updateStatus();
+  drawn = okA && okB;
+  hook.ready = drawn;
+  return drawn;
+}
+
+async function seek(k) {
+  frameA = Math.max(0, Math.min(viewA.take.num_frames - 1, Math.round(k)));
+  playTimeS = frameA / viewA.take.frame_rate_hz;
+  hook.ready = false;
+  const fb = frameOfB(frameA);
+  await Promise.all([viewA.source.ensure(frameA), viewB ? viewB.source.ensure(fb) : null]);
+  draw();
+}
+
+function sourceOf(take) {
+  return new FrameSource(take, embedded ? embedded.frames[take.id] : null);
+}
+
+async function choose(value) {
+  const [kind, id] = value.split(':');
+  comparison = kind === 'c' ? index.comparisons[Number(id)] : null;
+  const takeA = comparison ? index.takes[comparison.a] : index.takes[Number(id)];
+  const takeB = comparison ? index.takes[comparison.b]
+                           : kind === 'p' ? index.takes[Number(id) + 1] : null;
+  if (comparison && !comparison.bOfA) comparison.bOfA = pathLookup(comparison.path, takeA.num_frames);
+  viewA = new TakeView(takeA, index.cameras, sourceOf(takeA));
+  viewB = takeB ? new TakeView(takeB, index.cameras, sourceOf(takeB)) : null;
+  hook.numFrames = takeA.num_frames;
+  ui.scrub.max = String(takeA.num_frames - 1);
+  ui.labelA.textContent = `A: ${takeA.name}`;
+  ui.labelB.textContent = takeB ? `B: ${takeB.name}` : '';
+  ui.labelB.style.display = takeB ? '' : 'none';
+  ui.side.style.display = comparison && comparison.cost_png ? 'flex' : 'none';
+  if (comparison && comparison.cost_png) {
+    ui.cost.src = comparison.cost_png;
+    ui.costinfo.textContent = `${comparison.name}: path of ${comparison.path.length} cells`;
+  }
+  layout();
+  await seek(0);
+  frameSubject(viewA);
+  ui.labelB.style.left = `${views.clientWidth / 2 + 6}px`;
+  ui.labelA.style.left = '6px';
+  draw();
+}
+
+// Points the orbit at the subject of the shown frame (its joints, else its markers), from 6 m away.
+function frameSubject(view) {
+  const points = view.jointPositions.filter((p) => p);
+  if (!points.length) for (const m of view.markers) if (m.visible) points.push(m.position);
+  if (!points.length) return;
+  const centre = new THREE.Vector3();
+  for (const p of points) centre.add(p);
+  centre.divideScalar(points.length);
+  controls.target.set(centre.x, 0.9, centre.z);
+  camera.position.set(centre.x + 3.5, 2.2, centre.z + 4.5);
+  controls.update();
+}
+
+function fillPicker() {
+  ui.pick.innerHTML = '';
+  const add = (value, text) => {
+    const o = document.createElement('option');
+    o.value = value;
+    o.textContent = text;
+    ui.pick.appendChild(o);
+  };
+  index.comparisons.forEach((c) => add(`c:${c.id}`, `compare ${c.name}`));
+  index.takes.forEach((t) => add(`t:${t.id}`, `take ${t.name} (${t.num_frames} frames)`));
+  for (let i = 0; i + 1 < index.takes.length; ++i)
+    add(`p:${i}`, `${index.takes[i].name} | ${index.takes[i + 1].name} (same time)`);
+  if (!index.comparisons.length && index.takes.length >= 2) ui.pick.value = 'p:0';
+}
+
+let lastTick = null;
+function tick(now) {
+  requestAnimationFrame(tick);
+  if (!viewA) return;
+  const dt = lastTick === null ? 0 : (now - lastTick) / 1000;
+  lastTick = now;
+  if (playing) {
+    playTimeS += dt * Number(ui.speed.value);
+    let k = Math.floor(playTimeS * viewA.take.frame_rate_hz);
+    if (k >= viewA.take.num_frames) {
+      if (ui.loop.checked) {
+        k = 0;
+        playTimeS = 0;
+      } else {
+        k = viewA.take.num_frames - 1;
+        setPlaying(false);
+      }
+    }
+    if (k !== frameA || !drawn) {
+      frameA = k;
+      viewA.source.ensure(frameA);
+      if (viewB) viewB.source.ensure(frameOfB(frameA));
+      draw();
+    }
+  }
+  controls.update();
+}
+
+function setPlaying(on) {
+  playing = on;
+  ui.play.textContent = on ? 'Pause' : 'Play';
+  playTimeS = frameA / viewA.take.frame_rate_hz;
+}
+
+function bindControls() {
+  ui.play.addEventListener('click', () => setPlaying(!playing));
+  ui.scrub.addEventListener('input', () => seek(Number(ui.scrub.value)));
+  ui.pick.addEventListener('change', () => choose(ui.pick.value));
+  ui.colour.addEventListener('change', () => draw());
+  controls.addEventListener('change', () => render());
+  window.addEventListener('resize', () => { layout(); render(); });
+  window.addEventListener('keydown', (e) => {
+    if (e.target instanceof HTMLSelectElement) return;
+    if (e.code === 'Space') {
+      setPlaying(!playing);
+      e.preventDefault();
+    } else if (e.code === 'ArrowRight' || e.code === 'ArrowLeft') {
+      setPlaying(false);
+      seek(frameA + (e.code === 'ArrowRight' ? 1 : -1) * (e.shiftKey ? 10 : 1));
+      e.preventDefault();
+    }
+  });
+  // Marker names on hover.
+  const raycaster = new THREE.Raycaster();
+  renderer.domElement.addEventListener('pointermove', (e) => {
+    const rect = renderer.domElement.getBoundingClientRect();
+    const half = viewB ? rect.width / 2 : rect.width;
+    const inB = viewB && e.clientX - rect.left >= half;
+    const view = inB ? viewB : viewA;
+    const x = ((e.clientX - rect.left - (inB ? half : 0)) / half) * 2 - 1;
+    const y = -((e.clientY - rect.top) / rect.height) * 2 + 1;
+    raycaster.setFromCamera(new THREE.Vector2(x, y), camera);
+    const hit = raycaster.intersectObjects(view.markers.filter((m) => m.visible))[0];
+    ui.hover.style.display = hit ? 'block' : 'none';
+    if (hit) {
+      const u = hit.object.userData;
+      ui.hover.textContent = u.segment ? `${u.name} (${u.segment})` : u.name;
+      ui.hover.style.left = `${e.clientX - rect.left + 12}px`;
+      ui.hover.style.top = `${e.clientY - rect.top + 12}px`;
+    }
+  });
+  ui.cost.addEventListener('load', () => updateStatus());
+}
+
+hook.seek = (k) => seek(k);
+hook.setMarkersVisible = (on) => {
+  for (const v of [viewA, viewB]) if (v) v.markerGroup.visible = on;
+  render();
+};
+hook.setCamerasVisible = (on) => {
+  for (const v of [viewA, viewB]) if (v) v.cameras.visible = on;
+  render();
+};
+
+async function start() {
+  try {
+    index = embedded ? embedded.index : await fetchJson('/api/index');
+    hook.index = index;
+    fillPicker();
+    bindControls();
+    await choose(ui.pick.value);
+    requestAnimationFrame(tick);
+  } catch (e) {
+    hook.errors.push(String(e));
+    console.error(e);
+  }
+}
+
+start();
