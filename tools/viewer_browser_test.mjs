@@ -1,8 +1,9 @@
-// viewer_browser_test.mjs URL OUT DIR [--server]: drives Debian's headless Chromium (puppeteer-core from
-// viewer/node_modules) on the viewer page at URL, showing the pipeline output folder OUT, and checks what
-// tools/viewer_test.sh lists. Screenshots go to DIR (DIR/<name>_both.png, _a.png, _b.png, _skeleton.png).
-// With --server, URL is a `mocap view` server, whose path checks (`..` and symlinks out of the root refused,
-// 127.0.0.1 only) run too. Prints "ok: ..." lines and exits 1 on the first failure.
+// viewer_browser_test.mjs SERVER_URL PAGE_FILE OUT DIR: drives Debian's headless Chromium (puppeteer-core from
+// viewer/node_modules) on the viewer served by `mocap view OUT` at SERVER_URL and on the page it exported to
+// PAGE_FILE (opened from disk), and checks what tools/viewer_test.sh lists; the server's path checks (`..` and
+// symlinks out of the root refused, 127.0.0.1 only) run first. Screenshots go to DIR
+// (<served|exported>_both.png, _a.png, _b.png, _skeleton.png). Prints "ok: ..." lines and exits 1 on the first
+// failure.
 import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
@@ -12,9 +13,8 @@ import {createRequire} from 'node:module';
 const require = createRequire(path.join(path.dirname(new URL(import.meta.url).pathname), '..', 'viewer', 'package.json'));
 const puppeteer = require('puppeteer-core');
 
-const [url, out, dir, ...options] = process.argv.slice(2);
-const withServer = options.includes('--server');
-const name = withServer ? 'served' : 'exported';
+const [serverUrl, pageFile, out, dir] = process.argv.slice(2);
+let name = 'served';
 
 // A pixel counts as the skeleton's when each channel is within this of its (unlit) colour: antialiasing at an
 // edge mixes it with the background, but the projected centre of a 22 mm joint sphere is several pixels inside.
@@ -110,7 +110,7 @@ function get(host, port, urlPath) {
 }
 
 async function serverChecks() {
-  const {port} = new URL(url);
+  const {port} = new URL(serverUrl);
   const ok200 = await get('127.0.0.1', port, '/files/0/report.json');
   if (ok200 !== 200) fail(`/files/0/report.json: ${ok200}, expected 200`);
   for (const bad of ['/files/0/../../../../etc/passwd', '/files/0/takes/../../report.json',
@@ -141,7 +141,7 @@ async function serverChecks() {
 // ---------- the page ----------
 
 async function main() {
-  if (withServer) await serverChecks();
+  await serverChecks();
   const profile = fs.mkdtempSync(path.join(dir, 'profile-'));
   const browser = await puppeteer.launch({
     executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
@@ -152,8 +152,19 @@ async function main() {
            '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--hide-scrollbars'],
     defaultViewport: {width: 1400, height: 700, deviceScaleFactor: 1},
   });
-  const errors = [];
   try {
+    await checkPage(browser, serverUrl);
+    name = 'exported';
+    await checkPage(browser, `file://${path.resolve(pageFile)}`);
+  } finally {
+    await browser.close();
+    fs.rmSync(profile, {recursive: true, force: true});
+  }
+}
+
+async function checkPage(browser, url) {
+  const errors = [];
+  {
     const page = await browser.newPage();
     page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
     page.on('pageerror', (e) => errors.push(String(e)));
@@ -181,7 +192,7 @@ async function main() {
         fail(`A frame ${k}: ${s.markersVisibleA} marker spheres, the file has ${markersA.get(k) || 0} markers`);
       if (s.markersVisibleB !== (markersB.get(expectedB) || 0))
         fail(`B frame ${expectedB}: ${s.markersVisibleB} marker spheres, the file has ${markersB.get(expectedB) || 0}`);
-      console.log(`ok: A ${k} -> B ${s.frameB} as the path; ${s.markersVisibleA} and ${s.markersVisibleB} spheres as the files`);
+      console.log(`ok (${name}): A ${k} -> B ${s.frameB} as the path; ${s.markersVisibleA} and ${s.markersVisibleB} spheres as the files`);
     }
 
     // Screenshots at the middle of A.
@@ -220,12 +231,10 @@ async function main() {
       if (!near(corner, s.backgroundColour, kBackgroundTolerance))
         fail(`the top-right corner of a view is ${corner}, not the background ${s.backgroundColour}`);
     }
-    console.log(`ok: ${checked} joints drawn where they project; view corners are background`);
+    console.log(`ok (${name}): ${checked} joints drawn where they project; view corners are background`);
     if (errors.length) fail(`console errors: ${errors.join('; ')}`);
-    console.log('ok: no console errors');
-  } finally {
-    await browser.close();
-    fs.rmSync(profile, {recursive: true, force: true});
+    console.log(`ok: no console errors (${name})`);
+    await page.close();
   }
 }
 

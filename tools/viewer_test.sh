@@ -3,7 +3,7 @@
 # puppeteer-core (tools/viewer_browser_test.mjs). The small session of pipeline_test.sh is simulated and run
 # through the pipeline (the demo would take minutes); `mocap view OUT --port 0` serves it on a free port and the
 # driver checks: no console errors; as many marker spheres as markers.csv has markers in the shown frames of A
-# and B; after seeking A to frame k, B's frame is the path's for k; the skeleton's pixels lie where its joints
+# (with gaps made here) and B; after seeking A to frame k, B's frame is the path's for k; the skeleton's pixels lie where its joints
 # project; `..` and a symlink out of the root are refused; the server listens on 127.0.0.1 only. Then
 # `mocap view OUT --export page.html` gets the same browser checks from disk, and a limit it exceeds is refused.
 # Screenshots are kept in DIR (build/release/test-scratch/viewer from ctest). Skips (77) only without chromium.
@@ -19,10 +19,18 @@ fi
 rm -rf "$dir"
 mkdir -p "$dir"
 dir=$(cd "$dir" && pwd)
-cp "$here/small_session_scenario.json" "$dir/scenario.json"
+# The range-of-motion take is not needed here: without it the pipeline takes a quarter less time.
+grep -v '"name": "rom"' "$here/small_session_scenario.json" >"$dir/scenario.json"
 "$mocap" simulate --scenario "$dir/scenario.json" --out "$dir/session" >/dev/null || fail "simulate"
 "$mocap" pipeline --session "$dir/session" --out "$dir/out" >"$dir/pipeline.log" 2>&1 ||
   fail "pipeline: $(tail -20 "$dir/pipeline.log")"
+
+# Gaps: walk_a's markers from markers.csv (the folder's markers.c3d and .trc removed) with one row in 11
+# dropped, so that the number of spheres differs from frame to frame; walk_b keeps its markers.c3d.
+rec=$dir/out/takes/walk_a/reconstruct
+rm "$rec/markers.c3d" "$rec/markers.trc"
+awk 'NR == 1 || (NR * 7919) % 11 != 0' "$rec/markers.csv" >"$rec/gappy.csv" && mv "$rec/gappy.csv" "$rec/markers.csv"
+rate=$(grep -o '"frame_rate_hz": *[0-9.]*' "$dir/session/takes/walk_a/take.json" | grep -o '[0-9.]*$')
 
 # Bad input: a missing file is exit 1 naming it, a bad option exit 2.
 "$mocap" view "$dir/no_such.c3d" >"$dir/missing.log" 2>&1
@@ -32,7 +40,16 @@ code=$?
 code=$?
 [[ $code == 2 ]] || fail "--port 70000: exit $code, expected 2"
 
-"$mocap" view "$dir/out" --port 0 >"$dir/view.log" 2>&1 &
+# The exported page, checked from disk below; and a limit that it exceeds.
+out=$("$mocap" view "$dir/out" --rate-hz "$rate" --export "$dir/page.html" 2>&1) || fail "--export: $out"
+[[ -s $dir/page.html ]] || fail "no page.html"
+grep -q 'src="http\|src="/' "$dir/page.html" && fail "the exported page loads something from a server"
+out=$("$mocap" view "$dir/out" --export "$dir/small.html" --export-max-mib 0.1 2>&1)
+code=$?
+[[ $code == 1 && $out == *"MiB, over the limit of 0.1 MiB"* && ! -e $dir/small.html ]] ||
+  fail "an export over --export-max-mib: exit $code, $out"
+
+"$mocap" view "$dir/out" --rate-hz "$rate" --port 0 >"$dir/view.log" 2>&1 &
 server=$!
 trap 'kill $server 2>/dev/null; wait $server 2>/dev/null' EXIT
 address=""
@@ -44,18 +61,40 @@ for _ in $(seq 100); do
 done
 [[ -n $address ]] || fail "mocap view printed no address: $(cat "$dir/view.log")"
 echo "serving $address"
-timeout 60 node "$here/viewer_browser_test.mjs" "$address" "$dir/out" "$dir" --server || fail "the served viewer"
-kill $server
-wait $server 2>/dev/null
+timeout 90 node "$here/viewer_browser_test.mjs" "$address" "$dir/page.html" "$dir/out" "$dir" || fail "the viewer"
+echo "screenshots: $dir/*.png"
+exit 0
+)
 
-# The exported page, from disk.
-out=$("$mocap" view "$dir/out" --export "$dir/page.html" 2>&1) || fail "--export: $out"
+# Bad input: a missing file is exit 1 naming it, a bad option exit 2.
+"$mocap" view "$dir/no_such.c3d" >"$dir/missing.log" 2>&1
+code=$?
+[[ $code == 1 ]] && grep -q "no_such.c3d" "$dir/missing.log" || fail "a missing file: exit $code, $(cat "$dir/missing.log")"
+"$mocap" view "$dir/out" --port 70000 >"$dir/badport.log" 2>&1
+code=$?
+[[ $code == 2 ]] || fail "--port 70000: exit $code, expected 2"
+
+# The exported page, checked from disk below; and a limit that it exceeds.
+out=$("$mocap" view "$dir/out" --rate-hz "$rate" --export "$dir/page.html" 2>&1) || fail "--export: $out"
 [[ -s $dir/page.html ]] || fail "no page.html"
 grep -q 'src="http\|src="/' "$dir/page.html" && fail "the exported page loads something from a server"
 out=$("$mocap" view "$dir/out" --export "$dir/small.html" --export-max-mib 0.1 2>&1)
 code=$?
 [[ $code == 1 && $out == *"MiB, over the limit of 0.1 MiB"* && ! -e $dir/small.html ]] ||
   fail "an export over --export-max-mib: exit $code, $out"
-timeout 60 node "$here/viewer_browser_test.mjs" "file://$dir/page.html" "$dir/out" "$dir" || fail "the exported page"
+
+"$mocap" view "$dir/out" --rate-hz "$rate" --port 0 >"$dir/view.log" 2>&1 &
+server=$!
+trap 'kill $server 2>/dev/null; wait $server 2>/dev/null' EXIT
+address=""
+for _ in $(seq 100); do
+  address=$(grep -o 'http://127\.0\.0\.1:[0-9]*/' "$dir/view.log" || true)
+  [[ -n $address ]] && break
+  kill -0 $server 2>/dev/null || fail "mocap view exited: $(cat "$dir/view.log")"
+  sleep 0.1
+done
+[[ -n $address ]] || fail "mocap view printed no address: $(cat "$dir/view.log")"
+echo "serving $address"
+timeout 90 node "$here/viewer_browser_test.mjs" "$address" "$dir/page.html" "$dir/out" "$dir" || fail "the viewer"
 echo "screenshots: $dir/*.png"
 exit 0
