@@ -23,6 +23,11 @@
 //   errors                     messages of failed requests
 //   seek(k)                    shows A's frame k (and B's by the rule above); resolves once drawn
 //   setMarkersVisible(bool), setCamerasVisible(bool)   hide markers / camera frusta (for pixel checks)
+//   indexLoadedMs, firstFrameMs    when the index was loaded and the first frames drawn (ms since navigation)
+//   play(bool)                 starts or stops playback
+//   drawsPerSecond             while playing: frames drawn in the last second, by the page's own timer
+//                              (requestAnimationFrame time stamps); waitingForData counts the animation
+//                              frames that had to show an older frame because its chunk was not loaded yet
 import * as THREE from 'three';
 import {OrbitControls} from 'three/addons/controls/OrbitControls.js';
 
@@ -36,7 +41,7 @@ const kResidualRedM = 0.005;  // Residual colour scale: green at 0, red at this 
 
 const hook = {
   ready: false, frameA: 0, frameB: null, numFrames: 0, markersVisibleA: 0, markersVisibleB: 0,
-  jointsPxA: [], jointsPxB: [], errors: [],
+  jointsPxA: [], jointsPxB: [], errors: [], drawsPerSecond: 0, waitingForData: 0,
   skeletonColour: hexToRgb(kSkeletonColour), backgroundColour: hexToRgb(kBackground),
 };
 window.mocapViewer = hook;
@@ -101,7 +106,7 @@ class FrameSource {
 // ---------- scene ----------
 
 const views = document.getElementById('views');
-const renderer = new THREE.WebGLRenderer({antialias: true, preserveDrawingBuffer: true});
+const renderer = new THREE.WebGLRenderer({antialias: false, preserveDrawingBuffer: true});
 renderer.setPixelRatio(1);
 views.appendChild(renderer.domElement);
 renderer.setScissorTest(true);
@@ -414,6 +419,7 @@ function fillPicker() {
 }
 
 let lastTick = null;
+const drawTimes = [];
 function tick(now) {
   requestAnimationFrame(tick);
   if (!viewA) return;
@@ -435,8 +441,11 @@ function tick(now) {
       frameA = k;
       viewA.source.ensure(frameA);
       if (viewB) viewB.source.ensure(frameOfB(frameA));
-      draw();
+      if (draw()) drawTimes.push(now);
+      else ++hook.waitingForData;
     }
+    while (drawTimes.length && drawTimes[0] <= now - 1000) drawTimes.shift();
+    hook.drawsPerSecond = drawTimes.length;
   }
   controls.update();
 }
@@ -488,6 +497,7 @@ function bindControls() {
 }
 
 hook.seek = (k) => seek(k);
+hook.play = (on) => setPlaying(on);
 hook.setMarkersVisible = (on) => {
   for (const v of [viewA, viewB]) if (v) v.markerGroup.visible = on;
   render();
@@ -501,9 +511,11 @@ async function start() {
   try {
     index = embedded ? embedded.index : await fetchJson('/api/index');
     hook.index = index;
+    hook.indexLoadedMs = performance.now();
     fillPicker();
     bindControls();
     await choose(ui.pick.value);
+    hook.firstFrameMs = performance.now();
     requestAnimationFrame(tick);
   } catch (e) {
     hook.errors.push(String(e));

@@ -1,0 +1,53 @@
+// viewer_bench.mjs URL: opens the viewer at URL in Debian's headless Chromium (puppeteer-core from
+// viewer/node_modules), and prints as JSON the time from navigation to the first frame drawn, and the frames
+// drawn per second while playing for kPlaySeconds (the page's own timer, window.mocapViewer.drawsPerSecond),
+// with the animation frames that waited for data. A measurement, not a test: tools/viewer_bench.sh runs it.
+import path from 'node:path';
+import fs from 'node:fs';
+import os from 'node:os';
+import {createRequire} from 'node:module';
+
+const require = createRequire(path.join(path.dirname(new URL(import.meta.url).pathname), '..', 'viewer', 'package.json'));
+const puppeteer = require('puppeteer-core');
+const kPlaySeconds = 10;
+
+const [url] = process.argv.slice(2);
+const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'viewer-bench-'));
+const browser = await puppeteer.launch({
+  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+  headless: true,
+  userDataDir: profile,
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+         '--disable-background-networking', '--disable-component-update', '--disable-sync',
+         '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+  defaultViewport: {width: 1280, height: 720, deviceScaleFactor: 1},
+});
+try {
+  const page = await browser.newPage();
+  // A first load warms the browser (its renderer and GPU processes, the compiled bundle): measured is the
+  // second, what a person sees when opening the viewer in a running browser.
+  await page.goto(url, {waitUntil: 'load'});
+  await page.waitForFunction(() => window.mocapViewer && window.mocapViewer.ready, {timeout: 60000});
+  const start = Date.now();
+  await page.goto(url, {waitUntil: 'load'});
+  await page.waitForFunction(() => window.mocapViewer && window.mocapViewer.ready, {timeout: 60000});
+  const firstFrameS = (Date.now() - start) / 1000;
+  const numFrames = await page.evaluate(() => window.mocapViewer.numFrames);
+  await page.evaluate(() => window.mocapViewer.play(true));
+  const samples = [];
+  for (let s = 0; s < kPlaySeconds; ++s) {
+    await new Promise((resolve) => setTimeout(resolve, 1000));
+    samples.push(await page.evaluate(() => window.mocapViewer.drawsPerSecond));
+  }
+  const state = await page.evaluate(() => ({indexMs: window.mocapViewer.indexLoadedMs, firstMs: window.mocapViewer.firstFrameMs, frameA: window.mocapViewer.frameA, waiting: window.mocapViewer.waitingForData,
+                                            errors: window.mocapViewer.errors}));
+  const steady = samples.slice(1);
+  console.log(JSON.stringify({num_frames: numFrames, first_frame_s: firstFrameS,
+                              page_index_loaded_s: state.indexMs / 1000, page_first_frame_s: state.firstMs / 1000,
+                              draws_per_s_median: steady.sort((a, b) => a - b)[Math.floor(steady.length / 2)],
+                              draws_per_s_min: Math.min(...steady), frame_after_play: state.frameA,
+                              animation_frames_waiting_for_data: state.waiting, errors: state.errors}));
+} finally {
+  await browser.close();
+  fs.rmSync(profile, {recursive: true, force: true});
+}
