@@ -14,6 +14,8 @@
 //                                      frames [F, F + N): "markers" x,y,z per marker per frame (metres, null
 //                                      when missing), "residuals_m" (null when unknown or missing), "joints"
 //                                      x,y,z per joint per frame (forward kinematics of the motion)
+//   /api/take/<id>/angles?joint=J     joint J's local rotation over the whole take as Cardan angles in
+//                                      kCurveOrder (core/euler_angles.h), degrees: "angles_deg" [3][frames]
 //   /api/comparison/<id>/cost.png      the comparison's cost matrix figure
 //   /files/<root>/<relative path>      a file under the <root>-th folder given (files given: their folder is
 //                                      not a root); `..` segments, and paths that resolve (symlinks
@@ -36,6 +38,7 @@
 #include "apps/command.h"
 #include "apps/marker_file.h"
 #include "core/error.h"
+#include "core/euler_angles.h"
 #include "core/forward_kinematics.h"
 #include "core/io/bvh.h"
 #include "core/io/csv.h"
@@ -83,7 +86,12 @@ struct ViewTake {
   std::vector<std::string> joint_names;
   std::vector<int> joint_parents;
   std::vector<float> joints;  // Frame-major, x,y,z per joint.
+  std::optional<Motion> motion;
 };
+
+// The order of the page's joint-angle curves: flexion, ab-adduction, axial rotation in the full-body model's
+// joint frames (core/euler_angles.h).
+const EulerOrder kCurveOrder = {0, 2, 1};
 
 struct ViewComparison {
   std::string name;
@@ -128,6 +136,7 @@ void AddMotion(ViewTake& take, const KinematicModel& model, const Motion& motion
         take.joints[(static_cast<std::size_t>(f) * model.NumJoints() + j) * 3 + k] =
             static_cast<float>(p[j][k]);
   }
+  take.motion = motion;
   if (take.frame_rate_hz <= 0) take.frame_rate_hz = motion.FrameRateHz();
   take.num_frames = std::max(take.num_frames, motion.NumFrames());
   take.source = take.source.empty() ? path.string() : take.source + ", " + path.string();
@@ -423,6 +432,22 @@ std::string FramesJson(const ViewTake& t, int first, int count) {
   return out + "}";
 }
 
+// A joint's curves (see the routes above) as JSON text.
+std::string AnglesJson(const ViewTake& t, int joint) {
+  std::string out = "{\"joint\":" + nlohmann::json(t.joint_names[joint]).dump() + ",\"order\":\"" +
+                    EulerOrderName(kCurveOrder) + "\",\"angles_deg\":[";
+  for (int k = 0; k < 3; ++k) {
+    out += k ? ",[" : "[";
+    for (int f = 0; f < t.motion->NumFrames(); ++f) {
+      if (f) out += ',';
+      AppendNumber(out,
+                   EulerAnglesFromQuaternion(t.motion->LocalRotation(f, joint), kCurveOrder)[k] * 180 / M_PI);
+    }
+    out += "]";
+  }
+  return out + "]}";
+}
+
 // The file the URL path `relative` names under root, or std::nullopt when it is not under it: `..` segments
 // are refused before anything is resolved, then symlinks are followed and the result must stay in root.
 std::optional<fs::path> FileUnderRoot(const fs::path& root, const std::string& relative) {
@@ -491,10 +516,18 @@ int Export(const ViewData& data, const std::string& out, double max_mib) {
     frames += FramesJson(data.takes[i], 0, data.takes[i].num_frames);
   }
   frames += "]";
+  std::string angles = "[";
+  for (std::size_t i = 0; i < data.takes.size(); ++i) {
+    angles += i ? ",[" : "[";
+    for (std::size_t j = 0; data.takes[i].motion && j < data.takes[i].joint_names.size(); ++j)
+      angles += (j ? "," : "") + AnglesJson(data.takes[i], static_cast<int>(j));
+    angles += "]";
+  }
+  angles += "]";
   const std::string scripts =
       "<script>window.MOCAP_EMBEDDED = {\"index\": " + EscapeForScript(embedded.dump()) +
-      ", \"frames\": " + EscapeForScript(frames) + "};</script>\n<script>" + EscapeForScript(kViewerScript) +
-      "</script>";
+      ", \"frames\": " + EscapeForScript(frames) + ", \"angles\": " + EscapeForScript(angles) +
+      "};</script>\n<script>" + EscapeForScript(kViewerScript) + "</script>";
   const std::string page = PageWith(scripts);
   const double mib = static_cast<double>(page.size()) / (1 << 20);
   if (mib > max_mib) {
@@ -538,6 +571,20 @@ int Serve(const std::shared_ptr<const ViewData>& data, int port) {
       return;
     }
     res.set_content(FramesJson(data->takes[id], first, count), "application/json");
+  });
+  server.Get(R"(/api/take/(\d+)/angles)", [data](const httplib::Request& req, httplib::Response& res) {
+    const std::size_t id = std::stoul(req.matches[1]);
+    int joint = -1;
+    try {
+      joint = std::stoi(req.get_param_value("joint"));
+    } catch (const std::exception&) {
+    }
+    if (id >= data->takes.size() || !data->takes[id].motion || joint < 0 ||
+        joint >= static_cast<int>(data->takes[id].joint_names.size())) {
+      res.status = 404;
+      return;
+    }
+    res.set_content(AnglesJson(data->takes[id], joint), "application/json");
   });
   server.Get(R"(/api/comparison/(\d+)/cost.png)",
              [data](const httplib::Request& req, httplib::Response& res) {

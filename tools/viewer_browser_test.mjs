@@ -19,6 +19,9 @@ let name = 'served';
 // A pixel counts as the skeleton's when each channel is within this of its (unlit) colour: antialiasing at an
 // edge mixes it with the background, but the projected centre of a 22 mm joint sphere is several pixels inside.
 const kSkeletonColourTolerance = 40;
+// The page's angles are printed with 5 significant digits (apps/view_command.cc): 0.005 deg at most off
+// for angles under 100 deg, 0.01 up to 180.
+const kAngleToleranceDeg = 0.01;
 // A pixel counts as background when each channel is within this of the background colour.
 const kBackgroundTolerance = 6;
 
@@ -194,6 +197,19 @@ async function checkPage(browser, url) {
         fail(`B frame ${expectedB}: ${s.markersVisibleB} marker spheres, the file has ${markersB.get(expectedB) || 0}`);
       console.log(`ok (${name}): A ${k} -> B ${s.frameB} as the path; ${s.markersVisibleA} and ${s.markersVisibleB} spheres as the files`);
     }
+
+    // The joint-angle curve: the Cardan angles that mocap ik wrote to euler_angles.csv for the same joint.
+    await page.waitForFunction(() => window.mocapViewer.curve, {timeout: 10000});
+    const curve = await page.evaluate(() => window.mocapViewer.curve);
+    if (curve.angles_deg[0].length !== takeA.num_frames) fail(`the curve has ${curve.angles_deg[0].length} frames`);
+    const euler = readCsv(path.join(out, 'takes', takeA.name, 'ik', 'euler_angles.csv'))
+        .filter((r) => r.joint === curve.joint && r.order === curve.order);
+    if (euler.length !== takeA.num_frames) fail(`euler_angles.csv has ${euler.length} rows of ${curve.joint} in ${curve.order}`);
+    let worst = 0;
+    for (const r of euler)
+      for (let a = 0; a < 3; ++a) worst = Math.max(worst, Math.abs(curve.angles_deg[a][Number(r.frame)] - Number(r[`angle${a + 1}_deg`])));
+    if (!(worst <= kAngleToleranceDeg)) fail(`${curve.joint}'s curve is ${worst} deg off euler_angles.csv`);
+    console.log(`ok (${name}): ${curve.joint}'s angle curve within ${worst.toFixed(4)} deg of euler_angles.csv`);
 
     // Screenshots at the middle of A.
     const k = Math.floor(takeA.num_frames / 2);

@@ -24,6 +24,7 @@
 //   seek(k)                    shows A's frame k (and B's by the rule above); resolves once drawn
 //   setMarkersVisible(bool), setCamerasVisible(bool)   hide markers / camera frusta (for pixel checks)
 //   indexLoadedMs, firstFrameMs    when the index was loaded and the first frames drawn (ms since navigation)
+//   curve                      the joint-angle curve drawn: {joint, order, angles_deg: [3][A's frames]}
 //   play(bool)                 starts or stops playback
 //   drawsPerSecond             while playing: frames drawn in the last second, by the page's own timer
 //                              (requestAnimationFrame time stamps); waitingForData counts the animation
@@ -269,7 +270,82 @@ const ui = {
   cost: document.getElementById('cost'), cursor: document.getElementById('cursor'),
   costinfo: document.getElementById('costinfo'), labelA: document.getElementById('labelA'),
   labelB: document.getElementById('labelB'), hover: document.getElementById('hover'),
+  joint: document.getElementById('joint'), curve: document.getElementById('curve'),
+  curvebox: document.getElementById('curvebox'),
 };
+
+// ---------- joint-angle curves of A ----------
+
+let curve = null;  // {joint, order, angles_deg: [3][frames]}
+
+async function loadCurve(take, joint) {
+  curve = null;
+  try {
+    curve = embedded ? embedded.angles[take.id][joint]
+                     : await fetchJson(`/api/take/${take.id}/angles?joint=${joint}`);
+  } catch (e) {
+    hook.errors.push(String(e));
+  }
+  hook.curve = curve;
+  drawCurve();
+}
+
+// The three Cardan angles of the selected joint over A's frames, with axes, ticks, a legend and the cursor.
+function drawCurve() {
+  const g = ui.curve.getContext('2d');
+  const W = ui.curve.width, H = ui.curve.height;
+  const left = 40, right = 8, top = 18, bottom = 30;
+  g.clearRect(0, 0, W, H);
+  if (!curve) return;
+  const n = curve.angles_deg[0].length;
+  let lo = Infinity, hi = -Infinity;
+  for (const series of curve.angles_deg) for (const v of series) if (v !== null) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
+  if (!(hi > lo)) { lo -= 1; hi += 1; }
+  const step = niceStep((hi - lo) / 4);
+  lo = Math.floor(lo / step) * step;
+  hi = Math.ceil(hi / step) * step;
+  const x = (f) => left + (W - left - right) * (n > 1 ? f / (n - 1) : 0);
+  const y = (v) => top + (H - top - bottom) * (1 - (v - lo) / (hi - lo));
+  g.strokeStyle = '#000';
+  g.fillStyle = '#000';
+  g.font = '10px sans-serif';
+  g.strokeRect(left, top, W - left - right, H - top - bottom);
+  g.textAlign = 'right';
+  for (let v = lo; v <= hi + 1e-9; v += step) {
+    g.fillText(String(Math.round(v * 100) / 100), left - 3, y(v) + 3);
+  }
+  g.textAlign = 'center';
+  const fstep = niceStep((n - 1) / 4 || 1);
+  for (let f = 0; f < n; f += fstep) g.fillText(String(f), x(f), H - bottom + 12);
+  g.fillText('frame of A', left + (W - left - right) / 2, H - 4);
+  g.fillText(`${curve.joint}: Cardan angles (${curve.order}), deg`, W / 2, 12);
+  const colours = ['#d22', '#22c', '#2a2'];
+  curve.angles_deg.forEach((series, k) => {
+    g.strokeStyle = colours[k];
+    g.beginPath();
+    let pen = false;
+    series.forEach((v, f) => {
+      if (v === null) { pen = false; return; }
+      if (pen) g.lineTo(x(f), y(v)); else g.moveTo(x(f), y(v));
+      pen = true;
+    });
+    g.stroke();
+    g.fillStyle = colours[k];
+    g.textAlign = 'left';
+    g.fillText(`angle ${k + 1} (${curve.order[k]})`, left + 4 + 70 * k, top + 11);
+  });
+  g.strokeStyle = '#0aa';
+  g.beginPath();
+  g.moveTo(x(frameA), top);
+  g.lineTo(x(frameA), H - bottom);
+  g.stroke();
+}
+
+function niceStep(raw) {
+  const p = Math.pow(10, Math.floor(Math.log10(raw)));
+  for (const m of [1, 2, 5, 10]) if (m * p >= raw) return m * p;
+  return 10 * p;
+}
 
 // B's frame for each frame of A by the rule in the header.
 function pathLookup(cells, numFramesA) {
@@ -323,6 +399,7 @@ function updateStatus() {
   if (viewB) text += `   B ${hook.frameB}`;
   ui.status.textContent = text;
   ui.scrub.value = String(frameA);
+  if (curve) drawCurve();
   if (comparison && ui.cost.naturalWidth) {
     const vp = index.cost_plot_viewport;
     const na = viewA.take.num_frames, nb = viewB.take.num_frames;
@@ -377,7 +454,22 @@ async function choose(value) {
   ui.labelA.textContent = `A: ${takeA.name}`;
   ui.labelB.textContent = takeB ? `B: ${takeB.name}` : '';
   ui.labelB.style.display = takeB ? '' : 'none';
-  ui.side.style.display = comparison && comparison.cost_png ? 'flex' : 'none';
+  ui.side.style.display = (comparison && comparison.cost_png) || takeA.skeleton ? 'flex' : 'none';
+  document.getElementById('costbox').style.display = comparison && comparison.cost_png ? '' : 'none';
+  ui.curvebox.style.display = takeA.skeleton ? '' : 'none';
+  curve = null;
+  if (takeA.skeleton) {
+    ui.joint.innerHTML = '';
+    takeA.skeleton.joints.forEach((j, i) => {
+      const o = document.createElement('option');
+      o.value = String(i);
+      o.textContent = j;
+      ui.joint.appendChild(o);
+    });
+    const knee = takeA.skeleton.joints.findIndex((j) => /knee/i.test(j));
+    ui.joint.value = String(knee >= 0 ? knee : Math.min(1, takeA.skeleton.joints.length - 1));
+    loadCurve(takeA, Number(ui.joint.value));
+  }
   if (comparison && comparison.cost_png) {
     ui.cost.src = comparison.cost_png;
     ui.costinfo.textContent = `${comparison.name}: path of ${comparison.path.length} cells`;
@@ -461,10 +553,11 @@ function bindControls() {
   ui.scrub.addEventListener('input', () => seek(Number(ui.scrub.value)));
   ui.pick.addEventListener('change', () => choose(ui.pick.value));
   ui.colour.addEventListener('change', () => draw());
+  ui.joint.addEventListener('change', () => loadCurve(viewA.take, Number(ui.joint.value)));
   controls.addEventListener('change', () => render());
   window.addEventListener('resize', () => { layout(); render(); });
   window.addEventListener('keydown', (e) => {
-    if (e.target instanceof HTMLSelectElement) return;
+    if (e.target instanceof HTMLSelectElement) return;  // Arrows pick an option there.
     if (e.code === 'Space') {
       setPlaying(!playing);
       e.preventDefault();
