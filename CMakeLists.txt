@@ -257,3 +257,6 @@ set_tests_properties(cli.ExportCalibWritesTomlAndOpenCvYaml PROPERTIES SKIP_RETU
 add_test(NAME cli.ViewerPlaysTheDemoInHeadlessChromium COMMAND ${CMAKE_SOURCE_DIR}/tools/viewer_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/viewer)
 set_tests_properties(cli.ViewerPlaysTheDemoInHeadlessChromium PROPERTIES SKIP_RETURN_CODE 77 LABELS integration)
+add_test(NAME cli.ViewerShowsRealFilesInHeadlessChromium COMMAND ${CMAKE_SOURCE_DIR}/tools/viewer_real_data_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/viewer-real-data)
+set_tests_properties(cli.ViewerShowsRealFilesInHeadlessChromium PROPERTIES SKIP_RETURN_CODE 77 LABELS integration)

@@ -1,4 +1,5 @@
-// mocap view PATH... [--path path.csv] [--rig rig.json] [--model model.json] [--port N] [--export FILE.html]:
+// mocap view PATH... [--path path.csv] [--rig rig.json] [--model model.json] [--up z] [--bvh-unit U]
+// [--rate-hz HZ] [--port N] [--export FILE.html [--export-max-mib N]]:
 // the browser viewer (viewer/, bundled at build time into viewer_bundle.cc) served on 127.0.0.1 with the
 // takes it was given, or written as one self-contained page.
 //
@@ -71,6 +72,8 @@ struct ViewArgs {
   std::string path_csv, rig, model, export_html;
   double rate_hz = 120;
   std::string bvh_unit = "cmu";
+  std::string up =
+      "y";  // Of marker files; "z": rotated into the project's Y-up world, as mocap convert --up z.
   // Above this an exported page is refused: browsers open larger files slowly or not at all, and a page to
   // share should stay small.
   double export_max_mib = 64;
@@ -119,6 +122,13 @@ void RequireExists(const fs::path& path) {
 
 void AddMarkers(ViewTake& take, const fs::path& path, const ViewArgs& args) {
   take.markers = ReadMarkerFile(path.string(), args.rate_hz);
+  if (args.up == "z") {
+    const Eigen::Quaterniond y_up_from_z_up(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()));
+    for (int f = 0; f < take.markers->NumFrames(); ++f)
+      for (int m = 0; m < take.markers->NumMarkers(); ++m)
+        if (auto& sample = take.markers->At(f, m))
+          sample->position_in_world = y_up_from_z_up * sample->position_in_world;
+  }
   take.frame_rate_hz = take.markers->FrameRateHz();
   take.num_frames = std::max(take.num_frames, take.markers->NumFrames());
   take.source = take.source.empty() ? path.string() : take.source + ", " + path.string();
@@ -653,6 +663,9 @@ Command ViewCommand() {
                            "Length unit of .bvh files: cmu (0.056444 m), m, cm, mm")
                 ->capture_default_str()
                 ->check(CLI::IsMember({"cmu", "m", "cm", "mm"}));
+            app.add_option("--up", args->up, "Up axis of the marker files (z: rotated to Y up)")
+                ->capture_default_str()
+                ->check(CLI::IsMember({"y", "z"}));
             app.add_option("--port", args->port, "Port on 127.0.0.1 (0: any free port)")
                 ->capture_default_str()
                 ->check(CLI::Range(0, 65535));

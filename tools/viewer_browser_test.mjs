@@ -4,6 +4,10 @@
 // symlinks out of the root refused, 127.0.0.1 only) run first. Screenshots go to DIR
 // (<served|exported>_both.png, _a.png, _b.png, _skeleton.png). Prints "ok: ..." lines and exits 1 on the first
 // failure.
+//
+// viewer_browser_test.mjs --real PAGE_FILE MARKERS_CSV BVH DIR: the page `mocap view FILE.c3d FILE.bvh --export`
+// wrote, opened from disk: A's spheres equal the markers MARKERS_CSV (the C3D converted) has in the shown
+// frames, B has the BVH's joints (ROOT, JOINT and End Site entries), drawn where they project.
 import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
@@ -13,8 +17,10 @@ import {createRequire} from 'node:module';
 const require = createRequire(path.join(path.dirname(new URL(import.meta.url).pathname), '..', 'viewer', 'package.json'));
 const puppeteer = require('puppeteer-core');
 
-const [serverUrl, pageFile, out, dir] = process.argv.slice(2);
-let name = 'served';
+const real = process.argv[2] === '--real';
+const [serverUrl, pageFile, out, dir] = real ? [null, ...process.argv.slice(3, 5), process.argv[6]] : process.argv.slice(2);
+const bvhFile = real ? process.argv[5] : null;
+let name = real ? 'real' : 'served';
 
 // A pixel counts as the skeleton's when each channel is within this of its (unlit) colour: antialiasing at an
 // edge mixes it with the background, but the projected centre of a 22 mm joint sphere is several pixels inside.
@@ -22,6 +28,8 @@ const kSkeletonColourTolerance = 40;
 // The page's angles are printed with 5 significant digits (apps/view_command.cc): 0.005 deg at most off
 // for angles under 100 deg, 0.01 up to 180.
 const kAngleToleranceDeg = 0.01;
+// Rig cameras whose view is checked (each costs a screenshot and its decoding, about 0.4 s).
+const kRigViews = 3;
 // A pixel counts as background when each channel is within this of the background colour.
 const kBackgroundTolerance = 6;
 
@@ -144,7 +152,7 @@ async function serverChecks() {
 // ---------- the page ----------
 
 async function main() {
-  await serverChecks();
+  if (!real) await serverChecks();
   const profile = fs.mkdtempSync(path.join(dir, 'profile-'));
   const browser = await puppeteer.launch({
     executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
@@ -156,6 +164,7 @@ async function main() {
     defaultViewport: {width: 1400, height: 700, deviceScaleFactor: 1},
   });
   try {
+    if (real) return await checkRealPage(browser, `file://${path.resolve(pageFile)}`);
     await checkPage(browser, serverUrl);
     name = 'exported';
     await checkPage(browser, `file://${path.resolve(pageFile)}`);
@@ -165,16 +174,68 @@ async function main() {
   }
 }
 
+async function openPage(browser, url, errors) {
+  const page = await browser.newPage();
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('requestfailed', (r) => errors.push(`request failed: ${r.url()}`));
+  await page.goto(url, {waitUntil: 'load', timeout: 20000});
+  await page.waitForFunction(() => window.mocapViewer && window.mocapViewer.ready, {timeout: 20000})
+      .catch(() => fail(`the viewer never became ready; errors: ${errors.join('; ')}`));
+  return page;
+}
+
+// Every joint in view is drawn in the skeleton's colour at (or next to) its projected pixel, with markers
+// and frusta hidden; returns how many were checked.
+async function checkSkeletonPixels(page, file, which) {
+  await page.evaluate(() => { window.mocapViewer.setMarkersVisible(false); window.mocapViewer.setCamerasVisible(false); });
+  const s = await page.evaluate(() => ({...window.mocapViewer, index: null}));
+  await page.screenshot({path: file});
+  const png = decodePng(fs.readFileSync(file));
+  let checked = 0;
+  for (const [label, joints] of [['A', s.jointsPxA], ['B', s.jointsPxB]]) {
+    if (!which.includes(label)) continue;
+    joints.forEach((p, j) => {
+      if (!p) return;
+      let hit = false;
+      for (let dy = -1; dy <= 1 && !hit; ++dy)
+        for (let dx = -1; dx <= 1 && !hit; ++dx) hit = near(png.at(p[0] + dx, p[1] + dy), s.skeletonColour, kSkeletonColourTolerance);
+      if (!hit) fail(`${label} joint ${j} projects to (${p[0].toFixed(1)}, ${p[1].toFixed(1)}), whose pixel ${png.at(p[0], p[1])} is not the skeleton's ${s.skeletonColour}`);
+      ++checked;
+    });
+  }
+  await page.evaluate(() => { window.mocapViewer.setMarkersVisible(true); window.mocapViewer.setCamerasVisible(true); });
+  return checked;
+}
+
+async function checkRealPage(browser, url) {
+  const errors = [];
+  const page = await openPage(browser, url, errors);
+  const index = await page.evaluate(() => window.mocapViewer.index);
+  const [takeA, takeB] = index.takes;
+  const markers = markersPerFrame(out);  // MARKERS_CSV in this mode.
+  for (const k of [0, Math.floor(takeA.num_frames / 2), takeA.num_frames - 1]) {
+    await page.evaluate((f) => window.mocapViewer.seek(f), k);
+    const v = await page.evaluate(() => window.mocapViewer.markersVisibleA);
+    if (v !== (markers.get(k) || 0)) fail(`${takeA.name} frame ${k}: ${v} spheres, the file has ${markers.get(k) || 0} markers`);
+    console.log(`ok (real): ${takeA.name} frame ${k}: ${v} spheres as the file`);
+  }
+  const bvhJoints = (fs.readFileSync(bvhFile, 'utf8').match(/^\s*(ROOT|JOINT|End Site)\b/gm) || []).length;
+  const pxB = await page.evaluate(() => window.mocapViewer.jointsPxB);
+  if (!takeB.skeleton || takeB.skeleton.joints.length !== bvhJoints || pxB.length !== bvhJoints)
+    fail(`${takeB.name}: ${pxB.length} joints drawn, the BVH has ${bvhJoints}`);
+  await page.screenshot({path: path.join(dir, 'real_both.png')});
+  const checked = await checkSkeletonPixels(page, path.join(dir, 'real_skeleton.png'), ['B']);
+  if (checked < bvhJoints / 2) fail(`only ${checked} of ${bvhJoints} joints of ${takeB.name} in view`);
+  console.log(`ok (real): ${takeB.name}: ${bvhJoints} joints, ${checked} in view drawn where they project`);
+  if (errors.length) fail(`console errors: ${errors.join('; ')}`);
+  console.log('ok: no console errors (real)');
+}
+
 async function checkPage(browser, url) {
   const errors = [];
   {
-    const page = await browser.newPage();
-    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-    page.on('pageerror', (e) => errors.push(String(e)));
-    page.on('requestfailed', (r) => errors.push(`request failed: ${r.url()}`));
-    await page.goto(url, {waitUntil: 'load', timeout: 20000});
-    await page.waitForFunction(() => window.mocapViewer && window.mocapViewer.ready, {timeout: 20000})
-        .catch(() => fail(`the viewer never became ready; errors: ${errors.join('; ')}`));
+    const page = await openPage(browser, url, errors);
     const index = await page.evaluate(() => window.mocapViewer.index);
     const comparison = index.comparisons[0];
     if (!comparison) fail('the page shows no comparison');
@@ -225,22 +286,10 @@ async function checkPage(browser, url) {
 
     // The skeleton where its joints project: markers and frusta hidden, every joint in view is drawn in the
     // skeleton's colour at (or next to) its projected pixel, and the top-right corner of each view is background.
-    await page.evaluate(() => { window.mocapViewer.setMarkersVisible(false); window.mocapViewer.setCamerasVisible(false); });
-    const s = await page.evaluate(() => ({...window.mocapViewer}));
     const file = path.join(dir, `${name}_skeleton.png`);
-    await page.screenshot({path: file});
+    const checked = await checkSkeletonPixels(page, file, ['A', 'B']);
     const png = decodePng(fs.readFileSync(file));
-    let checked = 0;
-    for (const [label, joints] of [['A', s.jointsPxA], ['B', s.jointsPxB]]) {
-      joints.forEach((p, j) => {
-        if (!p) return;
-        let hit = false;
-        for (let dy = -1; dy <= 1 && !hit; ++dy)
-          for (let dx = -1; dx <= 1 && !hit; ++dx) hit = near(png.at(p[0] + dx, p[1] + dy), s.skeletonColour, kSkeletonColourTolerance);
-        if (!hit) fail(`${label} joint ${j} projects to (${p[0].toFixed(1)}, ${p[1].toFixed(1)}), whose pixel ${png.at(p[0], p[1])} is not the skeleton's ${s.skeletonColour}`);
-        ++checked;
-      });
-    }
+    const s = await page.evaluate(() => ({backgroundColour: window.mocapViewer.backgroundColour}));
     if (checked < 10) fail(`only ${checked} joints in view`);
     for (const x of [box.x + half.width - 4, box.x + box.width - 4]) {
       const corner = png.at(x, box.y + 4);
@@ -248,6 +297,18 @@ async function checkPage(browser, url) {
         fail(`the top-right corner of a view is ${corner}, not the background ${s.backgroundColour}`);
     }
     console.log(`ok (${name}): ${checked} joints drawn where they project; view corners are background`);
+    // The view from the first kRigViews rig cameras (on the served page: the code is the same in both): the
+    // joints are drawn where they project there too.
+    let cameras = 0;
+    const rigViews = name === 'served' ? index.cameras.slice(0, kRigViews) : [];
+    for (const c of rigViews) {
+      await page.evaluate((n) => window.mocapViewer.viewFrom(n), c.name);
+      const inView = await checkSkeletonPixels(page, path.join(dir, `${name}_from_${c.name}.png`), ['A', 'B']);
+      if (inView >= checked / 2) ++cameras;
+    }
+    await page.evaluate(() => window.mocapViewer.viewFrom(''));
+    if (rigViews.length && cameras === 0) fail('no rig camera view shows the skeleton');
+    if (rigViews.length) console.log(`ok (${name}): from ${cameras} of ${rigViews.length} rig cameras the joints are drawn where they project`);
     if (errors.length) fail(`console errors: ${errors.join('; ')}`);
     console.log(`ok: no console errors (${name})`);
     await page.close();

@@ -25,6 +25,7 @@
 //   setMarkersVisible(bool), setCamerasVisible(bool)   hide markers / camera frusta (for pixel checks)
 //   indexLoadedMs, firstFrameMs    when the index was loaded and the first frames drawn (ms since navigation)
 //   curve                      the joint-angle curve drawn: {joint, order, angles_deg: [3][A's frames]}
+//   viewFrom(name)             the view from the rig camera of that name ('' or null: the orbit camera)
 //   play(bool)                 starts or stops playback
 //   drawsPerSecond             while playing: frames drawn in the last second, by the page's own timer
 //                              (requestAnimationFrame time stamps); waitingForData counts the animation
@@ -271,8 +272,37 @@ const ui = {
   costinfo: document.getElementById('costinfo'), labelA: document.getElementById('labelA'),
   labelB: document.getElementById('labelB'), hover: document.getElementById('hover'),
   joint: document.getElementById('joint'), curve: document.getElementById('curve'),
-  curvebox: document.getElementById('curvebox'),
+  curvebox: document.getElementById('curvebox'), viewfrom: document.getElementById('viewfrom'),
 };
+
+// ---------- the view from a rig camera ----------
+
+let orbitPose = null;  // The orbit camera's pose while a rig camera's view is shown.
+
+// Puts the 3-D camera at rig camera c (null: back to the orbit). The rig camera frame has x right, y down,
+// z forward; three.js cameras look down -z with y up, so their rotation is world_from_cam * diag(1, -1, -1).
+// The vertical field of view is the rig camera's (2 atan(h / 2 fy)); its principal point and distortion
+// are not modelled.
+function viewFrom(c) {
+  if (c && !orbitPose) orbitPose = {position: camera.position.clone(), quaternion: camera.quaternion.clone(), fov: camera.fov};
+  if (c) {
+    const R = c.world_from_cam_R;
+    const m = new THREE.Matrix4().set(R[0][0], -R[0][1], -R[0][2], 0, R[1][0], -R[1][1], -R[1][2], 0,
+                                      R[2][0], -R[2][1], -R[2][2], 0, 0, 0, 0, 1);
+    camera.position.set(...c.centre_m);
+    camera.quaternion.setFromRotationMatrix(m);
+    camera.fov = 2 * Math.atan(c.image_size_px[1] / 2 / c.fy_px) * 180 / Math.PI;
+    controls.enabled = false;
+  } else if (orbitPose) {
+    camera.position.copy(orbitPose.position);
+    camera.quaternion.copy(orbitPose.quaternion);
+    camera.fov = orbitPose.fov;
+    orbitPose = null;
+    controls.enabled = true;
+  }
+  camera.updateProjectionMatrix();
+  render();
+}
 
 // ---------- joint-angle curves of A ----------
 
@@ -508,6 +538,13 @@ function fillPicker() {
   for (let i = 0; i + 1 < index.takes.length; ++i)
     add(`p:${i}`, `${index.takes[i].name} | ${index.takes[i + 1].name} (same time)`);
   if (!index.comparisons.length && index.takes.length >= 2) ui.pick.value = 'p:0';
+  for (const c of index.cameras) {
+    const o = document.createElement('option');
+    o.value = c.name;
+    o.textContent = `from ${c.name}`;
+    ui.viewfrom.appendChild(o);
+  }
+  ui.viewfrom.style.display = index.cameras.length ? '' : 'none';
 }
 
 let lastTick = null;
@@ -539,7 +576,7 @@ function tick(now) {
     while (drawTimes.length && drawTimes[0] <= now - 1000) drawTimes.shift();
     hook.drawsPerSecond = drawTimes.length;
   }
-  controls.update();
+  if (controls.enabled) controls.update();
 }
 
 function setPlaying(on) {
@@ -553,6 +590,7 @@ function bindControls() {
   ui.scrub.addEventListener('input', () => seek(Number(ui.scrub.value)));
   ui.pick.addEventListener('change', () => choose(ui.pick.value));
   ui.colour.addEventListener('change', () => draw());
+  ui.viewfrom.addEventListener('change', () => viewFrom(index.cameras.find((c) => c.name === ui.viewfrom.value) || null));
   ui.joint.addEventListener('change', () => loadCurve(viewA.take, Number(ui.joint.value)));
   controls.addEventListener('change', () => render());
   window.addEventListener('resize', () => { layout(); render(); });
@@ -591,6 +629,10 @@ function bindControls() {
 
 hook.seek = (k) => seek(k);
 hook.play = (on) => setPlaying(on);
+hook.viewFrom = (name) => {
+  ui.viewfrom.value = name || '';
+  viewFrom(index.cameras.find((c) => c.name === name) || null);
+};
 hook.setMarkersVisible = (on) => {
   for (const v of [viewA, viewB]) if (v) v.markerGroup.visible = on;
   render();
