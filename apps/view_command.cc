@@ -101,6 +101,7 @@ struct ViewComparison {
   int a = 0, b = 1;
   std::vector<std::pair<int, int>> path;
   fs::path cost_png;  // Empty when there is none.
+  fs::path path_csv;
 };
 
 struct ViewData {
@@ -261,7 +262,7 @@ void AddPipelineFolder(ViewData& data, const fs::path& folder, const ViewArgs& a
     for (std::size_t end = name.size(); end > sep + 2 && !b; --end)
       if (end == name.size() || name[end] == '_') b = TakeIndex(data, name.substr(sep + 2, end - sep - 2));
     if (!a || !b) continue;
-    ViewComparison comparison{name, *a, *b, ReadPathCsv(c / "path.csv"), {}};
+    ViewComparison comparison{name, *a, *b, ReadPathCsv(c / "path.csv"), {}, c / "path.csv"};
     if (fs::is_regular_file(c / "cost.png")) comparison.cost_png = c / "cost.png";
     data.comparisons.push_back(std::move(comparison));
   }
@@ -281,7 +282,12 @@ ViewData LoadViewData(const ViewArgs& args) {
         continue;
       }
       ViewTake take;
-      take.name = fs::weakly_canonical(path).filename().string();
+      // A stage folder of a pipeline take (DIR/takes/<take>/ik) is named by its take.
+      const fs::path folder = fs::weakly_canonical(path);
+      const std::string stage = folder.filename().string();
+      take.name = (stage == "ik" || stage == "reconstruct") && folder.has_parent_path()
+                      ? folder.parent_path().filename().string()
+                      : stage;
       if (!AddStageFolder(take, path, args))
         throw Error(p, "", "holds no marker file (markers.c3d, .trc, .csv), no motion.bvh and no takes/");
       data.takes.push_back(std::move(take));
@@ -304,8 +310,12 @@ ViewData LoadViewData(const ViewArgs& args) {
     RequireExists(args.path_csv);
     if (data.takes.size() < 2)
       throw UsageError("--path needs two takes, A and B, got " + std::to_string(data.takes.size()));
-    ViewComparison comparison{
-        fs::path(args.path_csv).parent_path().filename().string(), 0, 1, ReadPathCsv(args.path_csv), {}};
+    ViewComparison comparison{fs::path(args.path_csv).parent_path().filename().string(),
+                              0,
+                              1,
+                              ReadPathCsv(args.path_csv),
+                              {},
+                              args.path_csv};
     const fs::path cost = fs::path(args.path_csv).parent_path() / "cost.png";
     if (fs::is_regular_file(cost)) comparison.cost_png = cost;
     data.comparisons.insert(data.comparisons.begin(), std::move(comparison));
@@ -314,7 +324,7 @@ ViewData LoadViewData(const ViewArgs& args) {
     const int na = data.takes[c.a].num_frames, nb = data.takes[c.b].num_frames;
     for (const auto& [a, b] : c.path)
       if (a < 0 || a >= na || b < 0 || b >= nb)
-        throw Error(c.name, "path.csv",
+        throw Error(c.path_csv.string(), "",
                     "cell (" + std::to_string(a) + ", " + std::to_string(b) +
                         ") is outside the takes' frames (" + std::to_string(na) + ", " + std::to_string(nb) +
                         ")");

@@ -36,6 +36,18 @@ rate=$(grep -o '"frame_rate_hz": *[0-9.]*' "$dir/session/takes/walk_a/take.json"
 "$mocap" view "$dir/no_such.c3d" >"$dir/missing.log" 2>&1
 code=$?
 [[ $code == 1 ]] && grep -q "no_such.c3d" "$dir/missing.log" || fail "a missing file: exit $code, $(cat "$dir/missing.log")"
+# Two stage folders and a path given on the command line: the comparison is the path's, the takes are
+# named by their take folders; a path with cells outside the takes' frames is exit 1 naming it.
+compare=$dir/out/compare/walk_a__walk_b_quat
+out=$("$mocap" view "$dir/out/takes/walk_a/ik" "$dir/out/takes/walk_b/ik" --bvh-unit cm --path "$compare/path.csv" \
+  --export "$dir/path.html" 2>&1) || fail "view with --path: $out"
+grep -q '"comparisons":\[{"a":0,"b":1,"cost_png":"data:image/png;base64,' "$dir/path.html" &&
+  grep -q '"name":"walk_a"' "$dir/path.html" && grep -q '"name":"walk_b"' "$dir/path.html" ||
+  fail "the page of --path has not the comparison of walk_a and walk_b with its cost.png"
+printf 'a_frame,b_frame\n0,0\n100000,0\n' >"$dir/bad_path.csv"
+"$mocap" view "$dir/out/takes/walk_a/ik" "$dir/out/takes/walk_b/ik" --path "$dir/bad_path.csv" >"$dir/badpath.log" 2>&1
+code=$?
+[[ $code == 1 ]] && grep -q "bad_path.csv: cell (100000, 0) is outside the takes' frames" "$dir/badpath.log" || fail "a bad path: exit $code, $(cat "$dir/badpath.log")"
 "$mocap" view "$dir/out" --port 70000 >"$dir/badport.log" 2>&1
 code=$?
 [[ $code == 2 ]] || fail "--port 70000: exit $code, expected 2"
