@@ -123,7 +123,8 @@ void WriteCostMatrixPng(const std::filesystem::path& path, const CostMatrix& cos
 
 std::string TakeName(const std::filesystem::path& motion_path) {
   const std::string stem = motion_path.stem().string();
-  if ((stem == "motion" || stem == "warped") && motion_path.has_parent_path()) {
+  const bool stage_file = stem == "motion" || stem == "warped" || stem == "angles" || stem == "markers";
+  if (stage_file && motion_path.has_parent_path()) {
     const std::filesystem::path take = motion_path.parent_path().parent_path();
     if (!take.filename().empty()) return take.filename().string();
   }

@@ -61,7 +61,8 @@ void WriteCostMatrixPng(const std::filesystem::path& path, const CostMatrix& cos
                         const CostFigureLabels& labels, const CostFigureSize& size = {});
 
 // The name of the take a motion file holds, for titles: its stem, or, for the fixed file names mocap writes
-// into a stage folder (DIR/takes/<take>/ik/motion.bvh, .../warped.bvh), the take folder's name.
+// into a stage folder (DIR/takes/<take>/ik/motion.bvh, .../ik/angles.csv, .../reconstruct/markers.c3d,
+// .../warped.bvh), the take folder's name.
 std::string TakeName(const std::filesystem::path& motion_path);
 
 // "d^q (no unit)", "d^q geodesic (rotation angle / pi, no unit)", "d^p (m^2)", "d^p rms (m)", ...

@@ -308,21 +308,23 @@ int RunPipeline(const PipelineOptions& o) {
                       {{calibrate_subject, reconstruct[take]}, {}});
     if (take != o.rom_take) motions.push_back(take);
   }
-  // 5. Comparisons and self-similarity.
-  auto bvh_of = [&](const std::string& take) {
-    return (out / "takes" / take / "ik" / "motion.bvh").string();
+  // 5. Comparisons and self-similarity, on the joint angles in metres and radians (angles.csv + root.csv on the
+  // subject model; motion.bvh is written in centimetres for other tools).
+  auto angles_of = [&](const std::string& take) {
+    return (out / "takes" / take / "ik" / "angles.csv").string();
   };
   for (std::size_t a = 0; a < motions.size(); ++a) {
     for (std::size_t b = a + 1; b < motions.size(); ++b) {
       for (const std::string cost : {"quat", "points"}) {
         p.Plan("compare " + cost, motions[a] + "__" + motions[b],
-               {"compare", bvh_of(motions[a]), bvh_of(motions[b]), "--cost", cost, "--out",
-                (out / "compare" / (motions[a] + "__" + motions[b] + "_" + cost)).string()},
+               {"compare", angles_of(motions[a]), angles_of(motions[b]), "--model", subject, "--cost", cost,
+                "--out", (out / "compare" / (motions[a] + "__" + motions[b] + "_" + cost)).string()},
                {{ik[motions[a]], ik[motions[b]]}, {}});
       }
     }
     p.Plan("selfsim", motions[a],
-           {"selfsim", bvh_of(motions[a]), "--out", (out / "takes" / motions[a] / "selfsim").string()},
+           {"selfsim", angles_of(motions[a]), "--model", subject, "--out",
+            (out / "takes" / motions[a] / "selfsim").string()},
            {{ik[motions[a]]}, {}});
   }
   p.RunPlanned();

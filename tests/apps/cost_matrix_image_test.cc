@@ -104,6 +104,8 @@ TEST(CostMatrixImage, ThePathIsDrawnWhereItsCellsAre) {
 
 TEST(CostMatrixImage, TakeNamesComeFromStemsOrTheTakeFolder) {
   EXPECT_EQ(TakeName("OUT/takes/walk_slow/ik/motion.bvh"), "walk_slow");
+  EXPECT_EQ(TakeName("OUT/takes/walk_fast/ik/angles.csv"), "walk_fast");
+  EXPECT_EQ(TakeName("OUT/takes/walk_fast/reconstruct/markers.c3d"), "walk_fast");
   EXPECT_EQ(TakeName("/data/02_01.amc"), "02_01");
   EXPECT_EQ(TakeName("walk.bvh"), "walk");
 }
