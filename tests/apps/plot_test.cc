@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -206,8 +207,10 @@ TEST(Plot, CheckRejectsBadImages) {
   image.colour_map = HeatColourMap();
   figure.panels.front().images.push_back(image);
   EXPECT_THROW(figure.Check(), std::invalid_argument);
-  figure.panels.front().images.front().values = {0, 1, 2, std::nan("")};
+  figure.panels.front().images.front().values = {0, 1, 2, std::numeric_limits<double>::infinity()};
   EXPECT_THROW(figure.Check(), std::invalid_argument);
+  figure.panels.front().images.front().values = {0, 1, 2, std::nan("")};  // A cell with no value.
+  EXPECT_NO_THROW(figure.Check());
   figure.panels.front().images.front().values = {0, 1, 2, 3};
   EXPECT_NO_THROW(figure.Check());
   figure.panels.front().images.front().value_max = 0;

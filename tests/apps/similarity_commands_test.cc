@@ -130,9 +130,10 @@ TEST(SimilarityCommands, CompareInLinearMemoryFindsTheFullMatrixPath) {
   const std::string ab = "compare " + Quote(a) + " " + Quote(b) + " --cost points";
   ASSERT_EQ(RunMocap(ab + " --strategy full --out " + Quote(full), &output), 0) << output;
   ASSERT_EQ(RunMocap(ab + " --out " + Quote(linear), &output), 0) << output;
-  // 3000 x 3000 cells: 72 MB as a matrix. The linear path needs about 9 MB (two 128-row chunks of costs, the
-  // features), so a 10 MiB budget leaves too little for the 2.25 MB of directions of one pass: it divides.
-  ASSERT_EQ(RunMocap(ab + " --max-memory 10M --out " + Quote(budget), &output), 0) << output;
+  // 3000 x 3000 cells: 72 MB as a matrix. The linear path needs about 11.1 MiB (three 128-row chunks of
+  // costs, the features), so a 12 MiB budget leaves too little for the 2.2 MiB of directions of one pass: it
+  // divides.
+  ASSERT_EQ(RunMocap(ab + " --max-memory 12M --out " + Quote(budget), &output), 0) << output;
   const nlohmann::json rf = nlohmann::json::parse(ReadFile(full / "report.json"));
   const nlohmann::json rl = nlohmann::json::parse(ReadFile(linear / "report.json"));
   const nlohmann::json rb = nlohmann::json::parse(ReadFile(budget / "report.json"));
@@ -146,8 +147,11 @@ TEST(SimilarityCommands, CompareInLinearMemoryFindsTheFullMatrixPath) {
   EXPECT_EQ(ReadPath(budget / "path.csv"), ReadPath(full / "path.csv"));
   EXPECT_NEAR(rl["total_cost"].get<double>(), rf["total_cost"].get<double>(),
               1e-9 * rf["total_cost"].get<double>());
-  EXPECT_EQ(rl["cost_min"], rf["cost_min"]);
-  EXPECT_EQ(rl["cost_max"], rf["cost_max"]);
+  // d^p's window sums start at each block's first row: blocks of another height round differently.
+  constexpr double kBlockRounding = 1e-12;
+  EXPECT_NEAR(rl["cost_min"].get<double>(), rf["cost_min"].get<double>(), kBlockRounding);
+  EXPECT_NEAR(rl["cost_max"].get<double>(), rf["cost_max"].get<double>(),
+              kBlockRounding * rf["cost_max"].get<double>());
   for (const char* stage : {"read", "cost_matrix", "dtw", "figure", "write", "total"})
     EXPECT_TRUE(rb["timings_s"].contains(stage)) << stage;
 }
