@@ -10,7 +10,6 @@
 //              --check-exact the exact path too, and the deviation between them.
 // The figure is pooled from the costs as they are computed (similarity/cost_pooling.h), so no strategy needs
 // the matrix for it. report.json names the strategy, why, and the time of each stage.
-#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -25,6 +24,7 @@
 #include "core/io/csv.h"
 #include "core/io/file_util.h"
 #include "core/io/json_util.h"
+#include "core/stopwatch.h"
 #include "similarity/cost_pooling.h"
 #include "similarity/dtw_linear_memory.h"
 #include "similarity/multiscale_dtw.h"
@@ -38,9 +38,10 @@ namespace {
 
 struct CompareArgs {
   std::string a, b, skeleton_a, skeleton_b, joint_map, out, step_weights = "1,1,1";
-  std::string model, max_memory, strategy = "auto", image_size = "1000x900", pooling = "mean";
+  std::string model, strategy = "auto";
   double rate_hz = 0;
   CostCommandOptions cost;
+  MatrixOutputOptions output;
   double band = -1;
   double itakura = 0;
   bool subsequence = false;
@@ -48,10 +49,6 @@ struct CompareArgs {
   bool warp = false;
   bool multiscale = false, check_exact = false;
 };
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 DtwStepWeights ParseStepWeights(const std::string& text) {
   std::vector<double> values;
@@ -126,16 +123,16 @@ ExactRun RunExact(bool full, const PoseFeatures& a, const PoseFeatures& b, const
                   const DtwOptions& dtw_options, std::int64_t budget, int max_cells, CostPooling pooling) {
   ExactRun run;
   if (full) {
-    const auto t_cost = std::chrono::steady_clock::now();
+    const Stopwatch t_cost;
     run.matrix = ComputeCostMatrix(a, b, cost_options);
-    run.cost_s = SecondsSince(t_cost);
-    const auto t_dtw = std::chrono::steady_clock::now();
+    run.cost_s = t_cost.ElapsedS();
+    const Stopwatch t_dtw;
     run.result = Dtw(run.matrix, dtw_options);
-    run.dtw_s = SecondsSince(t_dtw);
+    run.dtw_s = t_dtw.ElapsedS();
     run.pooled = PoolCostMatrix(run.matrix, max_cells, pooling);
     return run;
   }
-  const auto t = std::chrono::steady_clock::now();
+  const Stopwatch t;
   const std::unique_ptr<LocalCost> cost = MakeLocalCost(a, b, cost_options);
   LinearMemoryDtwOptions options = LinearMemoryDtwOptionsForBudget(a.NumFrames(), b.NumFrames(), budget);
   CostPooler pooler(a.NumFrames(), b.NumFrames(), max_cells, pooling);
@@ -145,17 +142,16 @@ ExactRun RunExact(bool full, const PoseFeatures& a, const PoseFeatures& b, const
   run.base_case_cells = options.base_case_cells;
   run.result = DtwLinearMemory(*cost, dtw_options, options, &run.linear);
   run.pooled = pooler.Result();
-  run.dtw_s = SecondsSince(t);  // Costs and DTW interleave: one time for both.
+  run.dtw_s = t.ElapsedS();  // Costs and DTW interleave: one time for both.
   return run;
 }
 
 int RunCompare(const CompareArgs& args) {
   namespace fs = std::filesystem;
-  const auto t_start = std::chrono::steady_clock::now();
-  const std::int64_t budget =
-      args.max_memory.empty() ? DefaultMemoryBudget() : ParseMemorySize(args.max_memory, "--max-memory");
-  const CostFigureSize figure_size = ParseCostFigureSize(args.image_size, "--image-size");
-  const CostPooling pooling = args.pooling == "min" ? CostPooling::kMin : CostPooling::kMean;
+  const Stopwatch t_start;
+  const std::int64_t budget = args.output.BudgetBytes();
+  const CostFigureSize figure_size = args.output.FigureSize();
+  const CostPooling pooling = args.output.Pooling();
   if (args.check_exact && !args.multiscale) throw UsageError("--check-exact needs --multiscale");
   if (args.multiscale && args.subsequence)
     throw UsageError("--multiscale and --subsequence cannot be combined");
@@ -167,9 +163,7 @@ int RunCompare(const CompareArgs& args) {
                      std::string(CompareInputKindName(ia.kind)) + ", B " + CompareInputKindName(ib.kind) +
                      ")");
   }
-  if (markers && args.cost.cost != "points") {
-    throw UsageError("marker takes have no joint rotations, which d^q compares: use --cost points (d^p)");
-  }
+  CheckCostApplies(ia, args.cost.cost);
   if (markers && args.warp) throw UsageError("--warp needs motions (BVH, ASF/AMC, angles.csv), not markers");
   if (markers && args.joint_map.empty()) KeepSharedMarkers(ia, ib, args.b);
   PoseFeatures& a = ia.features;
@@ -188,7 +182,7 @@ int RunCompare(const CompareArgs& args) {
       throw Error(args.b, "", message.str());
     }
   }
-  const double read_s = SecondsSince(t_start);
+  const double read_s = t_start.ElapsedS();
   const CostOptions cost_options = args.cost.Resolve(a.joint_names);
   const DtwStepWeights step_weights = ParseStepWeights(args.step_weights);
   const DtwOptions dtw_options = MakeDtwOptions(args, step_weights);
@@ -265,16 +259,16 @@ int RunCompare(const CompareArgs& args) {
   double cost_s = 0, dtw_s = 0;
   const int max_cells = figure_size.MaxCells();
   if (args.subsequence) {
-    const auto t_cost = std::chrono::steady_clock::now();
+    const Stopwatch t_cost;
     const CostMatrix cost = ComputeCostMatrix(a, b, cost_options);
-    cost_s = SecondsSince(t_cost);
+    cost_s = t_cost.ElapsedS();
     pooled = PoolCostMatrix(cost, max_cells, pooling);
-    const auto t_dtw = std::chrono::steady_clock::now();
+    const Stopwatch t_dtw;
     SubsequenceDtwOptions options;
     options.step_weights = step_weights;
     options.num_matches = args.matches;
     const SubsequenceDtwResult r = SubsequenceDtw(cost, options);
-    dtw_s = SecondsSince(t_dtw);
+    dtw_s = t_dtw.ElapsedS();
     nlohmann::json matches = nlohmann::json::array();
     for (const SubsequenceMatch& match : r.matches) {
       matches.push_back({{"b_start", match.start},
@@ -296,14 +290,14 @@ int RunCompare(const CompareArgs& args) {
     if (args.multiscale) {
       if (dtw_options.constraint != DtwConstraint::kNone)
         throw UsageError("--multiscale works without --band or --itakura (it has its own corridor)");
-      const auto t_dtw = std::chrono::steady_clock::now();
+      const Stopwatch t_dtw;
       MultiscaleDtwSummary summary;
       r = MultiscaleDtw(a, b, cost_options, step_weights, {}, &summary);
-      dtw_s = SecondsSince(t_dtw);
+      dtw_s = t_dtw.ElapsedS();
       strategy_json["levels"] = summary.levels;
       strategy_json["cells_evaluated"] = summary.cells_evaluated;
       // The figure and, with --check-exact, the exact path (whichever way fits) for the deviation.
-      const auto t_exact = std::chrono::steady_clock::now();
+      const Stopwatch t_exact;
       if (args.check_exact) {
         const ExactRun exact = RunExact(fits_full && args.strategy != "linear", a, b, cost_options,
                                         dtw_options, solver_budget, max_cells, pooling);
@@ -313,24 +307,14 @@ int RunCompare(const CompareArgs& args) {
                                   {"cost_excess_rel", r.total_cost / exact.result.total_cost - 1},
                                   {"mean_abs_frames", d.mean_abs_frames},
                                   {"max_abs_frames", d.max_abs_frames},
-                                  {"seconds", SecondsSince(t_exact)}};
+                                  {"seconds", t_exact.ElapsedS()}};
         std::cout << "multiscale vs exact: cost +" << 100 * (r.total_cost / exact.result.total_cost - 1)
                   << "%, path off by " << d.mean_abs_frames << " frames mean, " << d.max_abs_frames
                   << " max\n";
       } else {
-        CostPooler pooler(m, n, max_cells, pooling);
-        const std::unique_ptr<LocalCost> cost = MakeLocalCost(a, b, cost_options);
-        std::vector<double> block;
-        constexpr int kRows = 64;
-        for (int i0 = 0; i0 < m; i0 += kRows) {
-          const int i1 = std::min(m, i0 + kRows);
-          block.resize(static_cast<std::size_t>(i1 - i0) * n);
-          cost->Block(i0, i1, 0, n, block.data(), n);
-          pooler.Add(i0, i1, 0, n, block.data(), n);
-        }
-        pooled = pooler.Result();
+        pooled = PoolLocalCost(*MakeLocalCost(a, b, cost_options), max_cells, pooling);
       }
-      cost_s = SecondsSince(t_exact);
+      cost_s = t_exact.ElapsedS();
     } else {
       ExactRun exact =
           RunExact(strategy == "full", a, b, cost_options, dtw_options, solver_budget, max_cells, pooling);
@@ -366,7 +350,7 @@ int RunCompare(const CompareArgs& args) {
   report["cost_max"] = pooled.cost_max;
 
   fs::create_directories(args.out);
-  const auto t_figure = std::chrono::steady_clock::now();
+  const Stopwatch t_figure;
   CostFigureLabels labels{TakeName(args.a), TakeName(args.b), CostLabel(cost_options), ""};
   labels.a_rate_hz = a.frame_rate_hz;
   labels.b_rate_hz = b.frame_rate_hz;
@@ -376,8 +360,8 @@ int RunCompare(const CompareArgs& args) {
                       {"factor", pooled.factor},
                       {"width_px", figure_size.width_px},
                       {"height_px", figure_size.height_px}};
-  const double figure_s = SecondsSince(t_figure);
-  const auto t_write = std::chrono::steady_clock::now();
+  const double figure_s = t_figure.ElapsedS();
+  const Stopwatch t_write;
   std::string csv = "a_frame,b_frame\n";
   for (const PathCell& cell : path) csv += std::to_string(cell.a) + "," + std::to_string(cell.b) + "\n";
   WriteFileAtomically(fs::path(args.out) / "path.csv", csv);
@@ -388,9 +372,8 @@ int RunCompare(const CompareArgs& args) {
     WriteBvh((fs::path(args.out) / "warped.bvh").string(), fb.model, warped);
     report["warped_bvh"] = "warped.bvh";
   }
-  report["timings_s"] = {
-      {"read", read_s},     {"cost_matrix", cost_s},          {"dtw", dtw_s},
-      {"figure", figure_s}, {"write", SecondsSince(t_write)}, {"total", SecondsSince(t_start)}};
+  report["timings_s"] = {{"read", read_s},     {"cost_matrix", cost_s},       {"dtw", dtw_s},
+                         {"figure", figure_s}, {"write", t_write.ElapsedS()}, {"total", t_start.ElapsedS()}};
   if (strategy == "linear") report["timings_s"]["note"] = "linear: costs and DTW interleave, both in dtw";
   WriteJsonFile((fs::path(args.out) / "report.json").string(), report);
   return kExitSuccess;
@@ -425,10 +408,6 @@ Command CompareCommand() {
                        "CSV a_joint,b_joint: compare motions with different skeletons on these joint pairs");
         app.add_option("--model", args->model, "Model (mocap-model/1) of angles.csv inputs");
         app.add_option("--rate", args->rate_hz, "Frame rate (Hz) of angles.csv or markers.csv inputs");
-        app.add_option(
-            "--max-memory", args->max_memory,
-            "Memory budget, e.g. 2G (default: half the machine's memory); over it the exact path is "
-            "found in linear memory");
         app.add_option("--strategy", args->strategy,
                        "auto, full (the whole matrix) or linear (exact, on demand)")
             ->check(CLI::IsMember({"auto", "full", "linear"}))
@@ -436,12 +415,7 @@ Command CompareCommand() {
         app.add_flag("--multiscale", args->multiscale, "Approximate multiscale DTW (fast for long takes)");
         app.add_flag("--check-exact", args->check_exact,
                      "With --multiscale: also the exact path, and report the deviation");
-        app.add_option("--image-size", args->image_size, "cost.png size in pixels, WxH")
-            ->capture_default_str();
-        app.add_option("--pooling", args->pooling,
-                       "Large matrices in cost.png: mean or min of each block of cells")
-            ->check(CLI::IsMember({"mean", "min"}))
-            ->capture_default_str();
+        args->output.Add(app, "cost.png");
         app.add_option("--out", args->out, "Output folder")->required();
         return [args]() { return RunCompare(*args); };
       }};

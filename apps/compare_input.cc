@@ -1,11 +1,11 @@
 #include "apps/compare_input.h"
 
-#include <cctype>
 #include <filesystem>
 
 #include "apps/exit_status.h"
 #include "apps/marker_file.h"
 #include "core/error.h"
+#include "core/io/file_util.h"
 #include "core/io/json_util.h"
 #include "core/io/model_json.h"
 #include "core/io/motion_csv.h"
@@ -16,14 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string LowerExtension(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-
 bool IsMarkerFile(const std::string& path) {
-  const std::string ext = LowerExtension(path);
+  const std::string ext = LowerCaseExtension(path);
   if (ext == ".c3d" || ext == ".trc") return true;
   return ext == ".csv" && fs::path(path).filename() != "angles.csv";
 }
@@ -86,6 +80,11 @@ CompareInput ReadCompareInput(const std::string& path, const CompareInputOptions
   input.features = WithInputContext(
       path, "", [&] { return ComputePoseFeatures(input.motion->model, input.motion->motion); });
   return input;
+}
+
+void CheckCostApplies(const CompareInput& input, const std::string& cost) {
+  if (!input.HasRotations() && cost != "points")
+    throw UsageError("marker takes have no joint rotations, which d^q compares: use --cost points (d^p)");
 }
 
 void KeepSharedMarkers(CompareInput& a, CompareInput& b, const std::string& b_path) {

@@ -35,6 +35,10 @@ const char* CompareInputKindName(CompareInput::Kind kind);  // "motion", "joint 
 // UsageError for an extension it does not know.
 CompareInput ReadCompareInput(const std::string& path, const CompareInputOptions& options);
 
+// UsageError unless `cost` (the --cost value) applies to the input: marker takes have no joint rotations, so
+// only "points" (d^p) does.
+void CheckCostApplies(const CompareInput& input, const std::string& cost);
+
 // Two marker inputs restricted to the markers they share, by name, in A's order. Throws mocap::Error naming
 // b_path when they share none.
 void KeepSharedMarkers(CompareInput& a, CompareInput& b, const std::string& b_path);

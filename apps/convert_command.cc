@@ -21,6 +21,7 @@
 #include "core/error.h"
 #include "core/io/bvh.h"
 #include "core/io/c3d.h"
+#include "core/io/file_util.h"
 #include "core/io/markers_csv.h"
 #include "core/io/motion_csv.h"
 #include "core/io/motion_file.h"
@@ -36,12 +37,6 @@ struct ConvertOptions {
   std::string input, output, up = "y", units, skeleton;
   double rate_hz = 0;
 };
-
-std::string Extension(const std::string& path) {
-  std::string e = fs::path(path).extension().string();
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
 
 // Z up -> Y up: a rotation of -90 degrees about x.
 const Eigen::Quaterniond kYUpFromZUp(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()));
@@ -122,7 +117,7 @@ int ConvertMotion(const ConvertOptions& o, const std::string& out_ext) {
 }
 
 int Convert(const ConvertOptions& o) {
-  const std::string in_ext = Extension(o.input), out_ext = Extension(o.output);
+  const std::string in_ext = LowerCaseExtension(o.input), out_ext = LowerCaseExtension(o.output);
   const bool markers_in = in_ext == ".c3d" || in_ext == ".trc" || in_ext == ".csv";
   const bool motion_in = in_ext == ".bvh" || in_ext == ".amc" || in_ext == ".asf";
   MOCAP_CHECK(markers_in || motion_in,

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "apps/exit_status.h"
+#include "apps/memory_budget.h"
 #include "core/error.h"
 #include "similarity/joint_weights.h"
 
@@ -137,6 +138,29 @@ std::string CostLabel(const CostOptions& options) {
                                         : "d^q = 1 - |<q, q'>| (no unit)";
   if (options.points.square_root) return "d^p rms (m)";
   return options.points.divide_by_window_size ? "d^p mean (m^2)" : "d^p (m^2)";
+}
+
+void MatrixOutputOptions::Add(CLI::App& app, const std::string& figure_file) {
+  app.add_option(
+      "--max-memory", max_memory,
+      "Memory budget, e.g. 2G (default: half the machine's memory); over it the matrix is not held");
+  app.add_option("--image-size", image_size, figure_file + " size in pixels, WxH")->capture_default_str();
+  app.add_option("--pooling", pooling,
+                 "Large matrices in " + figure_file + ": mean or min of each block of cells")
+      ->check(CLI::IsMember({"mean", "min"}))
+      ->capture_default_str();
+}
+
+std::int64_t MatrixOutputOptions::BudgetBytes() const {
+  return max_memory.empty() ? DefaultMemoryBudget() : ParseMemorySize(max_memory, "--max-memory");
+}
+
+CostFigureSize MatrixOutputOptions::FigureSize() const {
+  return ParseCostFigureSize(image_size, "--image-size");
+}
+
+CostPooling MatrixOutputOptions::Pooling() const {
+  return pooling == "min" ? CostPooling::kMin : CostPooling::kMean;
 }
 
 void CostCommandOptions::Add(CLI::App& app) {

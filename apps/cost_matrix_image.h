@@ -13,6 +13,7 @@
 // duration in seconds.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -67,6 +68,18 @@ std::string TakeName(const std::filesystem::path& motion_path);
 
 // "d^q (no unit)", "d^q geodesic (rotation angle / pi, no unit)", "d^p (m^2)", "d^p rms (m)", ...
 std::string CostLabel(const CostOptions& options);
+
+// --max-memory, --image-size, --pooling: how compare and selfsim bound their memory and draw their figure.
+struct MatrixOutputOptions {
+  std::string max_memory;  // Empty: DefaultMemoryBudget() (apps/memory_budget.h).
+  std::string image_size = "1000x900";
+  std::string pooling = "mean";
+  void Add(CLI::App& app, const std::string& figure_file);
+  // Parsed (UsageError naming the option when one is malformed).
+  std::int64_t BudgetBytes() const;
+  CostFigureSize FigureSize() const;
+  CostPooling Pooling() const;
+};
 
 // --cost, --rho, --weights, --geodesic, --include-root, --points-normalization.
 struct CostCommandOptions {

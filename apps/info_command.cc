@@ -13,6 +13,7 @@
 #include "core/io/bvh.h"
 #include "core/io/c3d.h"
 #include "core/io/csv.h"
+#include "core/io/file_util.h"
 #include "core/io/json_util.h"
 #include "core/io/markers_csv.h"
 #include "core/io/model_json.h"
@@ -305,8 +306,7 @@ nlohmann::json Describe(const std::string& path, const InfoOptions& options) {
     if (fs::exists(fs::path(path) / "take.json")) return DescribeTake(path);
     throw Error(path, "", "a folder, but not a take (no take.json)");
   }
-  std::string extension = fs::path(path).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string extension = LowerCaseExtension(path);
   MOCAP_CHECK(!options.frame || extension == ".c3d", "--frame applies to C3D files only");
   if (extension == ".json") return DescribeJson(path);
   if (extension == ".csv") return DescribeCsv(path);

@@ -7,14 +7,14 @@
 
 #include "apps/exit_status.h"
 #include "core/io/c3d.h"
+#include "core/io/file_util.h"
 #include "core/io/markers_csv.h"
 #include "core/io/trc.h"
 
 namespace mocap::apps {
 
 MarkerTrajectories ReadMarkerFile(const std::string& path, double rate_hz) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = LowerCaseExtension(path);
   if (ext == ".c3d") {
     C3dFile c3d = ReadC3d(path);
     for (const std::string& w : c3d.warnings) std::cerr << path << ": warning: " << w << "\n";

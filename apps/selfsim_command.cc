@@ -7,7 +7,6 @@
 // uint32 cols, uint32 element type (1 = float64), then rows * cols float64 values, row-major: value (i, j) is
 // the cost between frames i and j.
 #include <bit>
-#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -21,6 +20,7 @@
 #include "core/error.h"
 #include "core/io/file_util.h"
 #include "core/io/json_util.h"
+#include "core/stopwatch.h"
 #include "similarity/cost_pooling.h"
 #include "similarity/pose_features.h"
 
@@ -45,57 +45,42 @@ std::string EncodeMatrix(const CostMatrix& m) {
 }
 
 struct SelfsimArgs {
-  std::string a, skeleton, model, out, max_memory, image_size = "1000x900", pooling = "mean";
+  std::string a, skeleton, model, out;
   double rate_hz = 0;
   CostCommandOptions cost;
+  MatrixOutputOptions output;
 };
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 int RunSelfsim(const SelfsimArgs& args) {
   namespace fs = std::filesystem;
-  const auto start = std::chrono::steady_clock::now();
-  const std::int64_t budget =
-      args.max_memory.empty() ? DefaultMemoryBudget() : ParseMemorySize(args.max_memory, "--max-memory");
-  const CostFigureSize figure_size = ParseCostFigureSize(args.image_size, "--image-size");
-  const CostPooling pooling = args.pooling == "min" ? CostPooling::kMin : CostPooling::kMean;
+  const Stopwatch start;
+  const std::int64_t budget = args.output.BudgetBytes();
+  const CostFigureSize figure_size = args.output.FigureSize();
+  const CostPooling pooling = args.output.Pooling();
   const CompareInput input = ReadCompareInput(args.a, {args.skeleton, args.model, args.rate_hz});
-  if (!input.HasRotations() && args.cost.cost != "points")
-    throw UsageError("marker takes have no joint rotations, which d^q compares: use --cost points (d^p)");
+  CheckCostApplies(input, args.cost.cost);
   const PoseFeatures& f = input.features;
   const CostOptions options = args.cost.Resolve(f.joint_names);
   const int n = f.NumFrames();
   const std::int64_t matrix_bytes = static_cast<std::int64_t>(n) * n * 8 * 2;  // The matrix and its file.
   const bool whole = matrix_bytes <= budget;
-  const auto t_cost = std::chrono::steady_clock::now();
+  const Stopwatch t_cost;
   PooledCostMatrix pooled;
   CostMatrix s;
   if (whole) {
     s = ComputeSelfSimilarityMatrix(f, options);
     pooled = PoolCostMatrix(s, figure_size.MaxCells(), pooling);
   } else {
-    const std::unique_ptr<LocalCost> cost = MakeLocalCost(f, f, options);
-    CostPooler pooler(n, n, figure_size.MaxCells(), pooling);
-    constexpr int kRows = 64;
-    std::vector<double> block;
-    for (int i0 = 0; i0 < n; i0 += kRows) {
-      const int i1 = std::min(n, i0 + kRows);
-      block.resize(static_cast<std::size_t>(i1 - i0) * n);
-      cost->Block(i0, i1, 0, n, block.data(), n);
-      pooler.Add(i0, i1, 0, n, block.data(), n);
-    }
-    pooled = pooler.Result();
+    pooled = PoolLocalCost(*MakeLocalCost(f, f, options), figure_size.MaxCells(), pooling);
   }
-  const double cost_s = SecondsSince(t_cost);
+  const double cost_s = t_cost.ElapsedS();
   fs::create_directories(args.out);
   const std::string name = TakeName(args.a);
   CostFigureLabels labels{name, name, CostLabel(options), "Self-similarity of " + name};
   labels.a_rate_hz = labels.b_rate_hz = f.frame_rate_hz;
-  const auto t_figure = std::chrono::steady_clock::now();
+  const Stopwatch t_figure;
   WriteCostMatrixPng(fs::path(args.out) / "selfsim.png", pooled, {}, labels, figure_size);
-  const double figure_s = SecondsSince(t_figure);
+  const double figure_s = t_figure.ElapsedS();
   if (whole) WriteFileAtomically(fs::path(args.out) / "selfsim.bin", EncodeMatrix(s));
   nlohmann::json report = {
       {"a", args.a},
@@ -119,7 +104,7 @@ int RunSelfsim(const SelfsimArgs& args) {
         {"memory_budget_bytes", budget}}},
       {"figure",
        {{"file", "selfsim.png"}, {"pooling", CostPoolingName(pooled.pooling)}, {"factor", pooled.factor}}},
-      {"timings_s", {{"cost_matrix", cost_s}, {"figure", figure_s}, {"total", SecondsSince(start)}}}};
+      {"timings_s", {{"cost_matrix", cost_s}, {"figure", figure_s}, {"total", start.ElapsedS()}}}};
   WriteJsonFile((fs::path(args.out) / "report.json").string(), report);
   std::cout << "self-similarity " << n << " x " << n << " (" << CostMeasureName(options.measure) << ", "
             << (whole ? "full" : "streamed, no selfsim.bin") << ") in " << cost_s << " s\n";
@@ -139,13 +124,7 @@ Command SelfsimCommand() {
         app.add_option("--model", args->model, "Model (mocap-model/1) of an angles.csv");
         app.add_option("--rate", args->rate_hz, "Frame rate (Hz) of an angles.csv or markers.csv");
         args->cost.Add(app);
-        app.add_option("--max-memory", args->max_memory,
-                       "Memory budget, e.g. 2G (default: half the machine's memory)");
-        app.add_option("--image-size", args->image_size, "selfsim.png size in pixels, WxH")
-            ->capture_default_str();
-        app.add_option("--pooling", args->pooling, "Large matrices in selfsim.png: mean or min of each block")
-            ->check(CLI::IsMember({"mean", "min"}))
-            ->capture_default_str();
+        args->output.Add(app, "selfsim.png");
         app.add_option("--out", args->out, "Output folder")->required();
         app.footer(
             "selfsim.bin: \"MOCAPMAT\", uint32 version 1, uint32 rows, uint32 cols, uint32 type 1 (float64), "

@@ -166,19 +166,19 @@ void AddMotionFile(ViewTake& take, const fs::path& path, const ViewArgs& args) {
   }
   static const std::map<std::string, double> kMetresPerUnit = {
       {"cmu", kCmuLengthToM}, {"m", 1}, {"cm", 0.01}, {"mm", 0.001}};
-  const MotionFile file = Lower(path.extension().string()) == ".bvh"
+  const MotionFile file = LowerCaseExtension(path) == ".bvh"
                               ? ReadBvh(path.string(), {.length_to_m = kMetresPerUnit.at(args.bvh_unit)})
                               : ReadMotionFile(path.string());
   AddMotion(take, file.model, file.motion, path);
 }
 
 bool IsMarkerFile(const fs::path& path) {
-  const std::string ext = Lower(path.extension().string()), name = Lower(path.filename().string());
+  const std::string ext = LowerCaseExtension(path), name = Lower(path.filename().string());
   return ext == ".c3d" || ext == ".trc" || name == "markers.csv";
 }
 
 bool IsMotionFile(const fs::path& path) {
-  const std::string ext = Lower(path.extension().string()), name = Lower(path.filename().string());
+  const std::string ext = LowerCaseExtension(path), name = Lower(path.filename().string());
   return ext == ".bvh" || ext == ".amc" || name == "angles.csv";
 }
 
@@ -631,7 +631,7 @@ int Serve(const std::shared_ptr<const ViewData>& data, int port) {
       res.status = 404;
       return;
     }
-    const std::string ext = Lower(file->extension().string());
+    const std::string ext = LowerCaseExtension(*file);
     const char* type = ext == ".png"    ? "image/png"
                        : ext == ".json" ? "application/json"
                        : ext == ".html" ? "text/html"

@@ -78,4 +78,18 @@ PooledCostMatrix PoolCostMatrix(const CostMatrix& cost, int max_side, CostPoolin
   return pooler.Result();
 }
 
+PooledCostMatrix PoolLocalCost(const LocalCost& cost, int max_side, CostPooling pooling) {
+  constexpr int kRows = 64;
+  const int rows = cost.Rows(), cols = cost.Cols();
+  CostPooler pooler(rows, cols, max_side, pooling);
+  std::vector<double> block;
+  for (int i0 = 0; i0 < rows; i0 += kRows) {
+    const int i1 = std::min(rows, i0 + kRows);
+    block.resize(static_cast<std::size_t>(i1 - i0) * cols);
+    cost.Block(i0, i1, 0, cols, block.data(), cols);
+    pooler.Add(i0, i1, 0, cols, block.data(), cols);
+  }
+  return pooler.Result();
+}
+
 }  // namespace mocap

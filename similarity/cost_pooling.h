@@ -50,5 +50,8 @@ class CostPooler {
 
 // The whole matrix at once.
 PooledCostMatrix PoolCostMatrix(const CostMatrix& cost, int max_side, CostPooling pooling);
+// Every cell of a LocalCost, computed in blocks of 64 rows and pooled as they come: the figure of a matrix
+// that is never held (one row block of memory).
+PooledCostMatrix PoolLocalCost(const LocalCost& cost, int max_side, CostPooling pooling);
 
 }  // namespace mocap

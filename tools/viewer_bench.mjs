@@ -5,23 +5,12 @@
 import path from 'node:path';
 import fs from 'node:fs';
 import os from 'node:os';
-import {createRequire} from 'node:module';
-
-const require = createRequire(path.join(path.dirname(new URL(import.meta.url).pathname), '..', 'viewer', 'package.json'));
-const puppeteer = require('puppeteer-core');
+import {launchChromium} from './headless_chromium.mjs';
 const kPlaySeconds = 10;
 
 const [url] = process.argv.slice(2);
 const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'viewer-bench-'));
-const browser = await puppeteer.launch({
-  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-  headless: true,
-  userDataDir: profile,
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-         '--disable-background-networking', '--disable-component-update', '--disable-sync',
-         '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-  defaultViewport: {width: 1280, height: 720, deviceScaleFactor: 1},
-});
+const browser = await launchChromium({userDataDir: profile, viewport: {width: 1280, height: 720}});
 try {
   const page = await browser.newPage();
   // A first load warms the browser (its renderer and GPU processes, the compiled bundle): measured is the

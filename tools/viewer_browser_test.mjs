@@ -12,10 +12,8 @@ import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
 import zlib from 'node:zlib';
-import {createRequire} from 'node:module';
+import {launchChromium} from './headless_chromium.mjs';
 
-const require = createRequire(path.join(path.dirname(new URL(import.meta.url).pathname), '..', 'viewer', 'package.json'));
-const puppeteer = require('puppeteer-core');
 
 const real = process.argv[2] === '--real';
 const [serverUrl, pageFile, out, dir] = real ? [null, ...process.argv.slice(3, 5), process.argv[6]] : process.argv.slice(2);
@@ -154,15 +152,8 @@ async function serverChecks() {
 async function main() {
   if (!real) await serverChecks();
   const profile = fs.mkdtempSync(path.join(dir, 'profile-'));
-  const browser = await puppeteer.launch({
-    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-    headless: true,
-    userDataDir: profile,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-           '--disable-background-networking', '--disable-component-update', '--disable-sync',
-           '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--hide-scrollbars'],
-    defaultViewport: {width: 1400, height: 700, deviceScaleFactor: 1},
-  });
+  const browser = await launchChromium(
+      {userDataDir: profile, viewport: {width: 1400, height: 700}, extraArgs: ['--hide-scrollbars']});
   try {
     if (real) return await checkRealPage(browser, `file://${path.resolve(pageFile)}`);
     await checkPage(browser, serverUrl);

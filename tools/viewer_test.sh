@@ -76,37 +76,3 @@ echo "serving $address"
 timeout 90 node "$here/viewer_browser_test.mjs" "$address" "$dir/page.html" "$dir/out" "$dir" || fail "the viewer"
 echo "screenshots: $dir/*.png"
 exit 0
-)
-
-# Bad input: a missing file is exit 1 naming it, a bad option exit 2.
-"$mocap" view "$dir/no_such.c3d" >"$dir/missing.log" 2>&1
-code=$?
-[[ $code == 1 ]] && grep -q "no_such.c3d" "$dir/missing.log" || fail "a missing file: exit $code, $(cat "$dir/missing.log")"
-"$mocap" view "$dir/out" --port 70000 >"$dir/badport.log" 2>&1
-code=$?
-[[ $code == 2 ]] || fail "--port 70000: exit $code, expected 2"
-
-# The exported page, checked from disk below; and a limit that it exceeds.
-out=$("$mocap" view "$dir/out" --rate-hz "$rate" --export "$dir/page.html" 2>&1) || fail "--export: $out"
-[[ -s $dir/page.html ]] || fail "no page.html"
-grep -q 'src="http\|src="/' "$dir/page.html" && fail "the exported page loads something from a server"
-out=$("$mocap" view "$dir/out" --export "$dir/small.html" --export-max-mib 0.1 2>&1)
-code=$?
-[[ $code == 1 && $out == *"MiB, over the limit of 0.1 MiB"* && ! -e $dir/small.html ]] ||
-  fail "an export over --export-max-mib: exit $code, $out"
-
-"$mocap" view "$dir/out" --rate-hz "$rate" --port 0 >"$dir/view.log" 2>&1 &
-server=$!
-trap 'kill $server 2>/dev/null; wait $server 2>/dev/null' EXIT
-address=""
-for _ in $(seq 100); do
-  address=$(grep -o 'http://127\.0\.0\.1:[0-9]*/' "$dir/view.log" || true)
-  [[ -n $address ]] && break
-  kill -0 $server 2>/dev/null || fail "mocap view exited: $(cat "$dir/view.log")"
-  sleep 0.1
-done
-[[ -n $address ]] || fail "mocap view printed no address: $(cat "$dir/view.log")"
-echo "serving $address"
-timeout 90 node "$here/viewer_browser_test.mjs" "$address" "$dir/page.html" "$dir/out" "$dir" || fail "the viewer"
-echo "screenshots: $dir/*.png"
-exit 0

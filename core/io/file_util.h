@@ -1,5 +1,5 @@
-// core/io/file_util.h — whole-file reads with clear errors, and atomic writes (temporary file, then rename),
-// so a crash never leaves a half-written output.
+// core/io/file_util.h — whole-file reads with clear errors, atomic writes (temporary file, then rename), so a
+// crash never leaves a half-written output, and the lower-case extension that readers dispatch on.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +17,9 @@ std::string ReadFileToString(const std::filesystem::path& path);
 // folders. Throws mocap::Error naming the path and the system's reason on failure (the temporary file is
 // removed).
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
+
+// The extension with its dot, lower-cased: "take.C3D" -> ".c3d"; "" when there is none.
+std::string LowerCaseExtension(const std::filesystem::path& path);
 
 // 1-based line and column of a byte offset in text, for error messages: "line L, column C".
 std::string LineColumnOfOffset(std::string_view text, std::size_t byte_offset);

@@ -7,16 +7,11 @@
 #include "core/error.h"
 #include "core/io/asf_amc.h"
 #include "core/io/bvh.h"
+#include "core/io/file_util.h"
 
 namespace mocap {
 
 namespace {
-
-std::string LowerExtension(const std::string& path) {
-  std::string e = std::filesystem::path(path).extension().string();
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
 
 std::string SingleAsfBeside(const std::string& amc_path) {
   namespace fs = std::filesystem;
@@ -25,7 +20,7 @@ std::string SingleAsfBeside(const std::string& amc_path) {
   std::vector<std::string> found;
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    if (entry.is_regular_file() && LowerExtension(entry.path().string()) == ".asf") {
+    if (entry.is_regular_file() && LowerCaseExtension(entry.path()) == ".asf") {
       found.push_back(entry.path().string());
     }
   }
@@ -40,7 +35,7 @@ std::string SingleAsfBeside(const std::string& amc_path) {
 }  // namespace
 
 MotionFile ReadMotionFile(const std::string& path, const std::string& skeleton_path) {
-  const std::string extension = LowerExtension(path);
+  const std::string extension = LowerCaseExtension(path);
   if (extension == ".bvh") return ReadBvh(path);
   if (extension == ".asf") return ReadAsf(path);
   if (extension == ".amc")

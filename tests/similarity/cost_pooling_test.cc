@@ -48,6 +48,19 @@ TEST(CostPooling, BlocksInAnyOrderEqualTheWholeMatrixAndMissingCellsAreNaN) {
   EXPECT_EQ(p.cells_added, 49);
 }
 
+// A LocalCost pooled block by block (a matrix never held) equals the pooled matrix.
+TEST(CostPooling, LocalCostPooledByRowBlocksEqualsThePooledMatrix) {
+  const CostMatrix c = testing::RandomCostMatrix(150, 90, 8);  // 150 rows: three blocks, the last partial.
+  for (const CostPooling pooling : {CostPooling::kMean, CostPooling::kMin}) {
+    const PooledCostMatrix a = PoolLocalCost(*MakeMatrixCost(c), 20, pooling),
+                           b = PoolCostMatrix(c, 20, pooling);
+    ASSERT_EQ(a.values.size(), b.values.size());
+    for (std::size_t k = 0; k < a.values.size(); ++k) EXPECT_NEAR(a.values[k], b.values[k], 1e-12) << k;
+    EXPECT_EQ(a.cells_added, 150 * 90);
+    EXPECT_EQ(a.cost_max, c.maxCoeff());
+  }
+}
+
 TEST(CostPooling, RejectsBlocksOutsideTheMatrix) {
   CostPooler pooler(4, 4, 2, CostPooling::kMean);
   const double cells[4] = {1, 2, 3, 4};
