@@ -25,9 +25,16 @@ if(MOCAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# ThreadSanitizer: the parallel loops run on std::threads (core/parallel.h says why).
+option(MOCAP_TSAN "Build with ThreadSanitizer" OFF)
+if(MOCAP_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+  add_compile_definitions(MOCAP_TSAN)
+endif()
 # x86-64-v3 rather than -march=native: AVX-512 code paths in Eigen trip GCC 12's -Wmaybe-uninitialized, and v3 is
 # what the similarity kernels are written for (4 doubles per vector, FMA).
-if(MOCAP_NATIVE AND NOT MOCAP_SANITIZE AND EXISTS /proc/cpuinfo)
+if(MOCAP_NATIVE AND NOT MOCAP_SANITIZE AND NOT MOCAP_TSAN AND EXISTS /proc/cpuinfo)
   file(READ /proc/cpuinfo cpuinfo)
   if(cpuinfo MATCHES " avx2 " AND cpuinfo MATCHES " fma " AND cpuinfo MATCHES " bmi2 ")
     add_compile_options(-march=x86-64-v3)
@@ -83,17 +90,16 @@ function(mocap_library name)
 endfunction()
 
 mocap_library(mocap_core DIRS core core/io PUBLIC_DEPS Eigen3::Eigen nlohmann_json::nlohmann_json
-              PRIVATE_DEPS tinyxml2::tinyxml2)
+              PRIVATE_DEPS tinyxml2::tinyxml2 TBB::tbb)
 target_compile_definitions(mocap_core PUBLIC MOCAP_VERSION="${PROJECT_VERSION}")
 # The source tree's absolute path goes into one object only: the last place core/data_dir.cc looks for data/.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/core/data_dir.cc PROPERTIES
                             COMPILE_DEFINITIONS MOCAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 mocap_library(mocap_calib DIRS calib PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS}
               PkgConfig::TOMLPP nlohmann_json::nlohmann_json tinyxml2::tinyxml2)
-mocap_library(mocap_reconstruct DIRS reconstruct PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS}
-              TBB::tbb)
-mocap_library(mocap_ik DIRS ik PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS TBB::tbb)
-mocap_library(mocap_similarity DIRS similarity PUBLIC_DEPS mocap_core PRIVATE_DEPS TBB::tbb)
+mocap_library(mocap_reconstruct DIRS reconstruct PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS ${OpenCV_LIBS})
+mocap_library(mocap_ik DIRS ik PUBLIC_DEPS mocap_core Ceres::ceres)
+mocap_library(mocap_similarity DIRS similarity PUBLIC_DEPS mocap_core)
 mocap_library(mocap_sim DIRS sim PUBLIC_DEPS mocap_core PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 # The browser viewer (viewer/): three.js and src/ bundled by esbuild from viewer/node_modules (`./run.sh deps`
@@ -122,7 +128,7 @@ set_source_files_properties(${CMAKE_SOURCE_DIR}/apps/view_command.cc ${viewer_bu
 add_dependencies(mocap_apps viewer_bundle)
 target_include_directories(mocap_apps PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(mocap_apps PUBLIC mocap_core mocap_calib mocap_reconstruct mocap_ik mocap_similarity mocap_sim
-                      CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS} TBB::tbb PkgConfig::PLPLOT
+                      CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS} PkgConfig::PLPLOT
                       PkgConfig::HTTPLIB)
 add_executable(mocap ${CMAKE_SOURCE_DIR}/apps/main.cc)
 target_link_libraries(mocap PRIVATE mocap_apps)

@@ -8,10 +8,9 @@
 #include <stdexcept>
 
 #include <Eigen/Geometry>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "core/configuration.h"
+#include "core/parallel.h"
 #include "core/stopwatch.h"
 
 namespace mocap {
@@ -219,9 +218,7 @@ InverseKinematics SolveInverseKinematics(const KinematicModel& model, const Mark
     }
   };
   const int num_chunks = (num_frames + options.chunk_frames - 1) / options.chunk_frames;
-  const int threads = options.num_threads > 0 ? options.num_threads : tbb::this_task_arena::max_concurrency();
-  tbb::task_arena arena(threads);
-  arena.execute([&] { tbb::parallel_for(0, num_chunks, solve_chunk); });
+  ParallelFor(0, num_chunks, solve_chunk, options.num_threads);
 
   out.motion = Motion(model.JointNames(), num_frames, markers.FrameRateHz());
   double sum_sq = 0;

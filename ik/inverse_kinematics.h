@@ -48,7 +48,7 @@ struct InverseKinematicsOptions {
   int reinitialise_outliers = 3;
   double max_marker_jump_m = 0.02;  // <= 0: no jump check.
   int chunk_frames = 256;
-  int num_threads = 0;  // 0: all cores.
+  int num_threads = 0;  // 0: all cores (or MOCAP_THREADS, core/parallel.h).
   void Check() const;   // Throws std::invalid_argument naming the bad field.
 };
 

@@ -5,9 +5,8 @@
 #include <filesystem>
 #include <tuple>
 
-#include <tbb/parallel_for.h>
-
 #include "core/error.h"
+#include "core/parallel.h"
 #include "core/stopwatch.h"
 
 namespace mocap {
@@ -77,8 +76,8 @@ DetectedTake DetectTake(const std::string& images_dir, const CameraRig& rig,
     return std::tie(a.frame, a.camera) < std::tie(b.frame, b.camera);
   });
 
-  // Detection is per image; an error is rethrown on this thread (TBB carries the first exception over).
-  tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t i) {
+  // Detection is per image; an error is rethrown on this thread (ParallelFor carries the first one over).
+  ParallelFor(0, static_cast<int>(jobs.size()), [&](int i) {
     ImageJob& job = jobs[i];
     const Camera& cam = rig.cameras[job.camera];
     const GreyImage image = ReadGreyImagePng(job.path.string());

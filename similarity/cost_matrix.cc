@@ -3,9 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include <tbb/parallel_for.h>
-
 #include "core/error.h"
+#include "core/parallel.h"
 #include "similarity/joint_weights.h"
 
 namespace mocap {
@@ -194,7 +193,7 @@ void ForEachRowBlock(int rows, const CostOptions& options, Body body) {
     body(i0, std::min(rows, i0 + options.block_rows));
   };
   if (options.parallel) {
-    tbb::parallel_for(0, blocks, run);
+    ParallelFor(0, blocks, run);
   } else {
     for (int block = 0; block < blocks; ++block) run(block);
   }

@@ -3,10 +3,8 @@
 #include <algorithm>
 #include <vector>
 
-#include <tbb/parallel_for.h>
-#include <tbb/task_group.h>
-
 #include "core/error.h"
+#include "core/parallel.h"
 #include "similarity/dtw_kernel.h"
 
 namespace mocap {
@@ -111,7 +109,7 @@ class DivideAndConquer {
                   chunk.width);
     };
     if (options_.parallel && blocks > 1) {
-      tbb::parallel_for(0, blocks, block);
+      ParallelFor(0, blocks, block);
     } else {
       for (int b = 0; b < blocks; ++b) block(b);
     }
@@ -133,14 +131,15 @@ class DivideAndConquer {
     Fetch(i0, end_of(i0), Lo(i0, j0), Hi(end_of(i0) - 1, j1));
     for (int r = i0; r <= i1; r = end_of(r)) {
       const int r1 = end_of(r);
-      tbb::task_group prefetch;
       const bool more = r1 <= i1;
-      if (more && options_.parallel)
-        prefetch.run([&] { FetchInto(next_, r1, end_of(r1), Lo(r1, j0), Hi(end_of(r1) - 1, j1)); });
-      sweep(r, r1);
-      prefetch.wait();
+      auto fetch_next = [&] { FetchInto(next_, r1, end_of(r1), Lo(r1, j0), Hi(end_of(r1) - 1, j1)); };
+      if (more && options_.parallel) {
+        RunConcurrently(fetch_next, [&] { sweep(r, r1); });
+      } else {
+        sweep(r, r1);
+        if (more) fetch_next();
+      }
       if (more) {
-        if (!options_.parallel) FetchInto(next_, r1, end_of(r1), Lo(r1, j0), Hi(end_of(r1) - 1, j1));
         std::swap(chunk_, next_);
         chunk_r0_ = chunk_.r0;
       }

@@ -4,9 +4,8 @@
 #include <cmath>
 #include <vector>
 
-#include <tbb/parallel_for.h>
-
 #include "core/error.h"
+#include "core/parallel.h"
 #include "similarity/warping.h"
 
 namespace mocap {
@@ -97,7 +96,7 @@ DtwResult MultiscaleDtw(const PoseFeatures& a, const PoseFeatures& b, const Cost
       }
     };
     if (cost_options.parallel) {
-      tbb::parallel_for(0, chunks, fill_chunk);
+      ParallelFor(0, chunks, fill_chunk);
     } else {
       for (int chunk = 0; chunk < chunks; ++chunk) fill_chunk(chunk);
     }
