@@ -232,6 +232,10 @@ set_tests_properties(cli.ReconstructWritesTrajectoriesAndNamesBadTakes PROPERTIE
 add_test(NAME cli.PipelineRunsASessionAndNamesFailedStages COMMAND ${CMAKE_SOURCE_DIR}/tools/pipeline_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/pipeline)
 set_tests_properties(cli.PipelineRunsASessionAndNamesFailedStages PROPERTIES LABELS integration)
+# SIGKILL at 50 random points and SIGINT at 10 leave only complete outputs; a killed pipeline resumes.
+add_test(NAME cli.OutputsSurviveKillsAndThePipelineResumes COMMAND ${CMAKE_SOURCE_DIR}/tools/interrupt_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/interrupt)
+set_tests_properties(cli.OutputsSurviveKillsAndThePipelineResumes PROPERTIES LABELS integration)
 # The pipeline's report opens in headless Chromium with every figure rendered; the screenshot is kept in
 # test-scratch/report/report.png.
 add_test(NAME cli.ReportOpensInHeadlessChromium COMMAND ${CMAKE_SOURCE_DIR}/tools/report_test.sh

@@ -7,9 +7,11 @@
 #include "apps/command.h"
 #include "apps/exit_status.h"
 #include "core/data_dir.h"
+#include "core/interrupt.h"
 
 int main(int argc, char** argv) {
   using namespace mocap::apps;
+  mocap::InstallInterruptHandler();
   CLI::App app("mocap " MOCAP_VERSION
                " — optical motion capture: calibration, reconstruction, inverse kinematics "
                "and motion comparison",

@@ -41,6 +41,7 @@
 #include "apps/exit_status.h"
 #include "apps/job_graph.h"
 #include "apps/run_command.h"
+#include "apps/stage_inputs_hash.h"
 #include "core/data_dir.h"
 #include "core/error.h"
 #include "core/io/json_util.h"
@@ -56,6 +57,7 @@ struct PipelineOptions {
   std::string static_take = "static", rom_take = "rom";
   int seed = 1;
   int threads = 0;  // 0: all cores.
+  bool resume = false;
 };
 
 struct StageRun {
@@ -64,12 +66,13 @@ struct StageRun {
   std::string message;
   double seconds = 0;
   std::string log;
+  bool reused = false;  // --resume: its outputs were up to date, it did not run.
 };
 
 // A stage's entry in report.json.
 nlohmann::json StageJson(const StageRun& r) {
   return {{"stage", r.stage},     {"take", r.take}, {"command", r.command}, {"exit_code", r.code},
-          {"message", r.message}, {"log", r.log},   {"seconds", r.seconds}};
+          {"message", r.message}, {"log", r.log},   {"seconds", r.seconds}, {"reused", r.reused}};
 }
 
 // A stage's row of the console's summary table.
@@ -82,7 +85,8 @@ void PrintStageRow(const StageRun& r) {
 // one at a time right away (Run).
 class Pipeline {
  public:
-  Pipeline(fs::path out, int threads) : out_(std::move(out)), threads_(threads) {}
+  Pipeline(fs::path out, int threads, bool resume)
+      : out_(std::move(out)), threads_(threads), resume_(resume) {}
 
   // Plans a stage that runs once the stages it needs have succeeded (and those it waits for have finished);
   // args is called when it starts. Returns the stage's index for others' dependencies.
@@ -124,7 +128,7 @@ class Pipeline {
             std::lock_guard lock(mutex_);
             commands[i] = CommandLine(args);
           }
-          return RunLogged(p.stage, p.take, args);
+          return RunLogged(p.stage, p.take, args, i);
         },
         [&](int i, const JobOutcome& o) {  // Called one at a time.
           ++finished;
@@ -147,7 +151,7 @@ class Pipeline {
       const Planned& p = planned_[i];
       const bool ran = p.skip.empty() && outcomes[i].blocked_by < 0;
       runs_.push_back({p.stage, p.take, commands[i], outcomes[i].code, Message(outcomes[i]),
-                       outcomes[i].seconds, ran ? LogPath(p.stage, p.take).string() : ""});
+                       outcomes[i].seconds, ran ? LogPath(p.stage, p.take).string() : "", Reused(i)});
     }
     planned_.clear();
   }
@@ -160,8 +164,13 @@ class Pipeline {
                 << LogPath(stage, take).string() << ")\n";
     else if (::isatty(STDOUT_FILENO))
       std::printf("%-48s done in %s\n", Name(stage, take).c_str(), Seconds(o.seconds).c_str());
-    runs_.push_back(
-        {stage, take, CommandLine(args), o.code, o.message, o.seconds, LogPath(stage, take).string()});
+    bool reused = false;
+    {
+      std::lock_guard lock(mutex_);
+      reused = reused_.erase(-1) > 0;
+    }
+    runs_.push_back({stage, take, CommandLine(args), o.code, o.message, o.seconds,
+                     LogPath(stage, take).string(), reused});
     return o.code == kExitSuccess;
   }
   const std::vector<StageRun>& runs() const { return runs_; }
@@ -191,10 +200,41 @@ class Pipeline {
     std::replace(name.begin(), name.end(), ' ', '_');
     return out_ / "logs" / (name + ".log");
   }
+  // Whether the stage planned as i was reused by --resume.
+  bool Reused(int i) const {
+    std::lock_guard lock(mutex_);
+    return reused_.count(i) > 0;
+  }
+  // The stage's own report.json (in the folder after --out); empty for stages without --out.
+  static fs::path StageReport(const std::vector<std::string>& args) {
+    const auto it = std::find(args.begin(), args.end(), "--out");
+    return it != args.end() && it + 1 != args.end() ? fs::path(*(it + 1)) / "report.json" : fs::path();
+  }
+  // Runs the stage, or with --resume reuses its outputs when its report.json holds the hash of the same
+  // inputs and options (written after every successful run: apps/stage_inputs_hash.h).
   JobOutcome RunLogged(const std::string& stage, const std::string& take,
-                       const std::vector<std::string>& args) {
+                       const std::vector<std::string>& args, int planned = -1) {
     try {
-      return RunCommandProcess(args, LogPath(stage, take).string());
+      const fs::path report = StageReport(args);
+      const std::string hash = report.empty() ? "" : StageInputsHash(args);
+      if (resume_ && !report.empty() && fs::exists(report)) {
+        try {
+          const nlohmann::json previous = ReadJsonFile(report.string());
+          if (previous.value("inputs_hash", "") == hash) {
+            std::lock_guard lock(mutex_);
+            reused_.insert(planned);
+            return {kExitSuccess, "", 0, -1};
+          }
+        } catch (const Error&) {  // An unreadable report: the stage runs again.
+        }
+      }
+      JobOutcome o = RunCommandProcess(args, LogPath(stage, take).string());
+      if (o.Succeeded() && !report.empty() && fs::exists(report)) {
+        nlohmann::json done = ReadJsonFile(report.string());
+        done["inputs_hash"] = hash;
+        WriteJsonFile(report.string(), done);
+      }
+      return o;
     } catch (...) {
       const ExitStatus status = ExitStatusFor(std::current_exception());
       return {status.code, status.message, 0, -1};
@@ -203,11 +243,25 @@ class Pipeline {
 
   fs::path out_;
   int threads_;
+  bool resume_;
   std::vector<Planned> planned_;
   std::vector<StageRun> runs_;
   mutable std::mutex mutex_;
-  std::set<int> succeeded_;
+  std::set<int> succeeded_, reused_;
 };
+
+// --resume: the temporary files a killed run left behind (core/io/file_util.h names them PATH.tmp-<pid>).
+void RemoveLeftoverTemporaryFiles(const fs::path& out) {
+  std::vector<fs::path> leftovers;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(out)) {
+    if (e.is_regular_file() && e.path().filename().string().find(".tmp-") != std::string::npos)
+      leftovers.push_back(e.path());
+  }
+  for (const fs::path& f : leftovers) fs::remove(f);
+  if (!leftovers.empty())
+    std::cerr << "mocap pipeline: removed " << leftovers.size()
+              << " temporary file(s) of an interrupted run\n";
+}
 
 int RunPipeline(const PipelineOptions& o) {
   if (o.scenario.empty() == o.session.empty())
@@ -219,8 +273,9 @@ int RunPipeline(const PipelineOptions& o) {
       o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const fs::path out(o.output);
   fs::create_directories(out);
+  if (o.resume) RemoveLeftoverTemporaryFiles(out);
   const std::string model = o.model.empty() ? (DataDir() / "models" / "fullbody.json").string() : o.model;
-  Pipeline p(out, threads);
+  Pipeline p(out, threads, o.resume);
   fs::path session = o.session;
   if (!o.scenario.empty()) {
     session = out / "session";
@@ -363,7 +418,10 @@ int RunPipeline(const PipelineOptions& o) {
   report["num_failures"] = failures;
   WriteJsonFile((out / "report.json").string(), report);
   PrintStageRow(p.runs().back());
-  std::cout << "\npipeline: " << p.runs().size() << " stages, " << failures << " failed; outputs in "
+  const auto reused =
+      std::count_if(p.runs().begin(), p.runs().end(), [](const StageRun& r) { return r.reused; });
+  std::cout << "\npipeline: " << p.runs().size() << " stages, " << failures << " failed"
+            << (o.resume ? ", " + std::to_string(reused) + " reused" : std::string()) << "; outputs in "
             << out.string() << "\n";
   return failures ? kExitFailure : kExitSuccess;
 }
@@ -385,6 +443,8 @@ Command PipelineCommand() {
         app.add_option("--out", o->output, "Output folder")->required();
         app.add_option("--threads", o->threads, "Stages run side by side (0: all cores)")
             ->capture_default_str();
+        app.add_flag("--resume", o->resume,
+                     "Skip the stages whose outputs exist and whose inputs and options are unchanged");
         return [o]() { return RunPipeline(*o); };
       }};
 }

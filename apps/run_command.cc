@@ -14,6 +14,7 @@
 
 #include "apps/command.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 
 extern char** environ;
 
@@ -81,6 +82,7 @@ JobOutcome RunCommandProcess(const std::vector<std::string>& args, const std::st
   const int spawned = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (spawned != 0) throw Error(exe, "", std::string("cannot start: ") + std::strerror(spawned));
+  const ChildProcessGuard interrupt_with_us(pid);  // An interrupt of this process reaches the child.
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR)

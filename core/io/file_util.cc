@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 
 namespace mocap {
 
@@ -61,6 +62,7 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
   std::error_code ec;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
   const std::filesystem::path temporary = path.string() + ".tmp-" + std::to_string(::getpid());
+  const TemporaryFileGuard removed_on_interrupt(temporary.c_str());  // core/interrupt.h
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) throw Error(path.string(), "", "cannot open for writing: " + LastError());
   // The data reaches the disk before the rename makes it visible, so a crash leaves the old file or the new.

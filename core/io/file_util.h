@@ -15,7 +15,7 @@ std::string ReadFileToString(const std::filesystem::path& path);
 // Writes bytes to PATH.tmp-<pid> in the same folder, fsyncs it, renames it over PATH, then fsyncs the folder,
 // so that after a crash PATH holds the old bytes or the new ones, never a part. Creates missing parent
 // folders. Throws mocap::Error naming the path and the system's reason on failure (the temporary file is
-// removed).
+// removed). The temporary file is removed on SIGINT and SIGTERM too (core/interrupt.h).
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 
 // The extension with its dot, lower-cased: "take.C3D" -> ".c3d"; "" when there is none.
