@@ -52,7 +52,8 @@ std::optional<Eigen::Vector2d> Camera::UndistortPixel(const Eigen::Vector2d& pix
   const Eigen::Vector2d target((pixel.x() - cx_px()) / fx_px(), (pixel.y() - cy_px()) / fy_px());
   const Distortion d = distortion();
   if (d.IsZero()) return target;
-  const auto& [k1, k2, p1, p2, k3] = d;
+  // Named copies rather than a structured binding: a lambda capturing a binding needs clang 16.
+  const double k1 = d.k1, k2 = d.k2, p1 = d.p1, p2 = d.p2, k3 = d.k3;
   auto residual_and_jacobian = [&](const Eigen::Vector2d& xy, Eigen::Matrix2d* jacobian) {
     const double x = xy.x(), y = xy.y();
     const double r2 = x * x + y * y;
