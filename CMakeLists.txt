@@ -12,6 +12,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(MOCAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MOCAP_NATIVE "Use AVX2 and FMA (x86-64-v3) when the build machine has them" ON)
+# libFuzzer targets (tests/fuzz/, preset `fuzz`, clang only): the reader libraries instrumented for libFuzzer,
+# ASan and UBSan, and one fuzz_<target> binary per reader; nothing else is configured.
+option(MOCAP_FUZZ "Build only the readers' libFuzzer targets (clang)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
 # __FILE__ relative to the source tree: internal errors name "core/x.cc:12", and the tree's absolute path stays
@@ -21,13 +24,21 @@ add_compile_options(-fmacro-prefix-map=${CMAKE_SOURCE_DIR}/=)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)
 endif()
+if(MOCAP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MOCAP_FUZZ needs clang (libFuzzer): configure with the preset `fuzz`")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(MOCAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # x86-64-v3 rather than -march=native: AVX-512 code paths in Eigen trip GCC 12's -Wmaybe-uninitialized, and v3 is
 # what the similarity kernels are written for (4 doubles per vector, FMA).
-if(MOCAP_NATIVE AND NOT MOCAP_SANITIZE AND EXISTS /proc/cpuinfo)
+if(MOCAP_NATIVE AND NOT MOCAP_SANITIZE AND NOT MOCAP_FUZZ AND EXISTS /proc/cpuinfo)
   file(READ /proc/cpuinfo cpuinfo)
   if(cpuinfo MATCHES " avx2 " AND cpuinfo MATCHES " fma " AND cpuinfo MATCHES " bmi2 ")
     add_compile_options(-march=x86-64-v3)
@@ -41,16 +52,18 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(tinyxml2 REQUIRED)
-# Figures (apps/plot.h): PLplot's C API; its memcairo device comes from Debian's plplot-driver-cairo, loaded at
-# run time from PLplot's own driver folder.
-pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+if(NOT MOCAP_FUZZ)
+  find_package(CLI11 REQUIRED)
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+  # Figures (apps/plot.h): PLplot's C API; its memcairo device comes from Debian's plplot-driver-cairo, loaded
+  # at run time from PLplot's own driver folder.
+  pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+endif()
 
 # Unity build: the files of each target are compiled in batches of 8, so that the heavy third-party headers
 # (Eigen, Ceres, CLI11, nlohmann::json, GoogleTest) are parsed, and their templates instantiated and compiled,
@@ -95,6 +108,14 @@ mocap_library(mocap_reconstruct DIRS reconstruct PUBLIC_DEPS mocap_core Ceres::c
 mocap_library(mocap_ik DIRS ik PUBLIC_DEPS mocap_core Ceres::ceres PRIVATE_DEPS TBB::tbb)
 mocap_library(mocap_similarity DIRS similarity PUBLIC_DEPS mocap_core PRIVATE_DEPS TBB::tbb)
 mocap_library(mocap_sim DIRS sim PUBLIC_DEPS mocap_core PRIVATE_DEPS nlohmann_json::nlohmann_json)
+
+# The readers' "bytes -> reader call" table, shared by the fuzz targets and the regression replay in apps_tests.
+add_library(mocap_fuzz_entries STATIC ${CMAKE_SOURCE_DIR}/tests/fuzz/reader_entry.cc)
+target_link_libraries(mocap_fuzz_entries PUBLIC mocap_core mocap_calib mocap_reconstruct mocap_sim)
+if(MOCAP_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 # The browser viewer (viewer/): three.js and src/ bundled by esbuild from viewer/node_modules (`./run.sh deps`
 # installs them from the lock file) into viewer/dist/viewer.js, and embedded with index.html into the binary
@@ -178,7 +199,7 @@ mocap_tests(apps mocap_core ${OpenCV_LIBS})
 # figure drawing directly.
 if(TARGET apps_tests)
   add_dependencies(apps_tests mocap)
-  target_link_libraries(apps_tests PRIVATE mocap_apps)
+  target_link_libraries(apps_tests PRIVATE mocap_apps mocap_fuzz_entries)
 endif()
 if(TARGET apps_integration_tests)
   add_dependencies(apps_integration_tests mocap)

@@ -1,20 +1,19 @@
 #!/usr/bin/env bash
-# The one entry point: ./run.sh deps|build|test|demo|bench|format-check [args...]
+# The one entry point: ./run.sh deps|build|test|demo|bench|fuzz|format-check [args...]
 set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(cmake ninja-build pkg-config g++ libeigen3-dev libceres-dev libopencv-dev libgtest-dev libgmock-dev
           libbenchmark-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libtbb-dev libtinyxml2-dev
           libplplot-dev plplot-driver-cairo clang-format chromium libcpp-httplib-dev)
+# Only for the libFuzzer targets (./run.sh fuzz): the normal build is gcc's.
+FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 
-deps() {
+install_missing() {
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
-  # node and npm (Debian 12: the nodejs package, node 20 with npm) bundle the viewer (viewer/).
-  command -v node >/dev/null || missing+=(nodejs)
-  command -v npm >/dev/null || missing+=(npm)
   if ((${#missing[@]} > 0)); then
     echo "run.sh: installing ${missing[*]}" >&2
     local sudo=""
@@ -22,6 +21,14 @@ deps() {
     $sudo apt-get update -qq >/dev/null
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
   fi
+}
+
+deps() {
+  local extra=()
+  # node and npm (Debian 12: the nodejs package, node 20 with npm) bundle the viewer (viewer/).
+  command -v node >/dev/null || extra+=(nodejs)
+  command -v npm >/dev/null || extra+=(npm)
+  install_missing "${PACKAGES[@]}" "${extra[@]}"
   viewer_deps
 }
 
@@ -60,6 +67,14 @@ case "${1:-}" in
   bench)
     shift; build release >/dev/null
     exec build/release/bin/mocap bench all "$@" ;;
+  fuzz)
+    # Builds the reader libraries and the fuzz targets with clang (build/fuzz), then runs each target for
+    # SECONDS (default 30: 16 targets two at a time, about 4 minutes), see tools/fuzz.sh.
+    shift
+    install_missing "${PACKAGES[@]}" "${FUZZ_PACKAGES[@]}"
+    cmake --preset fuzz -G Ninja >/dev/null
+    cmake --build --preset fuzz
+    exec tools/fuzz.sh "$@" ;;
   format-check)
     deps
     base=$(git merge-base HEAD origin/main 2>/dev/null || git rev-list --max-parents=0 HEAD | tail -n1)
@@ -72,6 +87,6 @@ case "${1:-}" in
     done
     exit $status ;;
   *)
-    echo "usage: ./run.sh deps|build [preset]|test [ctest args]|demo [args]|bench [args]|format-check" >&2
+    echo "usage: ./run.sh deps|build [preset]|test [ctest args]|demo [args]|bench [args]|fuzz [seconds]|format-check" >&2
     exit 2 ;;
 esac
