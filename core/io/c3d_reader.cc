@@ -392,7 +392,8 @@ class C3dReader {
         if (file_.float_storage) {
           for (int k = 0; k < 3; ++k) xyz[k] = codec_->F32(At(pos + 4 * k));
           const float w = codec_->F32(At(pos + 12));
-          word = (w >= 0 && std::isfinite(w)) ? std::min<long long>(static_cast<long long>(w), 32767) : -1;
+          // Clamped as a float: converting a float beyond long long's range is undefined.
+          word = (w >= 0 && std::isfinite(w)) ? static_cast<long long>(std::min(w, 32767.0f)) : -1;
         } else {
           // In float arithmetic, the value a float file of the same data holds: integer and float versions
           // agree. (count and scale are exact floats, so the float product is the correctly rounded exact
