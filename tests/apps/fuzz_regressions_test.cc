@@ -67,8 +67,8 @@ std::vector<const ReaderEntry*> AllReaderEntries() {
 }
 
 INSTANTIATE_TEST_SUITE_P(Readers, FuzzInputs, ::testing::ValuesIn(AllReaderEntries()),
-                         [](const ::testing::TestParamInfo<const ReaderEntry*>& info) {
-                           return std::string(info.param->name);
+                         [](const ::testing::TestParamInfo<const ReaderEntry*>& param_info) {
+                           return std::string(param_info.param->name);
                          });
 
 }  // namespace
