@@ -144,6 +144,9 @@ KinematicModel ModelFromJson(const nlohmann::json& json, const std::string& sour
     const JsonCursor j = js[i];
     Joint joint;
     joint.name = j["name"].String();
+    // Here, not only in the constructor: a later joint naming the lost one as its parent would fail first,
+    // with a message that hides the duplicate.
+    if (index.count(joint.name)) j["name"].Fail("joint name '" + joint.name + "' used twice");
     if (!j["parent"].value().is_null()) {
       const std::string parent = j["parent"].String();
       const auto it = index.find(parent);
@@ -185,8 +188,7 @@ KinematicModel ModelFromJson(const nlohmann::json& json, const std::string& sour
       const JsonCursor c = j["capsule"];
       joint.capsule = Capsule{c["from_m"].Vector3(), c["to_m"].Vector3(), c["radius_m"].Double()};
     }
-    index.emplace(joint.name,
-                  static_cast<int>(joints.size()));  // A name used twice: the constructor says so.
+    index.emplace(joint.name, static_cast<int>(joints.size()));
     joints.push_back(joint);
   }
   KinematicModel model = WithInputContext(

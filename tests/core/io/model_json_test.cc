@@ -107,7 +107,8 @@ TEST(ModelJson, HingeNeedsOneAxis) {
 TEST(ModelJson, WhatTheModelRejectsIsAnErrorNamingTheFile) {
   nlohmann::json json = ModelToJson(Leg());
   json["joints"][3]["name"] = json["joints"][1]["name"];
-  EXPECT_THAT(ModelErrorOf(json), HasSubstr("model.json:joints: "));
+  // A name used twice is the reader's own check, at the second use.
+  EXPECT_THAT(ModelErrorOf(json), HasSubstr("model.json:joints[3].name: "));
   EXPECT_THAT(ModelErrorOf(json), HasSubstr("used twice"));
   json = ModelToJson(Leg());
   json["markers"][1]["weight"] = -1;
