@@ -72,8 +72,9 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view byt
   }
   std::filesystem::rename(temporary, path, ec);
   if (ec) {
+    const std::string rename_reason = ec.message();  // Before remove() overwrites ec.
     std::filesystem::remove(temporary, ec);
-    throw Error(path.string(), "", "cannot rename the temporary file into place: " + ec.message());
+    throw Error(path.string(), "", "cannot rename the temporary file into place: " + rename_reason);
   }
   // And the rename itself reaches the disk with the folder's entry.
   const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
