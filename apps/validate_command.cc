@@ -29,6 +29,7 @@
 #include "apps/command.h"
 #include "core/error.h"
 #include "core/io/csv.h"
+#include "core/io/dtw_path_csv.h"
 #include "core/io/json_util.h"
 #include "core/io/markers_csv.h"
 #include "core/io/model_json.h"
@@ -174,16 +175,6 @@ nlohmann::json ValidateIk(const KinematicModel& subject, const fs::path& truth_t
   return j;
 }
 
-// A DTW path as cells (a, b) in path order.
-std::vector<std::pair<int, int>> ReadPathCsv(const fs::path& path_csv) {
-  CsvReader csv(path_csv.string());
-  const int ca = csv.RequireColumn("a_frame"), cb = csv.RequireColumn("b_frame");
-  std::vector<std::pair<int, int>> cells;
-  while (csv.Next()) cells.emplace_back(csv.Int(ca), csv.Int(cb));
-  if (cells.empty()) throw Error(path_csv.string(), "", "the path has no cells");
-  return cells;
-}
-
 nlohmann::json PathShape(const std::vector<std::pair<int, int>>& cells) {
   long long horizontal = 0, vertical = 0, diagonal = 0;
   for (std::size_t k = 1; k < cells.size(); ++k) {
@@ -233,7 +224,7 @@ nlohmann::json ValidateComparisons(const fs::path& truth, const fs::path& result
     const fs::path path_csv = e.path() / "path.csv";
     if (cut == std::string::npos || cut == 0 || !fs::exists(path_csv)) continue;
     const std::string pair = name.substr(0, cut), cost = name.substr(cut + 1);
-    const std::vector<std::pair<int, int>> cells = ReadPathCsv(path_csv);
+    const std::vector<std::pair<int, int>> cells = ReadDtwPathCsv(path_csv);
     nlohmann::json shape = PathShape(cells);
     const fs::path warp = truth / "pairs" / pair / "warp.csv";
     if (fs::exists(warp)) ScoreAgainstWarp(warp, path_csv, cells, shape);

@@ -43,6 +43,7 @@
 #include "core/forward_kinematics.h"
 #include "core/io/bvh.h"
 #include "core/io/csv.h"
+#include "core/io/dtw_path_csv.h"
 #include "core/io/file_util.h"
 #include "core/io/model_json.h"
 #include "core/io/motion_csv.h"
@@ -203,15 +204,6 @@ bool AddStageFolder(ViewTake& take, const fs::path& folder, const ViewArgs& args
   return any;
 }
 
-std::vector<std::pair<int, int>> ReadPathCsv(const fs::path& path) {
-  CsvReader csv(path.string());
-  const int ca = csv.RequireColumn("a_frame"), cb = csv.RequireColumn("b_frame");
-  std::vector<std::pair<int, int>> cells;
-  while (csv.Next()) cells.emplace_back(csv.Int(ca), csv.Int(cb));
-  if (cells.empty()) throw Error(path.string(), "", "the path has no cells");
-  return cells;
-}
-
 std::optional<int> TakeIndex(const ViewData& data, const std::string& name) {
   for (std::size_t i = 0; i < data.takes.size(); ++i)
     if (data.takes[i].name == name) return static_cast<int>(i);
@@ -262,7 +254,7 @@ void AddPipelineFolder(ViewData& data, const fs::path& folder, const ViewArgs& a
     for (std::size_t end = name.size(); end > sep + 2 && !b; --end)
       if (end == name.size() || name[end] == '_') b = TakeIndex(data, name.substr(sep + 2, end - sep - 2));
     if (!a || !b) continue;
-    ViewComparison comparison{name, *a, *b, ReadPathCsv(c / "path.csv"), {}, c / "path.csv"};
+    ViewComparison comparison{name, *a, *b, ReadDtwPathCsv(c / "path.csv"), {}, c / "path.csv"};
     if (fs::is_regular_file(c / "cost.png")) comparison.cost_png = c / "cost.png";
     data.comparisons.push_back(std::move(comparison));
   }
@@ -313,7 +305,7 @@ ViewData LoadViewData(const ViewArgs& args) {
     ViewComparison comparison{fs::path(args.path_csv).parent_path().filename().string(),
                               0,
                               1,
-                              ReadPathCsv(args.path_csv),
+                              ReadDtwPathCsv(args.path_csv),
                               {},
                               args.path_csv};
     const fs::path cost = fs::path(args.path_csv).parent_path() / "cost.png";
