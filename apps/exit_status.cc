@@ -1,12 +1,30 @@
 #include "apps/exit_status.h"
 
+#include <filesystem>
 #include <new>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "core/error.h"
 
 namespace mocap::apps {
+
+namespace {
+
+// "filesystem error: cannot create directories: Not a directory [out]" -> "out: cannot create directories: Not
+// a directory": the path first, as in every other message.
+std::string FilesystemErrorMessage(const std::filesystem::filesystem_error& e) {
+  std::string what = e.what();
+  const std::string prefix = "filesystem error: ";
+  if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
+  if (e.path1().empty()) return what;
+  const std::size_t paths = what.find(" [" + e.path1().string() + "]");
+  if (paths != std::string::npos) what.erase(paths);
+  return e.path1().string() + ": " + what;
+}
+
+}  // namespace
 
 ExitStatus ExitStatusFor(const std::exception_ptr& error) {
   try {
@@ -21,6 +39,8 @@ ExitStatus ExitStatusFor(const std::exception_ptr& error) {
     return {kExitFailure, std::string("error: ") + e.what()};
   } catch (const InternalError& e) {
     return {kExitFailure, std::string("internal error: ") + e.what() + " (please report)"};
+  } catch (const std::filesystem::filesystem_error& e) {
+    return {kExitFailure, "error: " + FilesystemErrorMessage(e)};
   } catch (const std::bad_alloc&) {
     return {kExitFailure, "error: out of memory"};
   } catch (const std::exception& e) {

@@ -8,6 +8,8 @@
 //   mocap::InternalError (a broken invariant)           1     "internal error: ... (check 'COND' failed at
 //                                                             FILE:LINE) (please report)"
 //   std::bad_alloc                                      1     "error: out of memory"
+//   std::filesystem::filesystem_error (an output        1     "error: PATH: cannot create directories: Not a
+//   folder that cannot be made, ...)                          directory"
 //   any other std::exception                            1     "error: ..."
 //   anything else                                       1     "internal error: unknown exception (please
 //                                                             report)"
