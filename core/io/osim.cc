@@ -77,6 +77,9 @@ class OsimReader {
 };
 
 void Parse(const std::string& xml, const std::string& source, tinyxml2::XMLDocument* doc) {
+  // tinyxml2 places an empty document at line 0.
+  if (xml.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw Error(source, "line 1", "empty file (expected an OpenSim XML document)");
   if (doc->Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
     throw Error(source, "line " + std::to_string(doc->ErrorLineNum()),
                 std::string("not XML: ") + doc->ErrorName());
