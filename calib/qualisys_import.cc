@@ -123,6 +123,9 @@ Camera ReadCamera(const ElementReader& c, const QualisysImportOptions& options) 
 CameraRig QualisysCalibrationFromXml(const std::string& xml, const std::string& source_name,
                                      const QualisysImportOptions& options) {
   tinyxml2::XMLDocument doc;
+  // tinyxml2 places an empty document at line 0.
+  if (xml.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw Error(source_name, "line 1", "empty file (expected a QTM calibration, XML)");
   if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS) {
     throw Error(source_name, "line " + std::to_string(doc.ErrorLineNum()),
                 std::string("malformed XML: ") + doc.ErrorStr());

@@ -226,7 +226,7 @@ TEST(QualisysImport, RotatedViewAndEmptyFilesAreErrors) {
   EXPECT_THAT(QcaErrorOf(xml), HasSubstr("viewrotation 90 is not supported"));
   EXPECT_THAT(QcaErrorOf("<calibration><cameras/></calibration>"), HasSubstr("no <camera> elements"));
   EXPECT_THAT(QcaErrorOf("<other/>"), HasSubstr("root element must be <calibration>"));
-  EXPECT_THAT(QcaErrorOf(""), HasSubstr("malformed XML"));
+  EXPECT_THAT(QcaErrorOf(""), HasSubstr("bad.qca.txt:line 1: empty file"));
 }
 
 TEST(QualisysImport, ViewRotationMayBeLeftOut) {
