@@ -183,6 +183,9 @@ endif()
 if(TARGET apps_integration_tests)
   add_dependencies(apps_integration_tests mocap)
 endif()
+# The bad-input catalogue (tests/bad_input) runs the built binary on broken inputs.
+mocap_tests(bad_input mocap_core)
+add_dependencies(bad_input_tests mocap)
 
 # The layering rule of the guide, checked with the tests.
 add_test(NAME layering.StagesMeetOnlyInCore COMMAND ${CMAKE_SOURCE_DIR}/tools/check_layering.sh ${CMAKE_SOURCE_DIR})
