@@ -73,6 +73,11 @@ const fs::path& Session() {
     WriteText(work / "session" / "path.csv", path);
     std::error_code ignored;
     fs::rename(work / "session", dir, ignored);  // Fails harmlessly when another process got there first.
+    std::vector<fs::path> earlier;               // Sessions of earlier binaries.
+    for (const fs::directory_entry& e : fs::directory_iterator(root))
+      if (e.path().filename().string().rfind("session-", 0) == 0 && e.path() != dir)
+        earlier.push_back(e.path());
+    for (const fs::path& old : earlier) fs::remove_all(old, ignored);
     fs::remove_all(work);
     return dir;
   }();
@@ -315,6 +320,7 @@ std::vector<BadInputCase> Catalogue() {
   const Source scenario = [] { return Session() / "scenario.json"; };
   const Source obs = [] { return Walk() / "obs.csv"; };
   const Source take_json = [] { return Walk() / "take.json"; };
+  const Source path_csv = [] { return Session() / "path.csv"; };
   const Source toml = [] { return Session() / "rig.toml"; };
   const Source asf = data("motion/cmu-35-asfamc/35.asf");
   const Source amc = data("motion/cmu-35-asfamc/35_01.amc");
@@ -355,6 +361,9 @@ std::vector<BadInputCase> Catalogue() {
   const Make nothing = [](const fs::path&) {};
   const std::string walk_take = "{session}/takes/walk";
   const std::string reconstruct = "reconstruct --rig {session}/truth/rig.json --obs ";
+  const std::string view_path =
+      "view {session}/takes/walk/truth/markers.c3d {session}/takes/walk/truth/markers.c3d --path path.csv "
+      "--export out.html";
   const std::string compare_angles =
       "compare angles.csv angles.csv --model {session}/truth/model.json --rate 120 --out out";
   const std::string ik = "ik --markers {session}/takes/walk/truth/markers.c3d --out out --model ";
@@ -580,6 +589,11 @@ std::vector<BadInputCase> Catalogue() {
        1,
        {"angles.csv:line 1: empty file"},
        "out"},
+      {"RootCsvEmpty",
+       motion_with(text("root.csv", ""), "angles.csv"),
+       compare_angles,
+       1,
+       {"root.csv:line 1: empty file"}},
       {"AnglesCsvTruncated",
        motion_with(head(angles, "angles.csv", 0.5), "root.csv"),
        compare_angles,
@@ -810,6 +824,8 @@ std::vector<BadInputCase> Catalogue() {
        1,
        {"path.csv:line 4", "monoton"},
        "out.html"},
+      {"PathCsvEmpty", text("path.csv", ""), view_path, 1, {"path.csv:line 1: empty file"}, "out.html"},
+      {"PathCsvTruncated", head(path_csv, "path.csv", 0.5), view_path, 1, {"path.csv:line "}, "out.html"},
       // --- Calibration imports.
       {"QualisysEmpty",
        text("c.qca.txt", ""),
