@@ -256,6 +256,12 @@ set_tests_properties(cli.ReconstructWritesTrajectoriesAndNamesBadTakes PROPERTIE
 add_test(NAME cli.PipelineRunsASessionAndNamesFailedStages COMMAND ${CMAKE_SOURCE_DIR}/tools/pipeline_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/pipeline)
 set_tests_properties(cli.PipelineRunsASessionAndNamesFailedStages PROPERTIES LABELS integration)
+# The whole chain on a tiny session (8 cameras, three short takes), stages side by side: the pipeline run of
+# the ThreadSanitizer build (./run.sh tsan), where the full pipeline test would take a quarter of an hour.
+add_test(NAME cli.PipelineRunsATinySessionSideBySide COMMAND ${expect_exit} 0 "pipeline: [0-9]+ stages, 0 failed"
+         $<TARGET_FILE:mocap> pipeline --scenario ${CMAKE_SOURCE_DIR}/tools/tiny_session_scenario.json --threads 2
+         --out ${CMAKE_BINARY_DIR}/test-scratch/tiny-pipeline)
+set_tests_properties(cli.PipelineRunsATinySessionSideBySide PROPERTIES LABELS integration)
 # SIGKILL at 50 random points and SIGINT at 10 leave only complete outputs; a killed pipeline resumes.
 add_test(NAME cli.OutputsSurviveKillsAndThePipelineResumes COMMAND ${CMAKE_SOURCE_DIR}/tools/interrupt_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_BINARY_DIR}/test-scratch/interrupt)

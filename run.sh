@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The one entry point: ./run.sh deps|build|test|demo|bench|fuzz|format-check [args...]
+# The one entry point: ./run.sh deps|build|test|sanitize|tsan|fuzz|demo|bench|format-check [args...]
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -43,10 +43,25 @@ viewer_deps() {
 
 build() {
   local preset=${1:-release}
+  shift || true
   deps
   cmake --preset "$preset" -G Ninja >/dev/null
-  cmake --build --preset "$preset"
+  cmake --build --preset "$preset" "$@"
 }
+
+# Sanitizer runs (docs/RELIABILITY.md). CI runs the subsets that fit its time: under AddressSanitizer +
+# UndefinedBehaviorSanitizer the readers' and solvers' tests (core: every reader and the geometry; similarity;
+# ik); under ThreadSanitizer the tests whose code runs more than one thread: core/parallel.h's own, the cost
+# matrices and DTW, IK's chunks and the subject calibration's two starts. `all` runs the whole suite under
+# ASan+UBSan, and under TSan adds image detection, the job graph and a whole pipeline with its stages side by
+# side (about four minutes under TSan).
+ASAN_TARGETS=(core_tests similarity_tests ik_tests)
+ASAN_TESTS='^(core|similarity|ik)\.'
+TSAN_TARGETS=(core_tests similarity_tests ik_tests)
+TSAN_TESTS='^(core\.Parallel|core\.RunConcurrently|similarity\.|ik\.)'
+TSAN_ALL_TARGETS=("${TSAN_TARGETS[@]}" reconstruct_tests apps_tests mocap)
+TSAN_ALL_TESTS='^(core\.Parallel|core\.RunConcurrently|similarity\.|ik\.|reconstruct\.|apps\.JobGraph|cli\.PipelineRunsATiny)'
+
 
 run_tests() {
   build release
@@ -61,6 +76,20 @@ case "${1:-}" in
   deps) deps ;;
   build) shift; build "${1:-release}" ;;
   test) shift; run_tests "$@" ;;
+  sanitize)
+    shift
+    if [[ ${1:-} == all ]]; then
+      shift; build asan; ctest --preset asan -j2 "$@"
+    else
+      build asan --target "${ASAN_TARGETS[@]}"; ctest --preset asan -j2 -LE integration -R "$ASAN_TESTS" "$@"
+    fi ;;
+  tsan)
+    shift
+    if [[ ${1:-} == all ]]; then
+      shift; build tsan --target "${TSAN_ALL_TARGETS[@]}"; ctest --preset tsan -j2 -R "$TSAN_ALL_TESTS" "$@"
+    else
+      build tsan --target "${TSAN_TARGETS[@]}"; ctest --preset tsan -j2 -LE integration -R "$TSAN_TESTS" "$@"
+    fi ;;
   demo)
     shift; build release >/dev/null
     exec build/release/bin/mocap demo "$@" ;;
@@ -87,6 +116,6 @@ case "${1:-}" in
     done
     exit $status ;;
   *)
-    echo "usage: ./run.sh deps|build [preset]|test [ctest args]|demo [args]|bench [args]|fuzz [seconds]|format-check" >&2
+    echo "usage: ./run.sh deps|build [preset]|test [ctest args]|sanitize [all]|tsan [all]|fuzz [seconds]|demo [args]|bench [args]|format-check" >&2
     exit 2 ;;
 esac

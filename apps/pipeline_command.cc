@@ -11,6 +11,8 @@
 //   4. every take but the static: mocap ik --model OUT/subject/subject.json --out OUT/takes/<take>/ik
 //   5. every pair of motion takes (not the static, not the range of motion): mocap compare a b --cost quat
 //      and --cost points --out OUT/compare/<a>__<b>_<cost>; every motion take: mocap selfsim
+//   5b. mocap view OUT --export OUT/viewer.html: the viewer's page of every take and comparison, which the
+//      report links to; optional (a page over the size limit is reported, not a failure of the pipeline)
 //   6. a simulated session (with truth/): mocap validate --truth DIR --results OUT (OUT/validation.json,
 //      comparisons against the session's known warps included)
 // Stages 1-5 run as child processes of this binary (one log each, OUT/logs/<stage>[_<take>].log), up to
@@ -21,6 +23,8 @@
 // On a terminal, one line per finished stage and take. OUT/report.json lists every stage in a fixed order
 // (not the order they finished) with its command line, exit code, message, log and time, plus the wall
 // time of the whole pipeline; the console ends with the same as a table.
+// --resume reuses every stage whose report.json holds the hash of its inputs and options now
+// (apps/stage_inputs_hash.h), after removing the temporary files of an interrupted run.
 //   7. mocap report --results OUT (OUT/report.html and report.md, apps/report.h), last: it reads report.json,
 //      and its own row is added to report.json after it.
 #include <algorithm>
@@ -40,6 +44,7 @@
 #include "apps/command.h"
 #include "apps/exit_status.h"
 #include "apps/job_graph.h"
+#include "apps/report.h"
 #include "apps/run_command.h"
 #include "apps/stage_inputs_hash.h"
 #include "core/data_dir.h"
@@ -66,13 +71,15 @@ struct StageRun {
   std::string message;
   double seconds = 0;
   std::string log;
-  bool reused = false;  // --resume: its outputs were up to date, it did not run.
+  bool reused = false;    // --resume: its outputs were up to date, it did not run.
+  bool optional = false;  // Its failure is reported but is not the pipeline's.
 };
 
 // A stage's entry in report.json.
 nlohmann::json StageJson(const StageRun& r) {
-  return {{"stage", r.stage},     {"take", r.take}, {"command", r.command}, {"exit_code", r.code},
-          {"message", r.message}, {"log", r.log},   {"seconds", r.seconds}, {"reused", r.reused}};
+  return {{"stage", r.stage},     {"take", r.take},       {"command", r.command},
+          {"exit_code", r.code},  {"message", r.message}, {"log", r.log},
+          {"seconds", r.seconds}, {"reused", r.reused},   {"optional", r.optional}};
 }
 
 // A stage's row of the console's summary table.
@@ -174,6 +181,7 @@ class Pipeline {
     return o.code == kExitSuccess;
   }
   const std::vector<StageRun>& runs() const { return runs_; }
+  void MarkLastOptional() { runs_.back().optional = true; }
 
  private:
   struct Planned {
@@ -384,6 +392,12 @@ int RunPipeline(const PipelineOptions& o) {
   }
   p.RunPlanned();
 
+  // The viewer's page of every take and comparison (OUT/viewer.html, which the report links to). Optional:
+  // over the page's size limit (long takes) it is not written, which is said, and `mocap view OUT` serves
+  // the same instead.
+  p.Run("view", "", {"view", out.string(), "--export", (out / kResultsViewerPage).string()});
+  p.MarkLastOptional();
+
   // 6. Validation against the truth of a simulated session.
   if (fs::is_directory(session / "truth") &&
       p.Run("validate", "", {"validate", "--truth", session.string(), "--results", out.string()}) &&
@@ -400,7 +414,7 @@ int RunPipeline(const PipelineOptions& o) {
   std::printf("\n%-18s %-28s %6s %9s  %s\n", "stage", "take", "exit", "time [s]", "message");
   for (const StageRun& r : p.runs()) {
     stages.push_back(StageJson(r));
-    failures += r.code != kExitSuccess;
+    failures += r.code != kExitSuccess && !r.optional;
     PrintStageRow(r);
   }
   nlohmann::json report = {

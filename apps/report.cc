@@ -1,6 +1,7 @@
 #include "apps/report.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <map>
 #include <optional>
@@ -74,6 +75,7 @@ class Builder {
     Coverage();
     JointAngles();
     CostMatrices();
+    Viewer();
     Validation();
     Stages();
     return std::move(doc_);
@@ -272,7 +274,7 @@ class Builder {
       }
     }
     if (!summary.rows.empty())
-      s.blocks.insert(s.blocks.begin(), {ReportBlock::Kind::kTable, "", summary, {}});
+      s.blocks.insert(s.blocks.begin(), {ReportBlock::Kind::kTable, "", summary, {}, {}});
     for (auto& [take, t] : tables) {
       s.Text("Markers of " + take + ":");
       s.Table(std::move(t));
@@ -325,7 +327,7 @@ class Builder {
         Problem(s, "Could not draw the joint angles of " + take + ": " + e.what());
       }
     }
-    if (!t.rows.empty()) s.blocks.insert(s.blocks.begin(), {ReportBlock::Kind::kTable, "", t, {}});
+    if (!t.rows.empty()) s.blocks.insert(s.blocks.begin(), {ReportBlock::Kind::kTable, "", t, {}, {}});
     if (!any)
       Problem(s, "No take has inverse kinematics: " + WhyMissing("calibrate-subject", "static") + ".");
     doc_.sections.push_back(std::move(s));
@@ -365,7 +367,7 @@ class Builder {
       }
       CopyFigure(s, dir / "cost.png", "compare_" + name + ".png", caption);
     }
-    if (!t.rows.empty()) s.blocks.insert(s.blocks.begin(), {ReportBlock::Kind::kTable, "", t, {}});
+    if (!t.rows.empty()) s.blocks.insert(s.blocks.begin(), {ReportBlock::Kind::kTable, "", t, {}, {}});
     bool any_selfsim = false;
     for (const std::string& take : Takes()) {
       const fs::path png = out_ / "takes" / take / "selfsim" / "selfsim.png";
@@ -382,6 +384,54 @@ class Builder {
     if (dirs.empty() && !any_selfsim)
       Problem(s, "No comparisons: fewer than two motion takes have a motion.");
     doc_.sections.push_back(std::move(s));
+  }
+
+  // Links into the viewer's page of the results (kResultsViewerPage, written by the pipeline's view stage): one
+  // per take and one per comparison; or why there is none, and the command that serves the same.
+  void Viewer() {
+    ReportSection s{"3-D viewer", {}};
+    const fs::path page = out_ / kResultsViewerPage;
+    if (!fs::exists(page)) {
+      std::string why = "stage view did not run";
+      for (const StageRow& r : stages_)
+        if (r.stage == "view" && r.exit_code != 0) why = "stage view failed (" + r.message + ")";
+      s.Text("No viewer page: " + why + ". The viewer serves the same from the results folder:");
+    } else {
+      const std::string href = fs::relative(page, page_).generic_string();
+      s.Text("The takes and comparisons in the viewer (" + href +
+             ", opens from disk): markers, skeleton and cameras in 3-D, two takes driven by their DTW path, "
+             "the cost matrix with the current cell.");
+      std::vector<ReportLink> links;
+      if (fs::is_directory(out_ / "compare")) {
+        std::vector<std::string> names;
+        for (const fs::directory_entry& e : fs::directory_iterator(out_ / "compare"))
+          if (fs::is_regular_file(e.path() / "path.csv")) names.push_back(e.path().filename().string());
+        std::sort(names.begin(), names.end());
+        for (const std::string& n : names)
+          links.push_back({"compare " + n, href + "#compare=" + UrlEncoded(n)});
+      }
+      for (const std::string& take : Takes())
+        links.push_back({"take " + take, href + "#take=" + UrlEncoded(take)});
+      s.Links(std::move(links));
+      s.Text("Or served, with takes streamed as they play:");
+    }
+    s.Code("mocap view " + out_.string());
+    doc_.sections.push_back(std::move(s));
+  }
+
+  // Percent-encoding of everything but unreserved characters (RFC 3986).
+  static std::string UrlEncoded(const std::string& text) {
+    std::string out;
+    for (unsigned char c : text) {
+      if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~') {
+        out += static_cast<char>(c);
+      } else {
+        char hex[4];
+        std::snprintf(hex, sizeof hex, "%%%02X", c);
+        out += hex;
+      }
+    }
+    return out;
   }
 
   void Validation() {

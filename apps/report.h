@@ -9,7 +9,8 @@
 // Sections: the rig and its reprojection errors (calibration/), marker coverage per take
 // (takes/<take>/reconstruct), joint angles per motion take (takes/<take>/ik/motion.bvh, the subject's axes
 // from subject/subject.json), cost matrices with their DTW paths (compare/, takes/<take>/selfsim/), the
-// validation tables (validation.json; "no truth: not validated" without it) and the stages with their times
+// links into the viewer's page (viewer.html#take=NAME, #compare=NAME; or the `mocap view` command when the
+// pipeline wrote no page), the validation tables (validation.json; "no truth: not validated" without it) and the stages with their times
 // and command lines (report.json). A part that is missing says so in its section, naming the stage that
 // failed when report.json has it; a file that cannot be read (broken JSON, a bad CSV) is named with the
 // reader's message, and the rest of the report goes on.
@@ -23,6 +24,9 @@
 namespace mocap::apps {
 
 inline constexpr char kReportFigureFolder[] = "report";
+// The viewer's page of the whole results folder (mocap view OUT --export OUT/viewer.html), which the report
+// links per take (viewer.html#take=NAME) and per comparison (viewer.html#compare=NAME).
+inline constexpr char kResultsViewerPage[] = "viewer.html";
 
 struct ReportFiles {
   std::filesystem::path html, markdown;

@@ -84,16 +84,20 @@ pre { background: #f6f6f6; padding: 0.5em; overflow-x: auto; font-size: 0.85em; 
 }  // namespace
 
 void ReportSection::Text(std::string text) {
-  blocks.push_back({ReportBlock::Kind::kText, std::move(text), {}, {}});
+  blocks.push_back({ReportBlock::Kind::kText, std::move(text), {}, {}, {}});
 }
 void ReportSection::Code(std::string text) {
-  blocks.push_back({ReportBlock::Kind::kCode, std::move(text), {}, {}});
+  blocks.push_back({ReportBlock::Kind::kCode, std::move(text), {}, {}, {}});
 }
 void ReportSection::Table(ReportTable table) {
-  blocks.push_back({ReportBlock::Kind::kTable, "", std::move(table), {}});
+  blocks.push_back({ReportBlock::Kind::kTable, "", std::move(table), {}, {}});
 }
 void ReportSection::Figure(std::string path, std::string caption) {
-  blocks.push_back({ReportBlock::Kind::kFigure, "", {}, {std::move(path), std::move(caption)}});
+  blocks.push_back({ReportBlock::Kind::kFigure, "", {}, {std::move(path), std::move(caption)}, {}});
+}
+
+void ReportSection::Links(std::vector<ReportLink> links) {
+  blocks.push_back({ReportBlock::Kind::kLinks, "", {}, {}, std::move(links)});
 }
 
 int ReportDocument::NumFigures() const {
@@ -167,6 +171,12 @@ std::string RenderHtml(const ReportDocument& document, const std::filesystem::pa
                << Base64(ReadFileToString(page_folder / b.figure.path)) << "\"><figcaption>"
                << HtmlEscaped(b.figure.caption) << "</figcaption></figure>\n";
           break;
+        case ReportBlock::Kind::kLinks:
+          html << "<ul>\n";
+          for (const ReportLink& l : b.links)
+            html << "<li><a href=\"" << HtmlEscaped(l.href) << "\">" << HtmlEscaped(l.text) << "</a></li>\n";
+          html << "</ul>\n";
+          break;
       }
     }
   }
@@ -204,6 +214,10 @@ std::string RenderMarkdown(const ReportDocument& document) {
         case ReportBlock::Kind::kFigure:
           md << "![" << MarkdownCell(b.figure.caption) << "](" << b.figure.path << ")\n\n*"
              << b.figure.caption << "*\n\n";
+          break;
+        case ReportBlock::Kind::kLinks:
+          for (const ReportLink& l : b.links) md << "- [" << MarkdownCell(l.text) << "](" << l.href << ")\n";
+          md << "\n";
           break;
       }
     }

@@ -27,12 +27,18 @@ struct ReportFigure {
   std::string caption;  // Plain text.
 };
 
+struct ReportLink {
+  std::string text;  // Plain text.
+  std::string href;  // Relative to the page's folder (or a fragment), '/'-separated, URL-encoded.
+};
+
 struct ReportBlock {
-  enum class Kind { kText, kCode, kTable, kFigure };
+  enum class Kind { kText, kCode, kTable, kFigure, kLinks };
   Kind kind = Kind::kText;
   std::string text;  // kText (plain text, one paragraph), kCode (verbatim lines).
   ReportTable table;
   ReportFigure figure;
+  std::vector<ReportLink> links;  // kLinks: a list of links.
 };
 
 struct ReportSection {
@@ -42,6 +48,7 @@ struct ReportSection {
   void Code(std::string text);
   void Table(ReportTable table);
   void Figure(std::string path, std::string caption);
+  void Links(std::vector<ReportLink> links);
 };
 
 struct ReportDocument {

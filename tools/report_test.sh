@@ -25,6 +25,12 @@ figures=$(grep -o '<img ' "$page" | wc -l)
 ((figures >= 13)) || fail "only $figures figures in the page"
 [[ $(grep -c '](report/' "$dir/out/report.md") == "$figures" ]] || fail "report.md links another number of figures"
 grep -q 'src="report/\|src="http\|src="file:' "$page" && fail "the page loads a file beside it or from the network"
+# The viewer's page of the results, linked per take (4) and per comparison (2); the links open it on them
+# (tools/viewer_browser_test.mjs checks #take= and #compare=).
+[[ -s $dir/out/viewer.html ]] || fail "the pipeline wrote no viewer.html"
+links=$(grep -o 'href="viewer.html#\(take\|compare\)=[^"]*"' "$page" | sort -u | wc -l)
+((links == 6)) || fail "$links links into viewer.html, expected 4 takes and 2 comparisons"
+grep -q 'href="viewer.html#compare=walk_a__walk_b_points"' "$page" || fail "no link to the points comparison"
 flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
        --disable-component-update --disable-sync --hide-scrollbars)
 profile=$(mktemp -d)

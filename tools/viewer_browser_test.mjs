@@ -303,6 +303,19 @@ async function checkPage(browser, url) {
     if (errors.length) fail(`console errors: ${errors.join('; ')}`);
     console.log(`ok: no console errors (${name})`);
     await page.close();
+
+    // Links into the page (the pipeline report's): #take=NAME opens on that take alone, #compare=NAME on
+    // that comparison's two takes.
+    const last = index.takes[index.takes.length - 1];
+    for (const [hash, a, b] of [[`#take=${encodeURIComponent(last.name)}`, last.name, null],
+                                [`#compare=${encodeURIComponent(comparison.name)}`, takeA.name, takeB.name]]) {
+      const linked = await openPage(browser, url + hash, errors);
+      const shown = await linked.evaluate(() => [window.mocapViewer.shownA, window.mocapViewer.shownB]);
+      if (shown[0] !== a || shown[1] !== b) fail(`${hash} shows ${shown}, expected ${a}, ${b}`);
+      await linked.close();
+    }
+    if (errors.length) fail(`console errors: ${errors.join('; ')}`);
+    console.log(`ok (${name}): #take= and #compare= links open on ${last.name} and ${comparison.name}`);
   }
 }
 

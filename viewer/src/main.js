@@ -15,6 +15,8 @@
 //   index                      the /api/index reply (takes, comparisons, cameras)
 //   ready                      true once the index is loaded and the shown frames of A and B are drawn
 //   frameA, frameB             the frames shown (frameB null without B)
+//   shownA, shownB             the names of the takes shown (shownB null without B); the page opens on
+//                              the take or comparison its URL names (#take=NAME, #compare=NAME)
 //   numFrames                  A's frame count
 //   markersVisibleA, markersVisibleB   marker spheres drawn (markers present in the shown frame)
 //   jointsPxA, jointsPxB       per joint [x, y] in CSS pixels of the page, or null when behind the camera
@@ -481,6 +483,8 @@ async function choose(value) {
   viewB = takeB ? new TakeView(takeB, index.cameras, sourceOf(takeB)) : null;
   hook.numFrames = takeA.num_frames;
   ui.scrub.max = String(takeA.num_frames - 1);
+  hook.shownA = takeA.name;
+  hook.shownB = takeB ? takeB.name : null;
   ui.labelA.textContent = `A: ${takeA.name}`;
   ui.labelB.textContent = takeB ? `B: ${takeB.name}` : '';
   ui.labelB.style.display = takeB ? '' : 'none';
@@ -525,6 +529,28 @@ function frameSubject(view) {
   controls.update();
 }
 
+// The URL's fragment names what is shown, so that a page can be linked to a take or a comparison (the
+// pipeline's report does): #take=<take name> or #compare=<comparison name> (its folder under compare/).
+function pickOfHash(hash) {
+  const m = /^#(take|compare)=(.+)$/.exec(hash);
+  if (!m) return null;
+  const name = decodeURIComponent(m[2]);
+  const list = m[1] === 'take' ? index.takes : index.comparisons;
+  const found = list.find((x) => x.name === name);
+  if (!found) {
+    hook.errors.push(`${hash}: no ${m[1]} of that name`);
+    return null;
+  }
+  return `${m[1] === 'take' ? 't' : 'c'}:${found.id}`;
+}
+
+function hashOfPick(value) {
+  const [kind, id] = value.split(':');
+  if (kind === 't') return `#take=${encodeURIComponent(index.takes[Number(id)].name)}`;
+  if (kind === 'c') return `#compare=${encodeURIComponent(index.comparisons[Number(id)].name)}`;
+  return '';
+}
+
 function fillPicker() {
   ui.pick.innerHTML = '';
   const add = (value, text) => {
@@ -538,6 +564,8 @@ function fillPicker() {
   for (let i = 0; i + 1 < index.takes.length; ++i)
     add(`p:${i}`, `${index.takes[i].name} | ${index.takes[i + 1].name} (same time)`);
   if (!index.comparisons.length && index.takes.length >= 2) ui.pick.value = 'p:0';
+  const fromUrl = pickOfHash(location.hash);
+  if (fromUrl) ui.pick.value = fromUrl;
   for (const c of index.cameras) {
     const o = document.createElement('option');
     o.value = c.name;
@@ -588,7 +616,10 @@ function setPlaying(on) {
 function bindControls() {
   ui.play.addEventListener('click', () => setPlaying(!playing));
   ui.scrub.addEventListener('input', () => seek(Number(ui.scrub.value)));
-  ui.pick.addEventListener('change', () => choose(ui.pick.value));
+  ui.pick.addEventListener('change', () => {
+    history.replaceState(null, '', hashOfPick(ui.pick.value) || location.pathname + location.search);
+    choose(ui.pick.value);
+  });
   ui.colour.addEventListener('change', () => draw());
   ui.viewfrom.addEventListener('change', () => viewFrom(index.cameras.find((c) => c.name === ui.viewfrom.value) || null));
   ui.joint.addEventListener('change', () => loadCurve(viewA.take, Number(ui.joint.value)));
