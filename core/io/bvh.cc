@@ -15,8 +15,9 @@ namespace mocap {
 
 namespace {
 
-// Deeper hierarchies are errors: the parser recurses per level, and real skeletons are a few dozen deep.
-constexpr int kMaxJointDepth = 1000;
+// Deeper hierarchies are errors: the parser recurses per level (200 levels stay within the stack under
+// AddressSanitizer too, whose frames are larger), and real skeletons are a few dozen deep.
+constexpr int kMaxJointDepth = 200;
 
 enum class Channel { kXpos, kYpos, kZpos, kXrot, kYrot, kZrot };
 

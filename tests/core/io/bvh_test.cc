@@ -150,11 +150,11 @@ TEST(Bvh, BadInputNamesFileAndLine) {
   duplicate.replace(duplicate.find("Elbow"), 5, "Base");
   ExpectFileError([&] { ParseBvh("dup.bvh", duplicate); }, "dup.bvh", "line 6");
   ExpectFileError([] { ReadBvh("/nonexistent/x.bvh"); }, "/nonexistent/x.bvh", "");
-  // 100000 nested joints (1.4 MB): an error at the 1001st level, not a stack overflow.
+  // 100000 nested joints (1.4 MB): an error at the 201st level, not a stack overflow.
   std::string deep = "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\n";
   for (int level = 0; level < 100000; ++level)
     deep += "JOINT j" + std::to_string(level) + " { OFFSET 0 0 0\n";
-  ExpectFileError([&] { ParseBvh("deep.bvh", deep); }, "deep.bvh:line 1005", "nested more than 1000 levels");
+  ExpectFileError([&] { ParseBvh("deep.bvh", deep); }, "deep.bvh:line 205", "nested more than 200 levels");
 }
 
 }  // namespace
