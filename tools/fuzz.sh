@@ -100,15 +100,15 @@ for target in "${targets[@]}"; do
   mkdir -p "$work"; touch "$work/$target.log.start"
   run_target "$target" &
   pids[$target]=$!
-  ((++running))
+  running=$((running + 1))
   if ((running >= jobs)); then
     wait -n || status=1
-    ((--running))
+    running=$((running - 1))
   fi
 done
 while ((running > 0)); do
   wait -n || status=1
-  ((--running))
+  running=$((running - 1))
 done
 ((status == 0)) && echo "fuzz: ${#targets[@]} targets, ${seconds} s each, no crash" || echo "fuzz: crashes found (see above)"
 exit $status
