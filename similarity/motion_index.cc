@@ -1,0 +1,271 @@
+#include "similarity/motion_index.h"
+
+#include <algorithm>
+#include <cstring>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace mocap {
+namespace {
+
+using Run = std::pair<int, int>;  // First and last position, inclusive.
+
+template <typename T>
+void Put(std::string& out, T value) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  out.append(bytes, sizeof(T));
+}
+
+template <typename T>
+T Take(const std::string& bytes, std::size_t& offset, const std::string& name) {
+  if (offset + sizeof(T) > bytes.size()) {
+    std::ostringstream m;
+    m << "truncated at byte " << offset << " (needs " << sizeof(T) << " more bytes of " << bytes.size()
+      << ")";
+    throw Error(name, "", m.str());
+  }
+  T value;
+  std::memcpy(&value, bytes.data() + offset, sizeof(T));
+  offset += sizeof(T);
+  return value;
+}
+
+int TakeCount(const std::string& bytes, std::size_t& offset, const std::string& name, std::size_t item_bytes,
+              const char* what) {
+  const std::size_t at = offset;
+  const auto n = Take<std::int32_t>(bytes, offset, name);
+  if (n < 0 || static_cast<std::size_t>(n) * item_bytes > bytes.size() - offset) {
+    std::ostringstream m;
+    m << "byte " << at << ": " << what << " count " << n << " does not fit the " << bytes.size() - offset
+      << " bytes left";
+    throw Error(name, "", m.str());
+  }
+  return n;
+}
+
+// Sorted, deduplicated copy of a set.
+std::vector<std::uint64_t> Sorted(std::vector<std::uint64_t> v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+bool Contains(const std::vector<std::uint64_t>& sorted, std::uint64_t v) {
+  return std::binary_search(sorted.begin(), sorted.end(), v);
+}
+
+}  // namespace
+
+std::vector<FeatureSegment> SegmentFeatureVectors(int clip, const std::vector<std::uint64_t>& frame_vectors) {
+  std::vector<FeatureSegment> segments;
+  for (int f = 0; f < static_cast<int>(frame_vectors.size()); ++f) {
+    if (segments.empty() || segments.back().vector != frame_vectors[f])
+      segments.push_back({clip, f, f, frame_vectors[f]});
+    else
+      segments.back().last_frame = f;
+  }
+  return segments;
+}
+
+std::vector<std::vector<std::uint64_t>> QueryFromFrames(const std::vector<std::uint64_t>& frame_vectors) {
+  std::vector<std::vector<std::uint64_t>> sets;
+  for (const FeatureSegment& s : SegmentFeatureVectors(0, frame_vectors)) sets.push_back({s.vector});
+  return sets;
+}
+
+MotionIndex::MotionIndex(const std::vector<std::vector<std::uint64_t>>& clip_frame_vectors)
+    : num_clips_(static_cast<int>(clip_frame_vectors.size())) {
+  for (int c = 0; c < num_clips_; ++c) {
+    for (const FeatureSegment& s : SegmentFeatureVectors(c, clip_frame_vectors[c])) segments_.push_back(s);
+  }
+  BuildLists();
+}
+
+void MotionIndex::BuildLists() {
+  segment_of_position_.clear();
+  position_of_segment_.clear();
+  for (int s = 0; s < NumSegments(); ++s) {
+    if (s > 0 && segments_[s].clip != segments_[s - 1].clip) segment_of_position_.push_back(-1);
+    position_of_segment_.push_back(static_cast<int>(segment_of_position_.size()));
+    segment_of_position_.push_back(s);
+  }
+  keys_.clear();
+  for (const FeatureSegment& s : segments_) keys_.push_back(s.vector);
+  keys_ = Sorted(std::move(keys_));
+  list_begin_.assign(keys_.size() + 1, 0);
+  std::vector<int> key_of_segment(segments_.size());
+  for (int s = 0; s < NumSegments(); ++s) {
+    key_of_segment[s] =
+        static_cast<int>(std::lower_bound(keys_.begin(), keys_.end(), segments_[s].vector) - keys_.begin());
+    ++list_begin_[key_of_segment[s] + 1];
+  }
+  for (std::size_t k = 0; k < keys_.size(); ++k) list_begin_[k + 1] += list_begin_[k];
+  positions_.assign(segments_.size(), 0);
+  std::vector<int> fill(list_begin_.begin(), list_begin_.end() - 1);
+  for (int s = 0; s < NumSegments(); ++s) positions_[fill[key_of_segment[s]]++] = position_of_segment_[s];
+}
+
+std::size_t MotionIndex::StoredBytes() const {
+  std::string bytes;
+  Write(bytes);
+  return bytes.size();
+}
+
+std::vector<int> MotionIndex::List(std::uint64_t vector) const {
+  const auto it = std::lower_bound(keys_.begin(), keys_.end(), vector);
+  if (it == keys_.end() || *it != vector) return {};
+  const std::size_t k = it - keys_.begin();
+  return {positions_.begin() + list_begin_[k], positions_.begin() + list_begin_[k + 1]};
+}
+
+std::vector<IndexHit> MotionIndex::Query(const std::vector<std::vector<std::uint64_t>>& sets) const {
+  if (sets.empty()) return {};
+  // Per set: the union of its vectors' lists, cut into runs of consecutive positions.
+  std::vector<std::vector<Run>> runs(sets.size());
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    std::vector<int> positions;
+    for (std::uint64_t v : Sorted(sets[i])) {
+      const std::vector<int> list = List(v);
+      positions.insert(positions.end(), list.begin(), list.end());
+    }
+    if (positions.empty()) return {};
+    std::sort(positions.begin(), positions.end());
+    for (int p : positions) {
+      if (!runs[i].empty() && runs[i].back().second + 1 == p)
+        runs[i].back().second = p;
+      else
+        runs[i].push_back({p, p});
+    }
+  }
+  std::vector<IndexHit> hits;
+  for (const Run& first : runs[0]) {
+    int end = first.second;
+    bool found = true;
+    for (std::size_t i = 1; i < sets.size() && found; ++i) {
+      const int next = end + 1;  // The next part starts right after this one, and runs as far as it goes.
+      auto it = std::upper_bound(runs[i].begin(), runs[i].end(), next,
+                                 [](int p, const Run& r) { return p < r.first; });
+      found = it != runs[i].begin() && (--it)->second >= next;
+      if (found) end = it->second;
+    }
+    if (!found) continue;
+    const FeatureSegment &a = segments_[SegmentAt(first.first)], &b = segments_[SegmentAt(end)];
+    hits.push_back({a.clip, a.first_frame, b.last_frame, SegmentAt(end) - SegmentAt(first.first) + 1});
+  }
+  return hits;
+}
+
+void MotionIndex::Write(std::string& out) const {
+  Put<std::int32_t>(out, num_clips_);
+  Put<std::int32_t>(out, NumSegments());
+  for (const FeatureSegment& s : segments_) {
+    Put<std::int32_t>(out, s.clip);
+    Put<std::int32_t>(out, s.first_frame);
+    Put<std::int32_t>(out, s.last_frame);
+    Put<std::uint64_t>(out, s.vector);
+  }
+  // The inverted file: per distinct vector, its list.
+  Put<std::int32_t>(out, NumDistinctVectors());
+  for (std::size_t k = 0; k < keys_.size(); ++k) {
+    Put<std::uint64_t>(out, keys_[k]);
+    Put<std::int32_t>(out, list_begin_[k + 1] - list_begin_[k]);
+    for (int i = list_begin_[k]; i < list_begin_[k + 1]; ++i) Put<std::int32_t>(out, positions_[i]);
+  }
+}
+
+MotionIndex MotionIndex::Read(const std::string& bytes, std::size_t& offset, const std::string& name) {
+  MotionIndex index;
+  const std::size_t clips_at = offset;
+  index.num_clips_ = Take<std::int32_t>(bytes, offset, name);
+  if (index.num_clips_ < 0) {
+    std::ostringstream m;
+    m << "byte " << clips_at << ": negative clip count " << index.num_clips_;
+    throw Error(name, "", m.str());
+  }
+  const int n = TakeCount(bytes, offset, name, 20, "segment");
+  for (int s = 0; s < n; ++s) {
+    const std::size_t at = offset;
+    FeatureSegment seg;
+    seg.clip = Take<std::int32_t>(bytes, offset, name);
+    seg.first_frame = Take<std::int32_t>(bytes, offset, name);
+    seg.last_frame = Take<std::int32_t>(bytes, offset, name);
+    seg.vector = Take<std::uint64_t>(bytes, offset, name);
+    const FeatureSegment* prev = s > 0 ? &index.segments_.back() : nullptr;
+    const bool ordered = seg.clip >= 0 && seg.clip < index.num_clips_ && seg.last_frame >= seg.first_frame &&
+                         (!prev ? seg.first_frame == 0
+                                : ((seg.clip > prev->clip && seg.first_frame == 0) ||
+                                   (seg.clip == prev->clip && seg.first_frame == prev->last_frame + 1)));
+    if (!ordered) {
+      std::ostringstream m;
+      m << "byte " << at << ": segment " << s << " (clip " << seg.clip << ", frames " << seg.first_frame
+        << "-" << seg.last_frame << ") does not follow the one before it";
+      throw Error(name, "", m.str());
+    }
+    index.segments_.push_back(seg);
+  }
+  index.BuildLists();
+  // The stored inverted file must be the one the segments give: read it and compare.
+  const std::size_t at = offset;
+  const int keys = TakeCount(bytes, offset, name, 12, "vector");
+  bool same = keys == index.NumDistinctVectors();
+  for (int k = 0; k < keys && same; ++k) {
+    same = Take<std::uint64_t>(bytes, offset, name) == index.keys_[k];
+    const int len = TakeCount(bytes, offset, name, 4, "list");
+    same = same && len == index.list_begin_[k + 1] - index.list_begin_[k];
+    for (int i = 0; i < len && same; ++i)
+      same = Take<std::int32_t>(bytes, offset, name) == index.positions_[index.list_begin_[k] + i];
+  }
+  if (!same) {
+    std::ostringstream m;
+    m << "byte " << at << ": the inverted file does not match the segments before it";
+    throw Error(name, "", m.str());
+  }
+  return index;
+}
+
+std::vector<std::vector<std::uint64_t>> MaskedQuery(const std::vector<std::uint64_t>& frame_vectors,
+                                                    std::uint64_t mask, const MotionIndex& index) {
+  std::vector<std::uint64_t> masked(frame_vectors.size());
+  for (std::size_t f = 0; f < frame_vectors.size(); ++f) masked[f] = frame_vectors[f] & mask;
+  std::vector<std::vector<std::uint64_t>> sets;
+  for (const FeatureSegment& s : SegmentFeatureVectors(0, masked)) {
+    std::vector<std::uint64_t> set;
+    for (std::uint64_t v : index.distinct_vectors())
+      if ((v & mask) == s.vector) set.push_back(v);
+    sets.push_back(std::move(set));
+  }
+  return sets;
+}
+
+std::vector<IndexHit> LinearScan(const std::vector<std::vector<std::uint64_t>>& clip_frame_vectors,
+                                 const std::vector<std::vector<std::uint64_t>>& sets) {
+  std::vector<IndexHit> hits;
+  if (sets.empty()) return hits;
+  std::vector<std::vector<std::uint64_t>> sorted;
+  for (const auto& s : sets) sorted.push_back(Sorted(s));
+  for (int c = 0; c < static_cast<int>(clip_frame_vectors.size()); ++c) {
+    const std::vector<std::uint64_t>& v = clip_frame_vectors[c];
+    const int n = static_cast<int>(v.size());
+    for (int f = 0; f < n; ++f) {
+      if (!Contains(sorted[0], v[f]) || (f > 0 && Contains(sorted[0], v[f - 1]))) continue;
+      int end = f;
+      while (end + 1 < n && Contains(sorted[0], v[end + 1])) ++end;
+      bool found = true;
+      for (std::size_t i = 1; i < sorted.size() && found; ++i) {
+        found = end + 1 < n && Contains(sorted[i], v[end + 1]);
+        if (!found) break;
+        ++end;
+        while (end + 1 < n && Contains(sorted[i], v[end + 1])) ++end;
+      }
+      if (!found) continue;
+      int segments = 1;
+      for (int g = f + 1; g <= end; ++g) segments += v[g] != v[g - 1];
+      hits.push_back({c, f, end, segments});
+    }
+  }
+  return hits;
+}
+
+}  // namespace mocap
