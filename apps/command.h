@@ -43,5 +43,6 @@ Command PipelineCommand();
 Command ValidateCommand();
 Command ImportModelCommand();
 Command ViewCommand();
+Command IndexCommand();
 
 }  // namespace mocap::apps

@@ -24,6 +24,7 @@ const std::vector<Command>& Commands() {
       ReportCommand(),
       ImportModelCommand(),
       ViewCommand(),
+      IndexCommand(),
   };
   return commands;
 }

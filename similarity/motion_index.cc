@@ -22,8 +22,8 @@ template <typename T>
 T Take(const std::string& bytes, std::size_t& offset, const std::string& name) {
   if (offset + sizeof(T) > bytes.size()) {
     std::ostringstream m;
-    m << "truncated at byte " << offset << " (needs " << sizeof(T) << " more bytes of " << bytes.size()
-      << ")";
+    m << "byte " << offset << ": truncated: needs " << sizeof(T) << " bytes, " << bytes.size() - offset
+      << " left";
     throw Error(name, "", m.str());
   }
   T value;

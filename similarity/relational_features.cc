@@ -253,12 +253,6 @@ std::uint64_t GroupBits(std::uint64_t all_bits, FeatureGroup group) {
   return out;
 }
 
-int RelationalFeatures::SourceFrame(int feature_frame) const {
-  const double t = feature_frame / frame_rate_hz;
-  return std::clamp(static_cast<int>(std::lround(t * source_frame_rate_hz)), 0,
-                    std::max(0, source_frames - 1));
-}
-
 RelationalFeatures ComputeRelationalFeatures(const PoseFeatures& positions,
                                              const RelationalFeatureOptions& options) {
   MOCAP_CHECK(positions.NumFrames() > 0, "relational features: the motion has no frames");

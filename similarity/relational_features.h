@@ -136,8 +136,6 @@ struct RelationalFeatures {
   std::vector<std::uint64_t> bits;
 
   int NumFrames() const { return static_cast<int>(bits.size()); }
-  // The source frame at a feature frame (nearest in time, clamped to the motion).
-  int SourceFrame(int feature_frame) const;
 };
 
 // Features of every frame of a motion's joint positions. Throws std::invalid_argument when a required role is

@@ -7,7 +7,8 @@
 # which also receives what the run discovers. Crashes go to build/fuzz/artifacts/<target>/; the script exits
 # 1 after printing each reproducer's path. Environment: MOCAP_FUZZ_BUILD (default build/fuzz),
 # MOCAP_FUZZ_JOBS (targets at a time, default 2), MOCAP_FUZZ_RUNS=N stops a target after N executions
-# (SECONDS still bounds it; the long runs of docs/RELIABILITY.md), MOCAP_FUZZ_KEEP=1 keeps the temporary
+# (SECONDS still bounds it; the long runs of docs/RELIABILITY.md), MOCAP_FUZZ_MAX_LEN=BYTES caps the input
+# length (libFuzzer's -max_len; by default the largest seed's), MOCAP_FUZZ_KEEP=1 keeps the temporary
 # corpora.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -67,6 +68,7 @@ run_target() {
   seed_from_data "$target" "$seeds"
   local flags=(-rss_limit_mb=2048 -timeout=10 -artifact_prefix="$art/")
   [[ -n ${MOCAP_FUZZ_RUNS:-} ]] && flags+=(-runs="$MOCAP_FUZZ_RUNS")
+  [[ -n ${MOCAP_FUZZ_MAX_LEN:-} ]] && flags+=(-max_len="$MOCAP_FUZZ_MAX_LEN")
   [[ -f tests/fuzz/dict/$target.dict ]] && flags+=(-dict=tests/fuzz/dict/$target.dict)
   if [[ -d $regressions ]] && [[ -n $(ls -A "$regressions") ]]; then
     if ! "$bin" "${flags[@]}" -runs=0 "$regressions"/* >"$log.replay" 2>&1; then
