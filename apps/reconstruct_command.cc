@@ -7,7 +7,9 @@
 //     tracks are named from it (reconstruct/track_labelling.h), and the named trajectories' gaps filled
 //     (rigid from the segment's other markers, else spline). Also writes OUT/subject.json, the subject's
 //     labelling template (the model scaled, markers where the static saw them). Exit 1 naming the markers
-//     the static could not place, or when the static take's frame rate differs from the take's.
+//     the static could not place, or when the static take's frame rate differs from the take's. And
+//     OUT/ghosts.csv: the tracks the labelling left unnamed (ghosts, reflections, markers the model lacks),
+//     in markers.csv's format under their track names (a header alone when every track was named).
 //   --labelled: the take's observations carry labels and confidences (markerless keypoints, on-board
 //     labelling): reconstruct/labelled_triangulation.h, with --min-weight, --max-reprojection-px,
 //     --min-cameras and --no-undistort.
@@ -57,6 +59,19 @@ void WriteMarkers(const fs::path& out, const MarkerTrajectories& markers) {
   WriteMarkersCsv((out / "markers.csv").string(), markers);
   WriteC3d((out / "markers.c3d").string(), C3dFromMarkers(markers));
   WriteTrc((out / "markers.trc").string(), markers);
+}
+
+// The tracks no model marker was named after (marker_of_track -1), under their own names.
+MarkerTrajectories UnnamedTracks(const MarkerTrajectories& tracks, const std::vector<int>& marker_of_track) {
+  std::vector<int> unnamed;
+  std::vector<std::string> names;
+  for (int t = 0; t < tracks.NumMarkers(); ++t)
+    if (marker_of_track[t] < 0) unnamed.push_back(t), names.push_back(tracks.MarkerNames()[t]);
+  MarkerTrajectories out(names, tracks.NumFrames(), tracks.FrameRateHz());
+  for (int f = 0; f < tracks.NumFrames(); ++f)
+    for (std::size_t i = 0; i < unnamed.size(); ++i)
+      out.At(f, static_cast<int>(i)) = tracks.At(f, unnamed[i]);
+  return out;
 }
 
 // Per marker: frames with a sample, their share, and the mean residual (metres) where known.
@@ -285,9 +300,10 @@ int ReconstructWithModel(const ReconstructCommandOptions& o, const CameraRig& ri
   fs::create_directories(out);
   WriteMarkers(out, l.markers);
   WriteModelJson((out / "subject.json").string(), fitted.subject);
+  WriteMarkersCsv((out / "ghosts.csv").string(), UnnamedTracks(r.trajectories, l.marker_of_track));
   WriteJsonFile((out / "report.json").string(), report);
   std::cout << "wrote " << (out / "markers.csv").string()
-            << ", markers.c3d, markers.trc, subject.json, report.json\n";
+            << ", markers.c3d, markers.trc, subject.json, ghosts.csv, report.json\n";
   return kExitSuccess;
 }
 

@@ -31,6 +31,11 @@ grep -q '"never_named": \[\]' "$dir/out/report.json" || { echo "FAIL: markers ne
 names=$(tail -n +2 "$dir/out/markers.csv" | cut -d, -f2 | sort -u | wc -l)
 [[ $names == 40 ]] || { echo "FAIL: $names marker names in markers.csv, expected the model's 40"; status=1; }
 grep -q '"mocap-model/1"' "$dir/out/subject.json" || { echo "FAIL: subject.json is not a model"; status=1; }
+# ghosts.csv: the samples of the tracks left unnamed (the reconstruction fills none), as the report counts them.
+ghost_rows=$(($(wc -l <"$dir/out/ghosts.csv") - 1))
+unnamed=$(grep -o '"num_unnamed_samples": *[0-9]*' "$dir/out/report.json" | grep -o '[0-9]*$')
+[[ $ghost_rows == "$unnamed" ]] || { echo "FAIL: ghosts.csv has $ghost_rows rows, the report $unnamed unnamed samples"; status=1; }
+echo "ghosts.csv: $ghost_rows samples of unnamed tracks"
 # A static take at another frame rate.
 mkdir -p "$dir/rate" && cp "$static/obs.csv" "$dir/rate/" && sed 's/"frame_rate_hz": 120.0/"frame_rate_hz": 100.0/' "$static/take.json" >"$dir/rate/take.json"
 "$here/expect_exit.sh" 1 "frame rate" "$mocap" reconstruct --rig "$rig" --obs "$take" --model "$model" --static "$dir/rate" --out "$dir/x" >/dev/null ||
