@@ -10,11 +10,18 @@
 //   /                                  the page (viewer/index.html with the bundle)
 //   /viewer.js                         the bundle
 //   /api/index                         takes (names, rates, frame counts, marker names with their segment,
-//                                      joints with their parents), comparisons (A, B, path), the rig's cameras
+//                                      joints with their parents), comparisons (A, B, path, and per path
+//                                      cell the overlay's alignment [theta_rad, x0_m, z0_m] of B onto A,
+//                                      apps/view_alignment.h, when both have the same skeleton), the rig's
+//                                      cameras
 //   /api/take/<id>/frames?first=F&count=N
 //                                      frames [F, F + N): "markers" x,y,z per marker per frame (metres, null
 //                                      when missing), "residuals_m" (null when unknown or missing), "joints"
-//                                      x,y,z per joint per frame (forward kinematics of the motion)
+//                                      x,y,z per joint per frame (forward kinematics of the motion),
+//                                      "joint_rotations" x,y,z,w per joint per frame: the rotation
+//                                      world_from_segment of each joint's frame (its axes in the world),
+//                                      "ghosts" per frame [x,y,z, ...] of the reconstruction's unnamed
+//                                      points (ghosts.csv of a reconstruct folder) when the take has them
 //   /api/take/<id>/angles?joint=J     joint J's local rotation over the whole take as Cardan angles in
 //                                      kCurveOrder (core/euler_angles.h), degrees: "angles_deg" [3][frames]
 //   /api/comparison/<id>/cost.png      the comparison's cost matrix figure
@@ -38,6 +45,7 @@
 
 #include "apps/command.h"
 #include "apps/marker_file.h"
+#include "apps/view_alignment.h"
 #include "core/error.h"
 #include "core/euler_angles.h"
 #include "core/forward_kinematics.h"
@@ -45,6 +53,7 @@
 #include "core/io/csv.h"
 #include "core/io/dtw_path_csv.h"
 #include "core/io/file_util.h"
+#include "core/io/markers_csv.h"
 #include "core/io/model_json.h"
 #include "core/io/motion_csv.h"
 #include "core/io/motion_file.h"
@@ -86,10 +95,13 @@ struct ViewTake {
   double frame_rate_hz = 0;
   int num_frames = 0;
   std::optional<MarkerTrajectories> markers;
+  std::optional<MarkerTrajectories> ghosts;  // ghosts.csv of mocap reconstruct --model, beside the markers.
+  int max_ghosts_per_frame = 0;
   std::vector<std::string> marker_segments;  // Per marker, "" when unknown.
   std::vector<std::string> joint_names;
   std::vector<int> joint_parents;
-  std::vector<float> joints;  // Frame-major, x,y,z per joint.
+  std::vector<float> joints;           // Frame-major, x,y,z per joint.
+  std::vector<float> joint_rotations;  // Frame-major, x,y,z,w of world_from_segment per joint.
   std::optional<Motion> motion;
 };
 
@@ -103,6 +115,7 @@ struct ViewComparison {
   std::vector<std::pair<int, int>> path;
   fs::path cost_png;  // Empty when there is none.
   fs::path path_csv;
+  std::vector<PlanarAlignment> alignment;  // Per path cell; empty without two motions of one skeleton.
 };
 
 struct ViewData {
@@ -122,15 +135,19 @@ void RequireExists(const fs::path& path) {
   if (!fs::exists(path)) throw Error(path.string(), "", "no such file or folder");
 }
 
+// --up z: Z-up markers rotated into the project's Y-up world, as mocap convert --up z.
+void ToYUp(MarkerTrajectories& markers, const ViewArgs& args) {
+  if (args.up != "z") return;
+  const Eigen::Quaterniond y_up_from_z_up(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()));
+  for (int f = 0; f < markers.NumFrames(); ++f)
+    for (int m = 0; m < markers.NumMarkers(); ++m)
+      if (auto& sample = markers.At(f, m))
+        sample->position_in_world = y_up_from_z_up * sample->position_in_world;
+}
+
 void AddMarkers(ViewTake& take, const fs::path& path, const ViewArgs& args) {
   take.markers = ReadMarkerFile(path.string(), args.rate_hz);
-  if (args.up == "z") {
-    const Eigen::Quaterniond y_up_from_z_up(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX()));
-    for (int f = 0; f < take.markers->NumFrames(); ++f)
-      for (int m = 0; m < take.markers->NumMarkers(); ++m)
-        if (auto& sample = take.markers->At(f, m))
-          sample->position_in_world = y_up_from_z_up * sample->position_in_world;
-  }
+  ToYUp(*take.markers, args);
   take.frame_rate_hz = take.markers->FrameRateHz();
   take.num_frames = std::max(take.num_frames, take.markers->NumFrames());
   take.source = take.source.empty() ? path.string() : take.source + ", " + path.string();
@@ -140,13 +157,18 @@ void AddMotion(ViewTake& take, const KinematicModel& model, const Motion& motion
   take.joint_names = model.JointNames();
   take.joint_parents.clear();
   for (int j = 0; j < model.NumJoints(); ++j) take.joint_parents.push_back(model.joint(j).parent);
-  take.joints.assign(static_cast<std::size_t>(motion.NumFrames()) * model.NumJoints() * 3, 0.f);
+  const std::size_t num_joints = model.NumJoints();
+  take.joints.assign(motion.NumFrames() * num_joints * 3, 0.f);
+  take.joint_rotations.assign(motion.NumFrames() * num_joints * 4, 0.f);
   for (int f = 0; f < motion.NumFrames(); ++f) {
-    const std::vector<Eigen::Vector3d> p = JointPositionsInWorld(model, motion, f);
-    for (int j = 0; j < model.NumJoints(); ++j)
-      for (int k = 0; k < 3; ++k)
-        take.joints[(static_cast<std::size_t>(f) * model.NumJoints() + j) * 3 + k] =
-            static_cast<float>(p[j][k]);
+    const std::vector<Rigid3d> world_from_segment = SegmentPosesInWorld(model, motion, f);
+    for (std::size_t j = 0; j < num_joints; ++j) {
+      const Rigid3d& pose = world_from_segment[j];
+      const std::size_t at = f * num_joints + j;
+      for (int k = 0; k < 3; ++k) take.joints[at * 3 + k] = static_cast<float>(pose.translation[k]);
+      const Eigen::Vector4d q = pose.rotation.normalized().coeffs();  // x, y, z, w.
+      for (int k = 0; k < 4; ++k) take.joint_rotations[at * 4 + k] = static_cast<float>(q[k]);
+    }
   }
   take.motion = motion;
   if (take.frame_rate_hz <= 0) take.frame_rate_hz = motion.FrameRateHz();
@@ -192,6 +214,16 @@ bool AddStageFolder(ViewTake& take, const fs::path& folder, const ViewArgs& args
       AddMarkers(take, folder / name, args);
       any = true;
       break;
+    }
+  }
+  if (take.markers && fs::is_regular_file(folder / "ghosts.csv")) {
+    take.ghosts =
+        ReadMarkersCsv((folder / "ghosts.csv").string(), take.frame_rate_hz, take.markers->NumFrames());
+    ToYUp(*take.ghosts, args);
+    for (int f = 0; f < take.ghosts->NumFrames(); ++f) {
+      int n = 0;
+      for (int m = 0; m < take.ghosts->NumMarkers(); ++m) n += take.ghosts->At(f, m).has_value();
+      take.max_ghosts_per_frame = std::max(take.max_ghosts_per_frame, n);
     }
   }
   if (fs::is_regular_file(folder / "motion.bvh")) {
@@ -321,6 +353,15 @@ ViewData LoadViewData(const ViewArgs& args) {
                         ") is outside the takes' frames (" + std::to_string(na) + ", " + std::to_string(nb) +
                         ")");
   }
+  for (ViewComparison& c : data.comparisons) {
+    const ViewTake &a = data.takes[c.a], &b = data.takes[c.b];
+    if (a.joint_names.empty() || a.joint_names != b.joint_names) continue;
+    try {
+      c.alignment = AlignAlongPath(a.joints, b.joints, static_cast<int>(a.joint_names.size()), c.path);
+    } catch (const std::invalid_argument&) {
+      // A cell past a motion's frames (markers longer than the motion): no overlay alignment.
+    }
+  }
   for (ViewTake& take : data.takes) {
     if (!take.markers) continue;
     take.marker_segments.assign(take.markers->NumMarkers(), "");
@@ -344,7 +385,9 @@ nlohmann::json IndexJson(const ViewData& data, bool embedded) {
                            {"frame_rate_hz", t.frame_rate_hz},
                            {"num_frames", t.num_frames},
                            {"markers", nullptr},
-                           {"skeleton", nullptr}};
+                           {"skeleton", nullptr},
+                           {"ghosts", nullptr}};
+    if (t.ghosts) take["ghosts"] = {{"max_per_frame", t.max_ghosts_per_frame}};
     if (t.markers) take["markers"] = {{"names", t.markers->MarkerNames()}, {"segments", t.marker_segments}};
     if (!t.joint_names.empty()) take["skeleton"] = {{"joints", t.joint_names}, {"parents", t.joint_parents}};
     takes.push_back(take);
@@ -354,8 +397,21 @@ nlohmann::json IndexJson(const ViewData& data, bool embedded) {
     const ViewComparison& c = data.comparisons[i];
     nlohmann::json path = nlohmann::json::array();
     for (const auto& [a, b] : c.path) path.push_back({a, b});
-    nlohmann::json comparison = {{"id", i},  {"name", c.name}, {"a", c.a},
-                                 {"b", c.b}, {"path", path},   {"cost_png", nullptr}};
+    nlohmann::json comparison = {{"id", i},
+                                 {"name", c.name},
+                                 {"a", c.a},
+                                 {"b", c.b},
+                                 {"path", path},
+                                 {"cost_png", nullptr},
+                                 {"alignment", nullptr}};
+    if (!c.alignment.empty()) {
+      // To 1e-6 rad and 1e-6 m: far below a pixel, and a fifth of the full precision's text.
+      auto rounded = [](double v) { return std::round(v * 1e6) / 1e6; };
+      nlohmann::json cells = nlohmann::json::array();
+      for (const PlanarAlignment& t : c.alignment)
+        cells.push_back({rounded(t.theta_rad), rounded(t.x0_m), rounded(t.z0_m)});
+      comparison["alignment"] = cells;
+    }
     if (!c.cost_png.empty() && !embedded)
       comparison["cost_png"] = "/api/comparison/" + std::to_string(i) + "/cost.png";
     comparisons.push_back(comparison);
@@ -429,6 +485,24 @@ std::string FramesJson(const ViewTake& t, int first, int count) {
     }
     out += "]" + residuals + "]";
   }
+  if (t.ghosts) {
+    out += ",\"ghosts\":[";
+    for (int f = first; f < first + count; ++f) {
+      out += f == first ? "[" : ",[";
+      bool start = true;
+      for (int m = 0; f < t.ghosts->NumFrames() && m < t.ghosts->NumMarkers(); ++m) {
+        const std::optional<MarkerSample>& s = t.ghosts->At(f, m);
+        if (!s) continue;
+        for (int k = 0; k < 3; ++k) {
+          if (!start) out += ',';
+          start = false;
+          AppendNumber(out, s->position_in_world[k]);
+        }
+      }
+      out += "]";
+    }
+    out += "]";
+  }
   if (!t.joint_names.empty()) {
     out += ",\"joints\":[";
     const std::size_t per_frame = t.joint_names.size() * 3;
@@ -437,6 +511,14 @@ std::string FramesJson(const ViewTake& t, int first, int count) {
       for (std::size_t k = 0; k < per_frame; ++k) {
         if (f != first || k != 0) out += ',';
         AppendNumber(out, f < motion_frames ? t.joints[f * per_frame + k] : NAN);
+      }
+    }
+    out += "],\"joint_rotations\":[";
+    const std::size_t rotation_per_frame = t.joint_names.size() * 4;
+    for (int f = first; f < first + count; ++f) {
+      for (std::size_t k = 0; k < rotation_per_frame; ++k) {
+        if (f != first || k != 0) out += ',';
+        AppendNumber(out, f < motion_frames ? t.joint_rotations[f * rotation_per_frame + k] : NAN);
       }
     }
     out += "]";

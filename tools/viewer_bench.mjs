@@ -13,10 +13,14 @@ const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'viewer-bench-'));
 const browser = await launchChromium({userDataDir: profile, viewport: {width: 1280, height: 720}});
 try {
   const page = await browser.newPage();
-  // A first load warms the browser (its renderer and GPU processes, the compiled bundle): measured is the
-  // second, what a person sees when opening the viewer in a running browser.
+  // The first load is cold (a browser just started: no compiled bundle, no shader cache, the GPU process
+  // starting); the second warm, what a person sees when opening the viewer in a running browser.
+  const coldStart = Date.now();
   await page.goto(url, {waitUntil: 'load'});
   await page.waitForFunction(() => window.mocapViewer && window.mocapViewer.ready, {timeout: 60000});
+  const coldFirstFrameS = (Date.now() - coldStart) / 1000;
+  const cold = await page.evaluate(() => ({index: window.mocapViewer.indexLoadedMs, first: window.mocapViewer.firstFrameMs,
+                                           timings: window.mocapViewer.startTimings || null}));
   const start = Date.now();
   await page.goto(url, {waitUntil: 'load'});
   await page.waitForFunction(() => window.mocapViewer && window.mocapViewer.ready, {timeout: 60000});
@@ -31,7 +35,9 @@ try {
   const state = await page.evaluate(() => ({indexMs: window.mocapViewer.indexLoadedMs, firstMs: window.mocapViewer.firstFrameMs, frameA: window.mocapViewer.frameA, waiting: window.mocapViewer.waitingForData,
                                             errors: window.mocapViewer.errors}));
   const steady = samples.slice(1);
-  console.log(JSON.stringify({num_frames: numFrames, first_frame_s: firstFrameS,
+  console.log(JSON.stringify({num_frames: numFrames, cold_first_frame_s: coldFirstFrameS,
+                              cold_page_index_loaded_s: cold.index / 1000, cold_page_first_frame_s: cold.first / 1000,
+                              cold_timings_ms: cold.timings, first_frame_s: firstFrameS,
                               page_index_loaded_s: state.indexMs / 1000, page_first_frame_s: state.firstMs / 1000,
                               draws_per_s_median: steady.sort((a, b) => a - b)[Math.floor(steady.length / 2)],
                               draws_per_s_min: Math.min(...steady), frame_after_play: state.frameA,

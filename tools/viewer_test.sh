@@ -20,7 +20,11 @@ rm -rf "$dir"
 mkdir -p "$dir"
 dir=$(cd "$dir" && pwd)
 # The range-of-motion take is not needed here: without it the pipeline takes a quarter less time.
-grep -v '"name": "rom"' "$here/small_session_scenario.json" >"$dir/scenario.json"
+# walk_b walks 60 deg off walk_a's heading and 0.5 m aside, so that the overlay's alignment has a rotation
+# and a translation to find (the d^p comparison's path does not change with them).
+grep -v '"name": "rom"' "$here/small_session_scenario.json" |
+  sed 's/"speed_m_s": 1.0}/"speed_m_s": 1.0, "heading_deg": 60, "centre_x_m": 0.5}/' >"$dir/scenario.json"
+grep -q '"heading_deg": 60' "$dir/scenario.json" || fail "walk_b of the small session has changed: no heading set"
 "$mocap" simulate --scenario "$dir/scenario.json" --out "$dir/session" >/dev/null || fail "simulate"
 "$mocap" pipeline --session "$dir/session" --out "$dir/out" >"$dir/pipeline.log" 2>&1 ||
   fail "pipeline: $(tail -20 "$dir/pipeline.log")"
@@ -30,6 +34,15 @@ grep -v '"name": "rom"' "$here/small_session_scenario.json" >"$dir/scenario.json
 rec=$dir/out/takes/walk_a/reconstruct
 rm "$rec/markers.c3d" "$rec/markers.trc"
 awk 'NR == 1 || (NR * 7919) % 11 != 0' "$rec/markers.csv" >"$rec/gappy.csv" && mv "$rec/gappy.csv" "$rec/markers.csv"
+# Ghosts: reconstruct writes ghosts.csv (the unnamed tracks; none on this clean session) beside the markers
+# of every take; walk_a's is replaced by frame % 4 points 2.2 m up (above the subject: nothing hides them),
+# 0.3 m apart from above the frame's first marker, so that the count differs from frame to frame.
+for t in "$dir"/out/takes/*/reconstruct; do
+  head -1 "$t/ghosts.csv" 2>/dev/null | grep -q '^frame,marker,x_m,y_m,z_m' || fail "no ghosts.csv with a markers.csv header in $t"
+done
+awk -F, 'NR == 1 { print "frame,marker,x_m,y_m,z_m"; next }
+  $1 != last { last = $1; for (i = 0; i < $1 % 4; ++i) printf "%d,G%d,%.6f,2.2,%.6f\n", $1, i, $3 + 0.3 * i, $5 }' \
+  "$rec/markers.csv" >"$rec/ghosts.csv"
 rate=$(grep -o '"frame_rate_hz": *[0-9.]*' "$dir/session/takes/walk_a/take.json" | grep -o '[0-9.]*$')
 
 # Bad input: a missing file is exit 1 naming it, a bad option exit 2.
@@ -41,9 +54,9 @@ code=$?
 compare=$dir/out/compare/walk_a__walk_b_quat
 out=$("$mocap" view "$dir/out/takes/walk_a/ik" "$dir/out/takes/walk_b/ik" --bvh-unit cm --path "$compare/path.csv" \
   --export "$dir/path.html" 2>&1) || fail "view with --path: $out"
-grep -q '"comparisons":\[{"a":0,"b":1,"cost_png":"data:image/png;base64,' "$dir/path.html" &&
+grep -q '"comparisons":\[{"a":0,"alignment":\[\[[-0-9.e]*,[-0-9.e]*,[-0-9.e]*\],.*"b":1,"cost_png":"data:image/png;base64,' "$dir/path.html" &&
   grep -q '"name":"walk_a"' "$dir/path.html" && grep -q '"name":"walk_b"' "$dir/path.html" ||
-  fail "the page of --path has not the comparison of walk_a and walk_b with its cost.png"
+  fail "the page of --path has not the comparison of walk_a and walk_b with its overlay alignment and cost.png"
 printf 'a_frame,b_frame\n0,0\n100000,0\n' >"$dir/bad_path.csv"
 "$mocap" view "$dir/out/takes/walk_a/ik" "$dir/out/takes/walk_b/ik" --path "$dir/bad_path.csv" >"$dir/badpath.log" 2>&1
 code=$?

@@ -7,6 +7,9 @@
 // World: Y up, metres (the project's frame); the floor grid has 1 m cells, the axes are 1 m long (x red,
 // y green, z blue).
 //
+// Overlay: a comparison's index entry has per path cell the alignment [theta_rad, x0_m, z0_m] of B onto A
+// (apps/view_alignment.h); the overlay draws B in A's view moved by that of the shown cell.
+//
 // Time: the scrubber holds A's frame k. With a comparison, B's frame is the b of the first path cell whose
 // a is k (without such a cell, of the last cell before it, or at the start the first after it); without one, B shows the
 // frame at the same time, round(k / rate_A * rate_B), clamped to B's frames.
@@ -25,6 +28,19 @@
 //   errors                     messages of failed requests
 //   seek(k)                    shows A's frame k (and B's by the rule above); resolves once drawn
 //   setMarkersVisible(bool), setCamerasVisible(bool)   hide markers / camera frusta (for pixel checks)
+//   jointFrames, setJointFrames(bool)   whether each joint's frame is drawn (key F): three axes of
+//                              frameAxisLengthM from the joint along the frame's x, y, z in frameAxisColours
+//   ghosts, setGhosts(bool)    whether the reconstruction's ghosts (its unnamed points, ghosts.csv) are drawn
+//                              as grey points of ghostSizePx (key G; off at first); ghostsVisibleA/B: how
+//                              many in the shown frames (0 when off)
+//   overlay, setOverlay(bool)  B drawn over A after d^p's alignment of the shown path cell (key O; only for
+//                              a comparison whose index entry has an alignment), B's skeleton in
+//                              skeletonColourB; alignment: {cell, theta_rad, x0_m, z0_m} applied (null
+//                              when off); jointsPxB are then B's joints after it, in A's view
+//   jointsWorldA/B, jointRotationsA/B   per joint of the shown frame: [x, y, z] in the world (metres) and
+//                              world_from_segment as [x, y, z, w], as the server sent them (null: missing)
+//   viewProjection, viewportsPx   the camera's projection times view matrix (16 numbers, column-major) and
+//                              each view's [left, top, width, height] in CSS pixels: world point -> pixel
 //   indexLoadedMs, firstFrameMs    when the index was loaded and the first frames drawn (ms since navigation)
 //   curve                      the joint-angle curve drawn: {joint, order, angles_deg: [3][A's frames]}
 //   viewFrom(name)             the view from the rig camera of that name ('' or null: the orbit camera)
@@ -38,17 +54,29 @@ import {OrbitControls} from 'three/addons/controls/OrbitControls.js';
 const kChunkFrames = 512;
 const kBackground = 0x1c1f26;
 const kSkeletonColour = 0xffc830;
+const kSkeletonColourOverlaidB = 0x40c0ff;  // B's skeleton over A's in the overlay.
 const kMarkerRadiusM = 0.015;
 const kJointRadiusM = 0.022;
 const kBoneRadiusM = 0.011;
 const kResidualRedM = 0.005;  // Residual colour scale: green at 0, red at this and above.
+const kFrameAxisM = 0.1;  // Length of a joint frame's axes.
+const kFrameAxisColours = [0xff0000, 0x00ff00, 0x0000ff];  // x, y, z.
+const kGhostColour = 0x9a9a9a;
+const kGhostSizePx = 5;
 
 const hook = {
   ready: false, frameA: 0, frameB: null, numFrames: 0, markersVisibleA: 0, markersVisibleB: 0,
   jointsPxA: [], jointsPxB: [], errors: [], drawsPerSecond: 0, waitingForData: 0,
   skeletonColour: hexToRgb(kSkeletonColour), backgroundColour: hexToRgb(kBackground),
+  jointFrames: false, frameAxisLengthM: kFrameAxisM, frameAxisColours: kFrameAxisColours.map(hexToRgb),
+  jointsWorldA: [], jointsWorldB: [], jointRotationsA: [], jointRotationsB: [],
+  overlay: false, alignment: null, skeletonColourB: hexToRgb(kSkeletonColourOverlaidB),
+  ghosts: false, ghostsVisibleA: 0, ghostsVisibleB: 0, ghostColour: hexToRgb(kGhostColour), ghostSizePx: kGhostSizePx,
 };
 window.mocapViewer = hook;
+// Where the start's time goes (ms since navigation; tools/viewer_bench.mjs prints them): the bundle run,
+// the renderer made, the index loaded, the first chunk of frames received, the first frames drawn.
+hook.startTimings = {script_ms: performance.now()};
 
 function hexToRgb(c) {
   return [(c >> 16) & 255, (c >> 8) & 255, c & 255];
@@ -80,14 +108,18 @@ class FrameSource {
   }
   convert(reply) {
     return {first: reply.first, markers: toFloat32(reply.markers), residuals: toFloat32(reply.residuals_m),
-            joints: toFloat32(reply.joints)};
+            joints: toFloat32(reply.joints), jointRotations: toFloat32(reply.joint_rotations),
+            ghosts: reply.ghosts ? reply.ghosts.map(toFloat32) : null};
   }
   load(chunk) {
     if (this.whole || this.chunks.has(chunk)) return Promise.resolve();
     if (!this.pending.has(chunk)) {
       const first = chunk * kChunkFrames;
       this.pending.set(chunk, fetchJson(`/api/take/${this.take.id}/frames?first=${first}&count=${kChunkFrames}`)
-          .then((reply) => { this.chunks.set(chunk, this.convert(reply)); })
+          .then((reply) => {
+            this.chunks.set(chunk, this.convert(reply));
+            hook.startTimings.first_chunk_ms ??= performance.now();
+          })
           .catch((e) => { hook.errors.push(String(e)); })
           .finally(() => this.pending.delete(chunk)));
     }
@@ -114,6 +146,7 @@ const renderer = new THREE.WebGLRenderer({antialias: false, preserveDrawingBuffe
 renderer.setPixelRatio(1);
 views.appendChild(renderer.domElement);
 renderer.setScissorTest(true);
+hook.startTimings.renderer_ms = performance.now();
 
 const camera = new THREE.PerspectiveCamera(45, 1, 0.05, 200);
 camera.position.set(4.5, 2.8, 5.5);
@@ -123,7 +156,6 @@ controls.update();
 
 const sphere = new THREE.SphereGeometry(1, 12, 8);
 const cylinder = new THREE.CylinderGeometry(1, 1, 1, 8);
-const skeletonMaterial = new THREE.MeshBasicMaterial({color: kSkeletonColour});
 
 function segmentColour(name) {
   let h = 0;
@@ -177,14 +209,21 @@ class TakeView {
     this.scene = new THREE.Scene();
     this.scene.background = new THREE.Color(kBackground);
     this.scene.add(new THREE.HemisphereLight(0xffffff, 0x303040, 2.5));
-    const grid = new THREE.GridHelper(10, 10, 0x556070, 0x3a404c);
-    this.scene.add(grid);
-    this.scene.add(new THREE.AxesHelper(1));
+    // The floor, the world axes and the frusta; and what the take shows, in `content` (moved as a whole by
+    // the overlay's alignment).
+    this.grid = new THREE.GridHelper(10, 10, 0x556070, 0x3a404c);
+    this.scene.add(this.grid);
+    this.axes = new THREE.AxesHelper(1);
+    this.scene.add(this.axes);
     this.cameras = cameraGroup(cameras);
     this.scene.add(this.cameras);
+    this.content = new THREE.Group();
+    this.scene.add(this.content);
+    this.skeletonMaterial = new THREE.MeshBasicMaterial({color: kSkeletonColour});
+    const skeletonMaterial = this.skeletonMaterial;
     this.markers = [];
     this.markerGroup = new THREE.Group();
-    this.scene.add(this.markerGroup);
+    this.content.add(this.markerGroup);
     if (take.markers) {
       take.markers.names.forEach((name, i) => {
         const segment = take.markers.segments[i];
@@ -197,6 +236,15 @@ class TakeView {
         this.markerGroup.add(mesh);
       });
     }
+    if (take.ghosts) {
+      const geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(Math.max(1, take.ghosts.max_per_frame) * 3), 3));
+      this.ghostPoints = new THREE.Points(geometry, new THREE.PointsMaterial({color: kGhostColour, size: kGhostSizePx, sizeAttenuation: false}));
+      this.ghostPoints.frustumCulled = false;
+      this.ghostPoints.visible = false;
+      this.content.add(this.ghostPoints);
+    }
+    this.numGhostsVisible = 0;
     this.joints = [];
     this.bones = [];
     this.jointPositions = [];
@@ -206,15 +254,18 @@ class TakeView {
         mesh.scale.setScalar(kJointRadiusM);
         mesh.visible = false;
         this.joints.push(mesh);
-        this.scene.add(mesh);
+        this.content.add(mesh);
         this.jointPositions.push(null);
         if (take.skeleton.parents[j] >= 0) {
           const bone = new THREE.Mesh(cylinder, skeletonMaterial);
           bone.visible = false;
           this.bones.push({bone, joint: j, parent: take.skeleton.parents[j]});
-          this.scene.add(bone);
+          this.content.add(bone);
         }
       });
+      this.jointRotations = this.joints.map(() => null);
+      this.frameAxes = frameAxesObject(this.joints.length);
+      this.content.add(this.frameAxes);
     }
   }
   // Draws frame f; false when its data is not loaded yet.
@@ -237,6 +288,16 @@ class TakeView {
       }
     });
     this.numMarkersVisible = visible;
+    if (this.ghostPoints) {
+      const ghosts = data.ghosts ? data.ghosts[data.offset] : new Float32Array(0);
+      const positions = this.ghostPoints.geometry.attributes.position;
+      const n = Math.min(ghosts.length / 3, positions.count);
+      positions.array.set(ghosts.subarray(0, n * 3));
+      positions.needsUpdate = true;
+      this.ghostPoints.geometry.setDrawRange(0, n);
+      this.ghostPoints.visible = hook.ghosts && n > 0;
+      this.numGhostsVisible = hook.ghosts ? n : 0;
+    }
     const nj = this.joints.length;
     this.joints.forEach((mesh, j) => {
       const i = (data.offset * nj + j) * 3;
@@ -245,6 +306,7 @@ class TakeView {
       this.jointPositions[j] = mesh.visible ? new THREE.Vector3(x, data.joints[i + 1], data.joints[i + 2]) : null;
       if (mesh.visible) mesh.position.copy(this.jointPositions[j]);
     });
+    if (this.frameAxes) this.showFrameAxes(data);
     const up = new THREE.Vector3(0, 1, 0);
     for (const {bone, joint, parent} of this.bones) {
       const a = this.jointPositions[joint], b = this.jointPositions[parent];
@@ -259,10 +321,55 @@ class TakeView {
   }
 }
 
+// Joint frames: per joint three segments of kFrameAxisM from the joint along its frame's x, y and z (the
+// rotation world_from_segment the server sends), coloured kFrameAxisColours; one draw call for all joints.
+function frameAxesObject(numJoints) {
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(numJoints * 18), 3));
+  const colours = new Float32Array(numJoints * 18);
+  for (let j = 0; j < numJoints; ++j)
+    for (let k = 0; k < 3; ++k) {
+      const c = new THREE.Color(kFrameAxisColours[k]);
+      for (const end of [0, 1]) colours.set([c.r, c.g, c.b], ((j * 3 + k) * 2 + end) * 3);
+    }
+  geometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
+  const lines = new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({vertexColors: true, depthTest: false}));
+  lines.renderOrder = 1;  // Over the skeleton: a frame is drawn where the joint is, inside its sphere.
+  lines.frustumCulled = false;
+  lines.visible = false;
+  return lines;
+}
+
+TakeView.prototype.showFrameAxes = function(data) {
+  const positions = this.frameAxes.geometry.attributes.position;
+  const q = new THREE.Quaternion(), axis = new THREE.Vector3();
+  this.joints.forEach((mesh, j) => {
+    const i = (data.offset * this.joints.length + j) * 4;
+    const p = this.jointPositions[j];
+    const ok = p && Number.isFinite(data.jointRotations[i]);
+    this.jointRotations[j] = ok ? [data.jointRotations[i], data.jointRotations[i + 1], data.jointRotations[i + 2], data.jointRotations[i + 3]] : null;
+    if (ok) q.set(...this.jointRotations[j]);
+    for (let k = 0; k < 3; ++k) {
+      const at = (j * 3 + k) * 2;
+      if (!ok) {  // Both ends at the origin: nothing drawn.
+        positions.setXYZ(at, 0, 0, 0);
+        positions.setXYZ(at + 1, 0, 0, 0);
+        continue;
+      }
+      axis.set(k === 0 ? kFrameAxisM : 0, k === 1 ? kFrameAxisM : 0, k === 2 ? kFrameAxisM : 0).applyQuaternion(q).add(p);
+      positions.setXYZ(at, p.x, p.y, p.z);
+      positions.setXYZ(at + 1, axis.x, axis.y, axis.z);
+    }
+  });
+  positions.needsUpdate = true;
+  this.frameAxes.visible = hook.jointFrames;
+};
+
 // ---------- the page ----------
 
 let index = null;
 let viewA = null, viewB = null, comparison = null;
+let overlay = false;  // B over A after d^p's alignment (a comparison with one): one view.
 let frameA = 0;
 let playing = false, playTimeS = 0;
 const ui = {
@@ -275,6 +382,8 @@ const ui = {
   labelB: document.getElementById('labelB'), hover: document.getElementById('hover'),
   joint: document.getElementById('joint'), curve: document.getElementById('curve'),
   curvebox: document.getElementById('curvebox'), viewfrom: document.getElementById('viewfrom'),
+  frames: document.getElementById('frames'), ghosts: document.getElementById('ghosts'),
+  overlay: document.getElementById('overlay'), overlaybox: document.getElementById('overlaybox'),
 };
 
 // ---------- the view from a rig camera ----------
@@ -379,18 +488,18 @@ function niceStep(raw) {
   return 10 * p;
 }
 
-// B's frame for each frame of A by the rule in the header.
+// The path cell for each frame of A by the rule in the header (its B frame is B's frame).
 function pathLookup(cells, numFramesA) {
-  const bOfA = new Int32Array(numFramesA).fill(-1);
-  for (const [a, b] of cells) if (a >= 0 && a < numFramesA && bOfA[a] < 0) bOfA[a] = b;
-  for (let a = 1; a < numFramesA; ++a) if (bOfA[a] < 0) bOfA[a] = bOfA[a - 1];
-  for (let a = numFramesA - 2; a >= 0; --a) if (bOfA[a] < 0) bOfA[a] = bOfA[a + 1];
-  return bOfA;
+  const cellOfA = new Int32Array(numFramesA).fill(-1);
+  cells.forEach(([a], i) => { if (a >= 0 && a < numFramesA && cellOfA[a] < 0) cellOfA[a] = i; });
+  for (let a = 1; a < numFramesA; ++a) if (cellOfA[a] < 0) cellOfA[a] = cellOfA[a - 1];
+  for (let a = numFramesA - 2; a >= 0; --a) if (cellOfA[a] < 0) cellOfA[a] = cellOfA[a + 1];
+  return cellOfA;
 }
 
 function frameOfB(k) {
   if (!viewB) return null;
-  if (comparison) return comparison.bOfA[k];
+  if (comparison) return comparison.path[comparison.cellOfA[k]][1];
   const b = Math.round(k / viewA.take.frame_rate_hz * viewB.take.frame_rate_hz);
   return Math.max(0, Math.min(viewB.take.num_frames - 1, b));
 }
@@ -398,15 +507,16 @@ function frameOfB(k) {
 function layout() {
   const w = views.clientWidth, h = views.clientHeight;
   renderer.setSize(w, h);
-  camera.aspect = (viewB ? w / 2 : w) / h;
+  camera.aspect = (viewB && !overlay ? w / 2 : w) / h;
   camera.updateProjectionMatrix();
 }
 
 function projectJoints(view, left, width, height) {
   const rect = renderer.domElement.getBoundingClientRect();
+  view.content.updateMatrixWorld();
   return view.jointPositions.map((p) => {
     if (!p) return null;
-    const v = p.clone().project(camera);
+    const v = p.clone().applyMatrix4(view.content.matrixWorld).project(camera);
     if (v.z < -1 || v.z > 1 || Math.abs(v.x) > 1 || Math.abs(v.y) > 1) return null;
     return [rect.left + left + (v.x + 1) / 2 * width, rect.top + (1 - v.y) / 2 * height];
   });
@@ -414,15 +524,26 @@ function projectJoints(view, left, width, height) {
 
 function render() {
   const w = views.clientWidth, h = views.clientHeight;
-  const half = viewB ? Math.floor(w / 2) : w;
-  for (const [view, left] of [[viewA, 0], [viewB, half]]) {
+  const half = viewB && !overlay ? Math.floor(w / 2) : w;
+  const leftB = overlay ? 0 : half;
+  for (const [view, left] of [[viewA, 0], [viewB, leftB]]) {
     if (!view) continue;
     renderer.setViewport(left, 0, half, h);
     renderer.setScissor(left, 0, half, h);
+    // Overlaid, B is drawn into A's picture, depth-tested against it.
+    renderer.autoClear = !(overlay && view === viewB);
     renderer.render(view.scene, camera);
   }
+  renderer.autoClear = true;
   hook.jointsPxA = viewA ? projectJoints(viewA, 0, half, h) : [];
-  hook.jointsPxB = viewB ? projectJoints(viewB, half, half, h) : [];
+  hook.jointsPxB = viewB ? projectJoints(viewB, leftB, half, h) : [];
+  const rect = renderer.domElement.getBoundingClientRect();
+  hook.viewportsPx = {A: [rect.left, rect.top, half, h], B: viewB ? [rect.left + leftB, rect.top, half, h] : null};
+  hook.viewProjection = new THREE.Matrix4().multiplyMatrices(camera.projectionMatrix, camera.matrixWorldInverse).elements.slice();
+  for (const [view, side] of [[viewA, 'A'], [viewB, 'B']]) {
+    hook[`jointsWorld${side}`] = view ? view.jointPositions.map((p) => p && p.toArray()) : [];
+    hook[`jointRotations${side}`] = view && view.jointRotations ? view.jointRotations.slice() : [];
+  }
 }
 
 function updateStatus() {
@@ -448,10 +569,23 @@ function draw() {
   const fb = frameOfB(frameA);
   const okA = viewA.show(frameA, colour);
   const okB = viewB ? viewB.show(fb, colour) : true;
+  if (overlay) {
+    const cell = comparison.cellOfA[frameA];
+    const [theta, x0, z0] = comparison.alignment[cell];
+    viewB.content.rotation.set(0, theta, 0);
+    viewB.content.position.set(x0, 0, z0);
+    hook.alignment = {cell, theta_rad: theta, x0_m: x0, z0_m: z0};
+  } else if (viewB) {
+    viewB.content.rotation.set(0, 0, 0);
+    viewB.content.position.set(0, 0, 0);
+    hook.alignment = null;
+  }
   hook.frameA = frameA;
   hook.frameB = fb;
   hook.markersVisibleA = viewA.numMarkersVisible || 0;
   hook.markersVisibleB = viewB ? viewB.numMarkersVisible || 0 : 0;
+  hook.ghostsVisibleA = viewA.numGhostsVisible;
+  hook.ghostsVisibleB = viewB ? viewB.numGhostsVisible : 0;
   render();
   updateStatus();
   drawn = okA && okB;
@@ -478,7 +612,11 @@ async function choose(value) {
   const takeA = comparison ? index.takes[comparison.a] : index.takes[Number(id)];
   const takeB = comparison ? index.takes[comparison.b]
                            : kind === 'p' ? index.takes[Number(id) + 1] : null;
-  if (comparison && !comparison.bOfA) comparison.bOfA = pathLookup(comparison.path, takeA.num_frames);
+  if (comparison && !comparison.cellOfA) comparison.cellOfA = pathLookup(comparison.path, takeA.num_frames);
+  overlay = false;
+  hook.overlay = false;
+  ui.overlay.checked = false;
+  ui.overlaybox.style.display = comparison && comparison.alignment ? '' : 'none';
   viewA = new TakeView(takeA, index.cameras, sourceOf(takeA));
   viewB = takeB ? new TakeView(takeB, index.cameras, sourceOf(takeB)) : null;
   hook.numFrames = takeA.num_frames;
@@ -513,6 +651,7 @@ async function choose(value) {
   frameSubject(viewA);
   ui.labelB.style.left = `${views.clientWidth / 2 + 6}px`;
   ui.labelA.style.left = '6px';
+  ui.labelB.style.top = '6px';
   draw();
 }
 
@@ -621,6 +760,9 @@ function bindControls() {
     choose(ui.pick.value);
   });
   ui.colour.addEventListener('change', () => draw());
+  ui.frames.addEventListener('change', () => setJointFrames(ui.frames.checked));
+  ui.ghosts.addEventListener('change', () => setGhosts(ui.ghosts.checked));
+  ui.overlay.addEventListener('change', () => setOverlay(ui.overlay.checked));
   ui.viewfrom.addEventListener('change', () => viewFrom(index.cameras.find((c) => c.name === ui.viewfrom.value) || null));
   ui.joint.addEventListener('change', () => loadCurve(viewA.take, Number(ui.joint.value)));
   controls.addEventListener('change', () => render());
@@ -630,6 +772,12 @@ function bindControls() {
     if (e.code === 'Space') {
       setPlaying(!playing);
       e.preventDefault();
+    } else if (e.code === 'KeyF') {
+      setJointFrames(!hook.jointFrames);
+    } else if (e.code === 'KeyG') {
+      setGhosts(!hook.ghosts);
+    } else if (e.code === 'KeyO') {
+      setOverlay(!overlay);
     } else if (e.code === 'ArrowRight' || e.code === 'ArrowLeft') {
       setPlaying(false);
       seek(frameA + (e.code === 'ArrowRight' ? 1 : -1) * (e.shiftKey ? 10 : 1));
@@ -640,8 +788,8 @@ function bindControls() {
   const raycaster = new THREE.Raycaster();
   renderer.domElement.addEventListener('pointermove', (e) => {
     const rect = renderer.domElement.getBoundingClientRect();
-    const half = viewB ? rect.width / 2 : rect.width;
-    const inB = viewB && e.clientX - rect.left >= half;
+    const half = viewB && !overlay ? rect.width / 2 : rect.width;
+    const inB = viewB && !overlay && e.clientX - rect.left >= half;
     const view = inB ? viewB : viewA;
     const x = ((e.clientX - rect.left - (inB ? half : 0)) / half) * 2 - 1;
     const y = -((e.clientY - rect.top) / rect.height) * 2 + 1;
@@ -658,7 +806,42 @@ function bindControls() {
   ui.cost.addEventListener('load', () => updateStatus());
 }
 
+function setJointFrames(on) {
+  hook.jointFrames = on;
+  ui.frames.checked = on;
+  for (const v of [viewA, viewB]) if (v && v.frameAxes) v.frameAxes.visible = on;
+  render();
+}
+
+// The overlay: B drawn in A's view after the alignment of the shown path cell (the rotation about y by theta,
+// then the floor translation (x0, z0): three.js' rotation about y is d^p's), in its own colour, without its
+// floor, axes and frusta. Only for a comparison with an alignment.
+function setOverlay(on) {
+  overlay = !!(on && comparison && comparison.alignment && viewB);
+  hook.overlay = overlay;
+  ui.overlay.checked = overlay;
+  if (viewB) {
+    viewB.scene.background = overlay ? null : new THREE.Color(kBackground);
+    for (const o of [viewB.grid, viewB.axes, viewB.cameras]) o.visible = !overlay;
+    viewB.skeletonMaterial.color.set(overlay ? kSkeletonColourOverlaidB : kSkeletonColour);
+  }
+  ui.labelB.style.left = overlay ? '6px' : `${views.clientWidth / 2 + 6}px`;
+  ui.labelB.style.top = overlay ? '30px' : '6px';
+  ui.labelB.textContent = viewB ? `B${overlay ? ' (aligned, blue)' : ''}: ${viewB.take.name}` : '';
+  layout();
+  draw();
+}
+
+function setGhosts(on) {
+  hook.ghosts = on;
+  ui.ghosts.checked = on;
+  draw();
+}
+
 hook.seek = (k) => seek(k);
+hook.setGhosts = (on) => setGhosts(on);
+hook.setOverlay = (on) => setOverlay(on);
+hook.setJointFrames = (on) => setJointFrames(on);
 hook.play = (on) => setPlaying(on);
 hook.viewFrom = (name) => {
   ui.viewfrom.value = name || '';
@@ -678,10 +861,12 @@ async function start() {
     index = embedded ? embedded.index : await fetchJson('/api/index');
     hook.index = index;
     hook.indexLoadedMs = performance.now();
+    hook.startTimings.index_ms = hook.indexLoadedMs;
     fillPicker();
     bindControls();
     await choose(ui.pick.value);
     hook.firstFrameMs = performance.now();
+    hook.startTimings.first_frame_ms = hook.firstFrameMs;
     requestAnimationFrame(tick);
   } catch (e) {
     hook.errors.push(String(e));
