@@ -638,7 +638,12 @@ int Export(const ViewData& data, const std::string& out, double max_mib) {
 
 int Serve(const std::shared_ptr<const ViewData>& data, int port) {
   httplib::Server server;
-  const std::string page = PageWith("<script src=\"/viewer.js\"></script>");
+  // The index is asked for before the bundle is loaded and run, so that both happen at once: the cold start
+  // (docs/BENCHMARKS.md).
+  const std::string page = PageWith(
+      "<script>window.MOCAP_INDEX_REQUEST = fetch('/api/index').then((r) => r.ok ? r.json() : "
+      "Promise.reject(new Error('/api/index: HTTP ' + r.status)));</script>\n"
+      "<script src=\"/viewer.js\"></script>");
   const std::string index = IndexJson(*data, false).dump();
   server.Get("/", [page](const httplib::Request&, httplib::Response& res) {
     res.set_content(page, "text/html; charset=utf-8");

@@ -4,7 +4,8 @@
 # through the pipeline (the demo would take minutes); `mocap view OUT --port 0` serves it on a free port and the
 # driver checks: no console errors; as many marker spheres as markers.csv has markers in the shown frames of A
 # (with gaps made here) and B; after seeking A to frame k, B's frame is the path's for k; the skeleton's pixels lie where its joints
-# project; `..` and a symlink out of the root are refused; the server listens on 127.0.0.1 only. Then
+# project; joint frames where their rotations project, ghosts as ghosts.csv, the overlay after d^p's
+# alignment; `..` and a symlink out of the root are refused; the server listens on 127.0.0.1 only. Then
 # `mocap view OUT --export page.html` gets the same browser checks from disk, and a limit it exceeds is refused.
 # Screenshots are kept in DIR (build/release/test-scratch/viewer from ctest). Skips (77) only without chromium.
 set -u

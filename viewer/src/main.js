@@ -52,6 +52,9 @@ import * as THREE from 'three';
 import {OrbitControls} from 'three/addons/controls/OrbitControls.js';
 
 const kChunkFrames = 512;
+// The first frames a take shows come in a request of their own this small, ahead of their chunk: the cold
+// start waits for a few kilobytes, not for the chunk's (tools/viewer_bench.sh, docs/BENCHMARKS.md).
+const kFirstFetchFrames = 60;  // Half a second at 120 Hz: played while its chunk still comes.
 const kBackground = 0x1c1f26;
 const kSkeletonColour = 0xffc830;
 const kSkeletonColourOverlaidB = 0x40c0ff;  // B's skeleton over A's in the overlay.
@@ -107,7 +110,7 @@ class FrameSource {
     if (embeddedFrames) this.whole = this.convert(embeddedFrames);
   }
   convert(reply) {
-    return {first: reply.first, markers: toFloat32(reply.markers), residuals: toFloat32(reply.residuals_m),
+    return {first: reply.first, count: reply.count, markers: toFloat32(reply.markers), residuals: toFloat32(reply.residuals_m),
             joints: toFloat32(reply.joints), jointRotations: toFloat32(reply.joint_rotations),
             ghosts: reply.ghosts ? reply.ghosts.map(toFloat32) : null};
   }
@@ -125,17 +128,29 @@ class FrameSource {
     }
     return this.pending.get(chunk);
   }
-  // Ensures frame f and the next chunk; resolves once f is available.
+  // Ensures frame f and, once its chunk is in, the next; resolves once f is available. The first call
+  // also fetches kFirstFetchFrames from f alone, and resolves with whichever comes first.
   ensure(f) {
     const chunk = Math.floor(f / kChunkFrames);
-    if ((chunk + 1) * kChunkFrames < this.take.num_frames) this.load(chunk + 1);
-    return this.load(chunk);
+    const whole = this.load(chunk);
+    if ((chunk + 1) * kChunkFrames < this.take.num_frames) whole.then(() => this.load(chunk + 1));
+    if (this.whole || this.chunks.has(chunk) || this.headRequested) return whole;
+    this.headRequested = true;
+    const head = fetchJson(`/api/take/${this.take.id}/frames?first=${f}&count=${kFirstFetchFrames}`)
+        .then((reply) => {
+          this.head = this.convert(reply);
+          hook.startTimings.first_chunk_ms ??= performance.now();
+        })
+        .catch((e) => { hook.errors.push(String(e)); });
+    return Promise.race([head, whole]);
   }
   // {markers, residuals, joints, offset: index of the frame in them} or null when not loaded yet.
   frame(f) {
     if (this.whole) return {...this.whole, offset: f};
     const chunk = this.chunks.get(Math.floor(f / kChunkFrames));
-    return chunk ? {...chunk, offset: f - chunk.first} : null;
+    if (chunk) return {...chunk, offset: f - chunk.first};
+    const head = this.head;
+    return head && f >= head.first && f < head.first + head.count ? {...head, offset: f - head.first} : null;
   }
 }
 
@@ -858,7 +873,8 @@ hook.setCamerasVisible = (on) => {
 
 async function start() {
   try {
-    index = embedded ? embedded.index : await fetchJson('/api/index');
+    // The served page asks for the index in its head (apps/view_command.cc), while this bundle loads.
+    index = embedded ? embedded.index : await (window.MOCAP_INDEX_REQUEST || fetchJson('/api/index'));
     hook.index = index;
     hook.indexLoadedMs = performance.now();
     hook.startTimings.index_ms = hook.indexLoadedMs;
