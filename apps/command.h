@@ -44,5 +44,6 @@ Command ValidateCommand();
 Command ImportModelCommand();
 Command ViewCommand();
 Command IndexCommand();
+Command TemplatesCommand();
 
 }  // namespace mocap::apps

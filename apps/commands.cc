@@ -25,6 +25,7 @@ const std::vector<Command>& Commands() {
       ImportModelCommand(),
       ViewCommand(),
       IndexCommand(),
+      TemplatesCommand(),
   };
   return commands;
 }

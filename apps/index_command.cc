@@ -17,7 +17,7 @@
 #include <sstream>
 
 #include "apps/command.h"
-#include "apps/compare_input.h"
+#include "apps/relational_input.h"
 #include "core/error.h"
 #include "core/io/file_util.h"
 #include "core/io/json_util.h"
@@ -29,18 +29,6 @@
 namespace mocap::apps {
 namespace {
 namespace fs = std::filesystem;
-
-// The relational features of one motion file, with its errors as mocap::Error naming the file.
-RelationalFeatures ClipFeatures(const std::string& path, const std::string& skeleton) {
-  const CompareInput input = ReadCompareInput(path, {skeleton, "", 0});
-  if (input.kind == CompareInput::Kind::kMarkers)
-    throw Error(path, "", "marker takes have no skeleton; relational features need joints");
-  try {
-    return ComputeRelationalFeatures(input.features);
-  } catch (const std::invalid_argument& e) {
-    throw Error(path, "", e.what());
-  }
-}
 
 struct BuildArgs {
   std::string database, skeletons, out;
@@ -69,7 +57,7 @@ int RunBuild(const BuildArgs& args) {
           return;
         }
         try {
-          features[i] = ClipFeatures(e.path.string(), e.skeleton.string());
+          features[i] = ReadRelationalFeatures(e.path.string(), e.skeleton.string());
         } catch (const std::exception& ex) {
           errors[i] = ex.what();
         }
@@ -168,7 +156,10 @@ int RunQuery(const QueryArgs& args) {
   const RetrievalIndex index = DecodeRetrievalIndex(ReadFileToString(index_path), index_path.string());
   const double load_s = t_load.ElapsedS();
   const std::uint64_t free = FreeMask(args.fuzzy, group);
-  const RelationalFeatures example = ClipFeatures(args.example, args.skeleton);
+  const std::string skeleton = args.skeleton.empty() && LowerCaseExtension(args.example) == ".amc"
+                                   ? AmcSkeletonNear(args.example).string()
+                                   : args.skeleton;
+  const RelationalFeatures example = ReadRelationalFeatures(args.example, skeleton);
   if (example.frame_rate_hz != index.feature_rate_hz)
     throw Error(index_path.string(), "", "features at another rate than the example's");
   std::vector<std::uint64_t> frames;

@@ -286,7 +286,7 @@ void AddPipelineFolder(ViewData& data, const fs::path& folder, const ViewArgs& a
     for (std::size_t end = name.size(); end > sep + 2 && !b; --end)
       if (end == name.size() || name[end] == '_') b = TakeIndex(data, name.substr(sep + 2, end - sep - 2));
     if (!a || !b) continue;
-    ViewComparison comparison{name, *a, *b, ReadDtwPathCsv(c / "path.csv"), {}, c / "path.csv"};
+    ViewComparison comparison{name, *a, *b, ReadDtwPathCsv(c / "path.csv"), {}, c / "path.csv", {}};
     if (fs::is_regular_file(c / "cost.png")) comparison.cost_png = c / "cost.png";
     data.comparisons.push_back(std::move(comparison));
   }
@@ -339,7 +339,8 @@ ViewData LoadViewData(const ViewArgs& args) {
                               1,
                               ReadDtwPathCsv(args.path_csv),
                               {},
-                              args.path_csv};
+                              args.path_csv,
+                              {}};
     const fs::path cost = fs::path(args.path_csv).parent_path() / "cost.png";
     if (fs::is_regular_file(cost)) comparison.cost_png = cost;
     data.comparisons.insert(data.comparisons.begin(), std::move(comparison));
