@@ -9,6 +9,9 @@
 // of that file, inclusive) and DIR/report.json. --fuzzy leaves the listed features (ids 1-39) free: each query
 // segment allows every vector that agrees with it on the others. An index hit matches exactly, so its cost
 // is how much its duration differs from the example's: |ln(hit frames / example frames)|; best first.
+// --keyframes F1,F2,... asks instead for the example's feature vectors at those frames, in order, each within
+// --max-gap-s of the one before (MotionIndex::QueryKeyframes; consecutive keyframes with the same vector
+// count once); --fuzzy applies to them too.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -119,8 +122,33 @@ int RunBuild(const BuildArgs& args) {
 }
 
 struct QueryArgs {
-  std::string index, example, skeleton, group = "all", fuzzy, out;
+  std::string index, example, skeleton, group = "all", fuzzy, keyframes, out;
+  double max_gap_s = 1;
 };
+
+// "0,120,300" -> the example's feature frames nearest those source frames (UsageError outside the example).
+std::vector<int> KeyframeFrames(const std::string& list, const RelationalFeatures& example) {
+  std::vector<int> frames;
+  std::stringstream in(list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    int frame = -1;
+    std::size_t used = 0;
+    try {
+      frame = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || frame < 0 || frame >= example.source_frames)
+      throw UsageError("--keyframes: '" + item + "' is not a frame of the example (0-" +
+                       std::to_string(example.source_frames - 1) + ")");
+    const double t = frame / example.source_frame_rate_hz;
+    frames.push_back(
+        std::min(example.NumFrames() - 1, static_cast<int>(std::lround(t * example.frame_rate_hz))));
+  }
+  if (frames.empty()) throw UsageError("--keyframes: no frame given");
+  return frames;
+}
 
 // "3,5,17" -> the mask of those features within the group's packed bits. UsageError for an id outside 1-39
 // or not in the group.
@@ -169,8 +197,24 @@ int RunQuery(const QueryArgs& args) {
   const std::uint64_t all = IndexGroupMembers(group).size() == 64
                                 ? ~std::uint64_t{0}
                                 : (std::uint64_t{1} << IndexGroupMembers(group).size()) - 1;
-  const auto sets = free ? MaskedQuery(frames, all & ~free, m) : QueryFromFrames(frames);
-  const std::vector<IndexHit> hits = m.Query(sets);
+  std::vector<std::vector<std::uint64_t>> sets;
+  std::vector<IndexHit> hits;
+  if (!args.keyframes.empty()) {
+    if (!(args.max_gap_s >= 0)) throw UsageError("--max-gap-s must be >= 0");
+    std::uint64_t previous = 0;
+    for (int f : KeyframeFrames(args.keyframes, example)) {
+      // Consecutive keyframes with the same vector are one: a chain's segments are distinct.
+      if (!sets.empty() && (frames[f] & all & ~free) == previous) continue;
+      previous = frames[f] & all & ~free;
+      sets.emplace_back();
+      for (std::uint64_t v : m.distinct_vectors())
+        if ((v & all & ~free) == (frames[f] & all & ~free)) sets.back().push_back(v);
+    }
+    hits = m.QueryKeyframes(sets, static_cast<int>(std::floor(args.max_gap_s * index.feature_rate_hz)));
+  } else {
+    sets = free ? MaskedQuery(frames, all & ~free, m) : QueryFromFrames(frames);
+    hits = m.Query(sets);
+  }
   const double query_s = t_query.ElapsedS();
   struct Row {
     std::string file;
@@ -198,6 +242,7 @@ int RunQuery(const QueryArgs& args) {
       {"example", args.example},
       {"group", IndexGroupName(group)},
       {"fuzzy", args.fuzzy},
+      {"keyframes", args.keyframes},
       {"example_frames", example.NumFrames()},
       {"query_segments", sets.size()},
       {"database_segments", m.NumSegments()},
@@ -237,6 +282,10 @@ Command IndexCommand() {
         q->add_option("--skeleton", query->skeleton, "ASF skeleton of an .amc example");
         q->add_option("--group", query->group, "Features: upper, lower, mix or all")->capture_default_str();
         q->add_option("--fuzzy", query->fuzzy, "Feature ids (1-39, comma-separated) the query leaves free");
+        q->add_option("--keyframes", query->keyframes,
+                      "Keyframe query: frames of the example (comma-separated), in order");
+        q->add_option("--max-gap-s", query->max_gap_s, "Keyframe query: most time between keyframes")
+            ->capture_default_str();
         q->add_option("--out", query->out, "Output folder")->required();
         return [build, query, b]() { return b->parsed() ? RunBuild(*build) : RunQuery(*query); };
       }};

@@ -9,10 +9,10 @@
 namespace mocap {
 namespace {
 
-using Run = std::pair<int, int>;  // First and last position, inclusive.
+using PositionRun = std::pair<int, int>;  // First and last position, inclusive.
 
 template <typename T>
-void Put(std::string& out, T value) {
+void PutSegmentField(std::string& out, T value) {
   char bytes[sizeof(T)];
   std::memcpy(bytes, &value, sizeof(T));
   out.append(bytes, sizeof(T));
@@ -123,7 +123,7 @@ std::vector<int> MotionIndex::List(std::uint64_t vector) const {
 std::vector<IndexHit> MotionIndex::Query(const std::vector<std::vector<std::uint64_t>>& sets) const {
   if (sets.empty()) return {};
   // Per set: the union of its vectors' lists, cut into runs of consecutive positions.
-  std::vector<std::vector<Run>> runs(sets.size());
+  std::vector<std::vector<PositionRun>> runs(sets.size());
   for (std::size_t i = 0; i < sets.size(); ++i) {
     std::vector<int> positions;
     for (std::uint64_t v : Sorted(sets[i])) {
@@ -140,13 +140,13 @@ std::vector<IndexHit> MotionIndex::Query(const std::vector<std::vector<std::uint
     }
   }
   std::vector<IndexHit> hits;
-  for (const Run& first : runs[0]) {
+  for (const PositionRun& first : runs[0]) {
     int end = first.second;
     bool found = true;
     for (std::size_t i = 1; i < sets.size() && found; ++i) {
       const int next = end + 1;  // The next part starts right after this one, and runs as far as it goes.
       auto it = std::upper_bound(runs[i].begin(), runs[i].end(), next,
-                                 [](int p, const Run& r) { return p < r.first; });
+                                 [](int p, const PositionRun& r) { return p < r.first; });
       found = it != runs[i].begin() && (--it)->second >= next;
       if (found) end = it->second;
     }
@@ -157,21 +157,56 @@ std::vector<IndexHit> MotionIndex::Query(const std::vector<std::vector<std::uint
   return hits;
 }
 
+std::vector<IndexHit> MotionIndex::QueryKeyframes(const std::vector<std::vector<std::uint64_t>>& keyframes,
+                                                  int max_gap_frames) const {
+  const std::size_t k = keyframes.size();
+  if (k == 0) return {};
+  // kept[i]: the sorted positions of keyframe i from which the rest of the chain can be completed.
+  std::vector<std::vector<int>> kept(k);
+  for (std::size_t i = k; i-- > 0;) {
+    std::vector<int> positions;
+    for (std::uint64_t v : Sorted(keyframes[i])) {
+      const std::vector<int> list = List(v);
+      positions.insert(positions.end(), list.begin(), list.end());
+    }
+    std::sort(positions.begin(), positions.end());
+    for (int p : positions) {
+      if (i + 1 == k) {
+        kept[i].push_back(p);
+        continue;
+      }
+      const auto next = std::upper_bound(kept[i + 1].begin(), kept[i + 1].end(), p);
+      if (next == kept[i + 1].end()) continue;
+      const FeatureSegment &a = segments_[SegmentAt(p)], &b = segments_[SegmentAt(*next)];
+      if (a.clip == b.clip && b.first_frame - a.last_frame - 1 <= max_gap_frames) kept[i].push_back(p);
+    }
+  }
+  std::vector<IndexHit> hits;
+  for (int p0 : kept[0]) {
+    int p = p0;
+    for (std::size_t i = 1; i < k; ++i) p = *std::upper_bound(kept[i].begin(), kept[i].end(), p);
+    const FeatureSegment &a = segments_[SegmentAt(p0)], &b = segments_[SegmentAt(p)];
+    hits.push_back({a.clip, a.first_frame, b.last_frame, SegmentAt(p) - SegmentAt(p0) + 1});
+  }
+  return hits;
+}
+
 void MotionIndex::Write(std::string& out) const {
-  Put<std::int32_t>(out, num_clips_);
-  Put<std::int32_t>(out, NumSegments());
+  PutSegmentField<std::int32_t>(out, num_clips_);
+  PutSegmentField<std::int32_t>(out, NumSegments());
   for (const FeatureSegment& s : segments_) {
-    Put<std::int32_t>(out, s.clip);
-    Put<std::int32_t>(out, s.first_frame);
-    Put<std::int32_t>(out, s.last_frame);
-    Put<std::uint64_t>(out, s.vector);
+    PutSegmentField<std::int32_t>(out, s.clip);
+    PutSegmentField<std::int32_t>(out, s.first_frame);
+    PutSegmentField<std::int32_t>(out, s.last_frame);
+    PutSegmentField<std::uint64_t>(out, s.vector);
   }
   // The inverted file: per distinct vector, its list.
-  Put<std::int32_t>(out, NumDistinctVectors());
+  PutSegmentField<std::int32_t>(out, NumDistinctVectors());
   for (std::size_t k = 0; k < keys_.size(); ++k) {
-    Put<std::uint64_t>(out, keys_[k]);
-    Put<std::int32_t>(out, list_begin_[k + 1] - list_begin_[k]);
-    for (int i = list_begin_[k]; i < list_begin_[k + 1]; ++i) Put<std::int32_t>(out, positions_[i]);
+    PutSegmentField<std::uint64_t>(out, keys_[k]);
+    PutSegmentField<std::int32_t>(out, list_begin_[k + 1] - list_begin_[k]);
+    for (int i = list_begin_[k]; i < list_begin_[k + 1]; ++i)
+      PutSegmentField<std::int32_t>(out, positions_[i]);
   }
 }
 
@@ -263,6 +298,46 @@ std::vector<IndexHit> LinearScan(const std::vector<std::vector<std::uint64_t>>& 
       int segments = 1;
       for (int g = f + 1; g <= end; ++g) segments += v[g] != v[g - 1];
       hits.push_back({c, f, end, segments});
+    }
+  }
+  return hits;
+}
+
+}  // namespace mocap
+
+namespace mocap {
+namespace {
+
+// Whether a chain of keyframes from..k-1 can follow segment `after` (-1: any start) of `segs`; the end of the
+// earliest such chain in *end.
+bool ChainFrom(const std::vector<FeatureSegment>& segs, const std::vector<std::vector<std::uint64_t>>& sets,
+               std::size_t from, int after, int max_gap, int* end) {
+  if (from == sets.size()) {
+    *end = after;
+    return true;
+  }
+  for (int s = after + 1; s < static_cast<int>(segs.size()); ++s) {
+    if (after >= 0 && segs[s].first_frame - segs[after].last_frame - 1 > max_gap) break;
+    if (Contains(sets[from], segs[s].vector) && ChainFrom(segs, sets, from + 1, s, max_gap, end)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<IndexHit> KeyframeScan(const std::vector<std::vector<std::uint64_t>>& clip_frame_vectors,
+                                   const std::vector<std::vector<std::uint64_t>>& keyframes,
+                                   int max_gap_frames) {
+  std::vector<IndexHit> hits;
+  if (keyframes.empty()) return hits;
+  std::vector<std::vector<std::uint64_t>> sorted;
+  for (const auto& s : keyframes) sorted.push_back(Sorted(s));
+  for (int c = 0; c < static_cast<int>(clip_frame_vectors.size()); ++c) {
+    const std::vector<FeatureSegment> segs = SegmentFeatureVectors(c, clip_frame_vectors[c]);
+    for (int s = 0; s < static_cast<int>(segs.size()); ++s) {
+      int end = s;
+      if (Contains(sorted[0], segs[s].vector) && ChainFrom(segs, sorted, 1, s, max_gap_frames, &end))
+        hits.push_back({c, segs[s].first_frame, segs[end].last_frame, end - s + 1});
     }
   }
   return hits;

@@ -65,6 +65,13 @@ class MotionIndex {
 
   // Hits of a fuzzy (or exact) query, in database order. An empty query, or an empty set, has no hits.
   std::vector<IndexHit> Query(const std::vector<std::vector<std::uint64_t>>& sets) const;
+  // Hits of a keyframe query: segments p_0 < p_1 < ... of one clip with vector(p_i) in keyframes[i] and at
+  // most max_gap_frames between consecutive ones (first frame of p_{i+1} - last frame of p_i - 1). One hit per
+  // p_0 that starts such a chain, from p_0's first frame to the last frame of the earliest chain's last
+  // segment; num_segments counts the segments it spans. The lists are walked backwards: a position is kept
+  // when the earliest kept position of the next keyframe after it is close enough.
+  std::vector<IndexHit> QueryKeyframes(const std::vector<std::vector<std::uint64_t>>& keyframes,
+                                       int max_gap_frames) const;
 
   // A binary form (little-endian, counts checked on reading). Read throws mocap::Error naming `name` and the
   // byte offset when the bytes are truncated or inconsistent.
@@ -91,5 +98,10 @@ std::vector<std::vector<std::uint64_t>> MaskedQuery(const std::vector<std::uint6
 // The same hits as MotionIndex::Query, found by scanning every frame of every clip (the reference).
 std::vector<IndexHit> LinearScan(const std::vector<std::vector<std::uint64_t>>& clip_frame_vectors,
                                  const std::vector<std::vector<std::uint64_t>>& sets);
+// The same hits as MotionIndex::QueryKeyframes, by trying every chain of segments of every clip (the
+// reference; exponential in the number of keyframes, for tests).
+std::vector<IndexHit> KeyframeScan(const std::vector<std::vector<std::uint64_t>>& clip_frame_vectors,
+                                   const std::vector<std::vector<std::uint64_t>>& keyframes,
+                                   int max_gap_frames);
 
 }  // namespace mocap

@@ -15,14 +15,14 @@ constexpr char kMagic[] = "MOCAPIDX";
 constexpr std::uint32_t kVersion = 1;
 
 template <typename T>
-void Put(std::string& out, T value) {
+void PutIndexField(std::string& out, T value) {
   char bytes[sizeof(T)];
   std::memcpy(bytes, &value, sizeof(T));
   out.append(bytes, sizeof(T));
 }
 
 void PutString(std::string& out, const std::string& s) {
-  Put<std::uint32_t>(out, static_cast<std::uint32_t>(s.size()));
+  PutIndexField<std::uint32_t>(out, static_cast<std::uint32_t>(s.size()));
   out += s;
 }
 
@@ -127,15 +127,15 @@ RetrievalIndex BuildRetrievalIndex(std::vector<IndexedClip> clips,
 
 std::string EncodeRetrievalIndex(const RetrievalIndex& index) {
   std::string out(kMagic, 8);
-  Put<std::uint32_t>(out, kVersion);
-  Put<double>(out, index.feature_rate_hz);
-  Put<std::uint32_t>(out, static_cast<std::uint32_t>(index.clips.size()));
+  PutIndexField<std::uint32_t>(out, kVersion);
+  PutIndexField<double>(out, index.feature_rate_hz);
+  PutIndexField<std::uint32_t>(out, static_cast<std::uint32_t>(index.clips.size()));
   for (const IndexedClip& c : index.clips) {
     PutString(out, c.file);
     PutString(out, c.skeleton);
-    Put<std::int32_t>(out, c.source_frames);
-    Put<double>(out, c.source_rate_hz);
-    Put<std::int32_t>(out, c.feature_frames);
+    PutIndexField<std::int32_t>(out, c.source_frames);
+    PutIndexField<double>(out, c.source_rate_hz);
+    PutIndexField<std::int32_t>(out, c.feature_frames);
   }
   for (const MotionIndex& g : index.groups) g.Write(out);
   return out;

@@ -72,6 +72,22 @@ TEST(IndexCommand, BuildsHdm05AndAnswersExactAndFuzzyQueries) {
   EXPECT_GE(f["clips_hit"], q["clips_hit"]);
   EXPECT_LE(f["query_segments"], q["query_segments"]);
 
+  // A keyframe query: the example's vectors at three of its frames, in order, within 1 s of each other.
+  ASSERT_EQ(RunMocap(dir,
+                     "index query idx --example '" + db + "/" + clip + "' --skeleton '" + db +
+                         "/skeletons/HDM_bd.asf' --group lower --keyframes 0,60,120 --out k",
+                     &out),
+            0)
+      << out;
+  const auto keyframe_rows = CsvRows(dir / "k/hits.csv");
+  bool self = false;
+  for (const auto& row : keyframe_rows) self = self || (row[0] == clip && row[1] == "0");
+  EXPECT_TRUE(self) << "the example's own keyframes are a chain within it";
+  EXPECT_EQ(
+      RunMocap(dir, "index query idx --example '" + db + "/" + clip + "' --keyframes 0,99999 --out x", &out),
+      2);
+  EXPECT_THAT(out, HasSubstr("'99999' is not a frame of the example"));
+
   // Bad options: exit 2 naming them.
   EXPECT_EQ(
       RunMocap(dir, "index query idx --example '" + db + "/" + clip + "' --fuzzy 3 --group lower --out x",

@@ -100,6 +100,36 @@ TEST(MotionIndex, EveryClipAndExcerptFindsItself) {
   }
 }
 
+TEST(MotionIndex, KeyframeHitsEqualAnExhaustiveSearchOfChains) {
+  std::mt19937 rng(2006);
+  int hits = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const int bits = 2 + trial % 3;
+    const auto clips = RandomClips(rng, 25, bits);
+    const MotionIndex index(clips);
+    std::uniform_int_distribution<int> count(1, 4), set_size(1, 2), gap(0, 12);
+    std::uniform_int_distribution<std::uint64_t> vector(0, (std::uint64_t{1} << bits) - 1);
+    for (int q = 0; q < 20; ++q) {
+      std::vector<std::vector<std::uint64_t>> keyframes;
+      for (int k = count(rng); k > 0; --k) {
+        std::vector<std::uint64_t> set;
+        for (int m = set_size(rng); m > 0; --m) set.push_back(vector(rng));
+        keyframes.push_back(set);
+      }
+      const int max_gap = gap(rng);
+      const std::vector<IndexHit> got = index.QueryKeyframes(keyframes, max_gap);
+      ASSERT_EQ(got, KeyframeScan(clips, keyframes, max_gap)) << "trial " << trial << " query " << q;
+      hits += static_cast<int>(got.size());
+    }
+  }
+  EXPECT_GT(hits, 100);
+  // A chain needs its keyframes in order, within the gap: 1 ... 3 with 2 frames between them.
+  const MotionIndex index({{1, 0, 0, 3, 2}, {3, 1}});
+  EXPECT_EQ(index.QueryKeyframes({{1}, {3}}, 2), (std::vector<IndexHit>{{0, 0, 3, 3}}));
+  EXPECT_TRUE(index.QueryKeyframes({{1}, {3}}, 1).empty());
+  EXPECT_TRUE(index.QueryKeyframes({{3}, {2}, {1}}, 9).empty());
+}
+
 TEST(MotionIndex, MaskedQueriesLeaveTheOtherFeaturesFree) {
   // Bit 0 matters, bit 1 is free: 1 then 0 on bit 0, whatever bit 1 does.
   const std::vector<std::vector<std::uint64_t>> clips = {{1, 3, 1, 0, 2, 0}, {3, 2}, {0, 1}};
