@@ -151,6 +151,14 @@ target_include_directories(mocap_apps PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(mocap_apps PUBLIC mocap_core mocap_calib mocap_reconstruct mocap_ik mocap_similarity mocap_sim
                       CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS} PkgConfig::PLPLOT
                       PkgConfig::HTTPLIB)
+# MPI (OpenMPI from Debian) for `mpirun -np N mocap allpairs`; without it the command runs in one process.
+# The C API through the C++ component (the project enables C++ only); OpenMPI's C++ bindings are not used.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  target_link_libraries(mocap_apps PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(mocap_apps PRIVATE MOCAP_HAVE_MPI)
+endif()
 add_executable(mocap ${CMAKE_SOURCE_DIR}/apps/main.cc)
 target_link_libraries(mocap PRIVATE mocap_apps)
 
@@ -292,6 +300,11 @@ set_tests_properties(cli.ImportCalibReadsQualisysAndToml PROPERTIES SKIP_RETURN_
 add_test(NAME cli.ExportCalibWritesTomlAndOpenCvYaml COMMAND ${CMAKE_SOURCE_DIR}/tools/export_calib_test.sh
          $<TARGET_FILE:mocap> ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/export-calib)
 set_tests_properties(cli.ExportCalibWritesTomlAndOpenCvYaml PROPERTIES SKIP_RETURN_CODE 77)
+# mocap allpairs on HDM05 in one process and under mpirun -np 2: equal matrices. Skipped (77) without mpirun
+# or the data.
+add_test(NAME cli.AllpairsUnderMpirunEqualsOneProcess COMMAND ${CMAKE_SOURCE_DIR}/tools/allpairs_mpi_test.sh
+         $<TARGET_FILE:mocap> ${CMAKE_SOURCE_DIR}/../shared/data ${CMAKE_BINARY_DIR}/test-scratch/allpairs)
+set_tests_properties(cli.AllpairsUnderMpirunEqualsOneProcess PROPERTIES SKIP_RETURN_CODE 77 LABELS integration)
 # The viewer in headless Chromium on a small pipeline output, served (with the server's path and loopback
 # checks) and exported; screenshots in test-scratch/viewer. Skipped (77) only without chromium.
 add_test(NAME cli.ViewerPlaysTheDemoInHeadlessChromium COMMAND ${CMAKE_SOURCE_DIR}/tools/viewer_test.sh

@@ -5,7 +5,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(cmake ninja-build pkg-config g++ libeigen3-dev libceres-dev libopencv-dev libgtest-dev libgmock-dev
           libbenchmark-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libtbb-dev libtinyxml2-dev
-          libplplot-dev plplot-driver-cairo clang-format chromium libcpp-httplib-dev)
+          libplplot-dev plplot-driver-cairo clang-format chromium libcpp-httplib-dev libopenmpi-dev openmpi-bin)
 # Only for the libFuzzer targets (./run.sh fuzz): the normal build is gcc's.
 FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 

@@ -45,5 +45,6 @@ Command ImportModelCommand();
 Command ViewCommand();
 Command IndexCommand();
 Command TemplatesCommand();
+Command AllpairsCommand();
 
 }  // namespace mocap::apps

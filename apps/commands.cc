@@ -26,6 +26,7 @@ const std::vector<Command>& Commands() {
       ViewCommand(),
       IndexCommand(),
       TemplatesCommand(),
+      AllpairsCommand(),
   };
   return commands;
 }

@@ -3,10 +3,7 @@
 // the machine's memory), its rows are computed in blocks and pooled into selfsim.png as they go, and
 // selfsim.bin is not written (report.json says why).
 //
-// selfsim.bin format (little-endian): bytes 0-7 the magic "MOCAPMAT", then uint32 version (1), uint32 rows,
-// uint32 cols, uint32 element type (1 = float64), then rows * cols float64 values, row-major: value (i, j) is
-// the cost between frames i and j.
-#include <bit>
+// selfsim.bin: apps/matrix_file.h's format; value (i, j) is the cost between frames i and j.
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -16,6 +13,7 @@
 #include "apps/command.h"
 #include "apps/compare_input.h"
 #include "apps/cost_matrix_image.h"
+#include "apps/matrix_file.h"
 #include "apps/memory_budget.h"
 #include "core/error.h"
 #include "core/io/file_util.h"
@@ -27,22 +25,6 @@
 namespace mocap::apps {
 
 namespace {
-
-std::string EncodeMatrix(const CostMatrix& m) {
-  std::string bytes = "MOCAPMAT";
-  auto put32 = [&](std::uint32_t v) {
-    for (int k = 0; k < 4; ++k) bytes.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
-  };
-  put32(1);
-  put32(static_cast<std::uint32_t>(m.rows()));
-  put32(static_cast<std::uint32_t>(m.cols()));
-  put32(1);
-  static_assert(std::endian::native == std::endian::little, "selfsim.bin is written little-endian");
-  const std::size_t offset = bytes.size();
-  bytes.resize(offset + sizeof(double) * m.size());
-  std::memcpy(bytes.data() + offset, m.data(), sizeof(double) * m.size());
-  return bytes;
-}
 
 struct SelfsimArgs {
   std::string a, skeleton, model, out;
@@ -81,7 +63,9 @@ int RunSelfsim(const SelfsimArgs& args) {
   const Stopwatch t_figure;
   WriteCostMatrixPng(fs::path(args.out) / "selfsim.png", pooled, {}, labels, figure_size);
   const double figure_s = t_figure.ElapsedS();
-  if (whole) WriteFileAtomically(fs::path(args.out) / "selfsim.bin", EncodeMatrix(s));
+  if (whole)
+    WriteFileAtomically(fs::path(args.out) / "selfsim.bin",
+                        EncodeMatrixFile(static_cast<int>(s.rows()), static_cast<int>(s.cols()), s.data()));
   nlohmann::json report = {
       {"a", args.a},
       {"a_kind", CompareInputKindName(input.kind)},
