@@ -58,5 +58,6 @@ std::vector<BenchFigure> RunCoreBench(const BenchOptions& options);         // b
 std::vector<BenchFigure> RunReconstructBench(const BenchOptions& options);  // bench/reconstruct_bench.cc
 std::vector<BenchFigure> RunCalibBench(const BenchOptions& options);        // bench/calib_bench.cc
 std::vector<BenchFigure> RunIkBench(const BenchOptions& options);           // bench/ik_bench.cc
+std::vector<BenchFigure> RunRetrievalBench(const BenchOptions& options);    // bench/retrieval_bench.cc
 
 }  // namespace mocap::bench

@@ -18,6 +18,9 @@ const std::vector<BenchStage>& BenchStages() {
        RunReconstructBench},
       {"ik", "inverse kinematics of a full-body walk: analytic Levenberg-Marquardt against Ceres per frame",
        RunIkBench},
+      {"retrieval",
+       "HDM05 (and 10 moved copies): index queries against a linear scan, template search, subsequence DTW",
+       RunRetrievalBench},
   };
   return stages;
 }
