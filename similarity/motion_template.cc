@@ -1,6 +1,7 @@
 #include "similarity/motion_template.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "core/error.h"
@@ -87,15 +88,23 @@ MotionTemplate LearnMotionTemplate(const std::vector<Eigen::MatrixXd>& examples,
 }
 
 CostMatrix TemplateCostMatrix(const MotionTemplate& motion_template, const Eigen::MatrixXd& clip) {
-  const Eigen::MatrixXd& v = motion_template.values;
-  const Eigen::MatrixXd& w = motion_template.weights;
-  MOCAP_CHECK(clip.cols() == v.cols(),
-              "the clip has " << clip.cols() << " features, the template " << v.cols());
-  CostMatrix c(v.rows(), clip.rows());
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  MOCAP_CHECK(clip.cols() == motion_template.values.cols(),
+              "the clip has " << clip.cols() << " features, the template " << motion_template.values.cols());
+  // Row-major copies: the inner loop runs over one frame's features, contiguous (it vectorises).
+  const RowMajor v = motion_template.values, w = motion_template.weights, y = clip;
+  const int k = static_cast<int>(v.cols());
+  CostMatrix c(v.rows(), y.rows());
   for (Eigen::Index t = 0; t < v.rows(); ++t) {
     const double total = w.row(t).sum();
-    for (Eigen::Index s = 0; s < clip.rows(); ++s)
-      c(t, s) = total > 0 ? (w.row(t).array() * (v.row(t) - clip.row(s)).array().abs()).sum() / total : 0;
+    const double* vt = v.row(t).data();
+    const double* wt = w.row(t).data();
+    for (Eigen::Index s = 0; s < y.rows(); ++s) {
+      const double* ys = y.row(s).data();
+      double sum = 0;
+      for (int i = 0; i < k; ++i) sum += wt[i] * std::abs(vt[i] - ys[i]);
+      c(t, s) = total > 0 ? sum / total : 0;
+    }
   }
   return c;
 }
