@@ -117,7 +117,7 @@ mocap_library(mocap_sim DIRS sim PUBLIC_DEPS mocap_core PRIVATE_DEPS nlohmann_js
 
 # The readers' "bytes -> reader call" table, shared by the fuzz targets and the regression replay in apps_tests.
 add_library(mocap_fuzz_entries STATIC ${CMAKE_SOURCE_DIR}/tests/fuzz/reader_entry.cc)
-target_link_libraries(mocap_fuzz_entries PUBLIC mocap_core mocap_calib mocap_reconstruct mocap_sim)
+target_link_libraries(mocap_fuzz_entries PUBLIC mocap_core mocap_calib mocap_reconstruct mocap_sim mocap_similarity)
 if(MOCAP_FUZZ)
   add_subdirectory(tests/fuzz)
   return()
@@ -148,7 +148,12 @@ target_sources(mocap_apps PRIVATE ${viewer_bundle_cc})
 set_source_files_properties(${CMAKE_SOURCE_DIR}/apps/view_command.cc ${viewer_bundle_cc} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 add_dependencies(mocap_apps viewer_bundle)
 target_include_directories(mocap_apps PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(mocap_apps PUBLIC mocap_core mocap_calib mocap_reconstruct mocap_ik mocap_similarity mocap_sim
+# Our libraries come before Ceres on the link line. Debian's libceres.a is built for baseline x86-64, where
+# Eigen allocates with plain malloc; with AVX ours over-allocate and keep the original pointer in front of
+# the data. Both define the same Eigen templates weakly and the first definition the linker meets wins: had
+# a Ceres member come first, matrices allocated by its copy and freed by ours would break the heap (they
+# did: `mocap bench similarity` crashed in free once the commands used row-major matrices that Ceres uses).
+target_link_libraries(mocap_apps PUBLIC mocap_similarity mocap_sim mocap_core mocap_calib mocap_reconstruct mocap_ik
                       CLI11::CLI11 nlohmann_json::nlohmann_json ${OpenCV_LIBS} PkgConfig::PLPLOT
                       PkgConfig::HTTPLIB)
 # MPI (OpenMPI from Debian) for `mpirun -np N mocap allpairs`; without it the command runs in one process.
