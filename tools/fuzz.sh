@@ -21,7 +21,7 @@ data=${MOCAP_TEST_DATA:-../shared/data}
 targets=("$@")
 if ((${#targets[@]} == 0)); then
   targets=(c3d bvh asf amc trc rig_json model_json scenario_json take markers_csv angles_csv qualisys toml
-           openpose osim png_blobs)
+           openpose osim index_bin template_json png_blobs)
 fi
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/mocap-fuzz.XXXXXX")

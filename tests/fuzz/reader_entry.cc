@@ -14,6 +14,8 @@
 #include "core/io/asf_amc.h"
 #include "core/io/bvh.h"
 #include "core/io/c3d.h"
+#include "core/io/file_util.h"
+#include "core/io/json_util.h"
 #include "core/io/markers_csv.h"
 #include "core/io/model_json.h"
 #include "core/io/motion_csv.h"
@@ -25,6 +27,8 @@
 #include "reconstruct/blob_detection.h"
 #include "reconstruct/grey_image.h"
 #include "sim/scenario.h"
+#include "similarity/motion_template_file.h"
+#include "similarity/retrieval_index.h"
 
 namespace mocap::fuzz {
 namespace {
@@ -150,6 +154,14 @@ const ReaderEntry kEntries[] = {
     {"osim", "ReadOsimModel(model.osim)", 65536,
      [](std::string_view b, const fs::path& d) {
        ReadOneFile(b, d, "model.osim", [](const auto& p) { ReadOsimModel(p); });
+     }},
+    {"index_bin", "DecodeRetrievalIndex(index.bin)", 65536,
+     [](std::string_view b, const fs::path& d) {
+       ReadOneFile(b, d, "index.bin", [](const auto& p) { DecodeRetrievalIndex(ReadFileToString(p), p); });
+     }},
+    {"template_json", "MotionTemplateFromJson(template.json)", 65536,
+     [](std::string_view b, const fs::path& d) {
+       ReadOneFile(b, d, "template.json", [](const auto& p) { MotionTemplateFromJson(ReadJsonFile(p), p); });
      }},
     {"png_blobs", "ReadGreyImagePng(image.png), then DetectBlobs with default options", 16384,
      [](std::string_view b, const fs::path& d) {
