@@ -1,10 +1,11 @@
-// Relational features: each relation on and off at its stated thresholds on constructed poses, hysteresis
+// Relational features: each of the 39 relations on and off at its stated thresholds on constructed poses, hysteresis
 // under noise smaller than its gap, the left and right features as mirror images, invariance to rotation about
 // the vertical, floor translation and body size, and the CMU 35 walk's foot features toggling at its steps.
 #include "similarity/relational_features.h"
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <numbers>
@@ -152,6 +153,22 @@ TEST(RelationalFeatures, ElbowAndKneeBentSwitchAtTheirAngles) {
     return p;
   });
   ExpectHysteresis(21, knee, angles);
+  const Sweep left_elbow = SweepFeature(8, angles, [](double deg) {
+    Pose p = StandingPose();
+    const double a = deg * std::numbers::pi / 180;
+    const Eigen::Vector3d e = p["lradius"], up = (p["lhumerus"] - e).normalized();
+    p["lwrist"] = e + 0.25 * (std::cos(a) * up + std::sin(a) * Eigen::Vector3d(0, 0, 1));
+    return p;
+  });
+  ExpectHysteresis(8, left_elbow, angles);
+  const Sweep right_knee = SweepFeature(20, angles, [](double deg) {
+    Pose p = StandingPose();
+    const double a = deg * std::numbers::pi / 180;
+    const Eigen::Vector3d k = p["rtibia"], up = (p["rfemur"] - k).normalized();
+    p["rfoot"] = k + 0.42 * (std::cos(a) * up + std::sin(a) * Eigen::Vector3d(0, 0, -1));
+    return p;
+  });
+  ExpectHysteresis(20, right_knee, angles);
 }
 
 TEST(RelationalFeatures, FootBehindTheOtherLegOnBothSides) {
@@ -202,40 +219,151 @@ TEST(RelationalFeatures, SpineHorizontalSwitchesInItsAngleBand) {
   ExpectHysteresis(32, s, expected);
 }
 
-TEST(RelationalFeatures, VelocityFeaturesSwitchAtTheirSpeeds) {
-  // The right hand moving forward at a speed that ramps up and down: rhand_moving_forward (1), rhand_fast (13),
-  // with the speed in humerus lengths per second. A slow ramp keeps the central difference exact up to the
-  // ramp's curvature; compare with the analytic speed at 1e-9 only where the ramp is linear over the window.
+// A velocity feature's case: joints moved along their directions at a fraction of a speed v that ramps from 0
+// to 4 humerus lengths per second and back; the feature's value is factor * v.
+struct MovingCase {
+  int id;
+  std::vector<std::pair<std::string, Eigen::Vector3d>> moves;  // Joint, velocity per unit of v.
+  double factor;
+  std::function<void(Pose&)> start = nullptr;  // Changes to the standing pose before the motion.
+};
+
+TEST(RelationalFeatures, EveryVelocityFeatureSwitchesAtItsSpeeds) {
   const double hl = std::hypot(0.02, 0.3);
+  const Eigen::Vector3d fwd(0, 0, 1), up(0, 1, 0), left(1, 0, 0);
+  const Pose rest = StandingPose();
+  const Eigen::Vector3d r_out = (rest.at("rwrist") - rest.at("root")).normalized();
+  const Eigen::Vector3d l_out = (rest.at("lwrist") - rest.at("root")).normalized();
+  const std::vector<MovingCase> cases = {
+      {1, {{"rwrist", fwd}, {"rfingers", fwd}}, 1},  // Forward, relative to the still neck.
+      {2, {{"lwrist", fwd}, {"lfingers", fwd}}, 1},
+      {5, {{"rwrist", up}, {"rfingers", up}}, 1},  // Up the spine's direction.
+      {6, {{"lwrist", up}, {"lfingers", up}}, 1},
+      // Approaching: the distance shrinks at v (from 3 m apart: they close by 2.44 m and never meet).
+      {10,
+       {{"rwrist", 0.5 * left}, {"lwrist", -0.5 * left}},
+       -1,
+       [](Pose& p) { p["rwrist"].x() = -1.5, p["lwrist"].x() = 1.5; }},
+      {11, {{"rwrist", r_out}, {"rfingers", r_out}}, 1},  // Along the ray from the root.
+      {12, {{"lwrist", l_out}, {"lfingers", l_out}}, 1},
+      {13, {{"rfingers", fwd}}, 1},
+      {14, {{"lfingers", fwd}}, 1},
+      {23, {{"lfoot", -left}}, 1},  // The left ankle moves right, toward the right one.
+      {24, {{"lfoot", left}}, 1},
+      {25, {{"rfoot", fwd}, {"rtoes", fwd}}, 1},
+      {26, {{"lfoot", fwd}, {"ltoes", fwd}}, 1},
+      {39, {{"root", fwd}}, 1},
+  };
   std::vector<double> speed_hl;  // Per frame.
   for (int i = 0; i <= 60; ++i) speed_hl.push_back(4.0 * i / 60);
   for (int i = 59; i >= 0; --i) speed_hl.push_back(4.0 * i / 60);
-  std::vector<Pose> frames;
-  double z = 0;
-  for (double v : speed_hl) {
-    Pose p = StandingPose();
-    z += v * hl / 30;
-    p["rwrist"].z() += z;
-    p["rfingers"].z() += z;
-    frames.push_back(p);
-  }
-  const RelationalFeatures r = ComputeRelationalFeatures(Features(frames));
-  for (int id : {1, 13}) {
-    const RelationalFeatureDef& d = Def(id);
-    int on_frame = -1, off_frame = -1;
-    for (int t = 1; t < r.NumFrames(); ++t) {
-      if (Bit(r, t, id) && !Bit(r, t - 1, id)) on_frame = t;
-      if (!Bit(r, t, id) && Bit(r, t - 1, id)) off_frame = t;
+  for (const MovingCase& c : cases) {
+    std::vector<Pose> frames;
+    double travelled = 0;  // In units of v's path, metres.
+    Pose start = rest;
+    if (c.start) c.start(start);
+    for (double v : speed_hl) {
+      travelled += v * hl / 30;
+      Pose p = start;
+      for (const auto& [joint, direction] : c.moves) p[joint] += travelled * direction;
+      frames.push_back(p);
     }
-    ASSERT_GE(on_frame, 0) << d.name;
-    ASSERT_GT(off_frame, on_frame) << d.name;
-    // The measured speed at the switch frames lies at the thresholds, within one frame's change (4/60 hl/s).
-    EXPECT_GE(Value(r, on_frame, id), d.on_threshold) << d.name;
-    EXPECT_LT(Value(r, on_frame - 1, id), d.on_threshold) << d.name;
-    EXPECT_LE(Value(r, off_frame, id), d.off_threshold) << d.name;
-    EXPECT_GT(Value(r, off_frame - 1, id), d.off_threshold) << d.name;
-    EXPECT_NEAR(Value(r, on_frame, id), d.on_threshold, 2 * 4.0 / 60) << d.name;
+    const RelationalFeatures r = ComputeRelationalFeatures(Features(frames));
+    const RelationalFeatureDef& d = Def(c.id);
+    bool on = false;
+    int switches = 0;
+    for (int t = 0; t < r.NumFrames(); ++t) {
+      // The central difference over +-k frames of a speed ramping by 4/60 per frame lags by half a frame:
+      // within k * 4/60 of the frame's speed (k <= 4), and exactly the hysteresis of its own values.
+      EXPECT_NEAR(Value(r, t, c.id), c.factor * speed_hl[t], 4 * 4.0 / 60 + 1e-9) << d.name << " frame " << t;
+      const double strength = (Value(r, t, c.id) - d.off_threshold) / (d.on_threshold - d.off_threshold);
+      const bool was = on;
+      if (strength >= 1)
+        on = true;
+      else if (strength <= 0)
+        on = false;
+      switches += was != on;
+      EXPECT_EQ(Bit(r, t, c.id), on) << d.name << " frame " << t;
+    }
+    EXPECT_EQ(switches, 2) << d.name << ": the ramp should switch it on once and off once";
   }
+}
+
+TEST(RelationalFeatures, EveryOtherPositionFeatureSwitchesAtItsThresholds) {
+  const double hl = std::hypot(0.02, 0.3);
+  struct Sweeping {
+    int id;
+    std::vector<double> params;
+    std::function<Pose(double)> pose;
+    std::function<double(double)> value;  // The expected value at a parameter.
+  };
+  const auto wrists_apart = [](double s) {
+    Pose p = StandingPose();
+    p["rwrist"].x() = -s / 2, p["lwrist"].x() = s / 2;
+    return p;
+  };
+  const auto ankles_apart = [](double s) {
+    Pose p = StandingPose();
+    p["rfoot"].x() = -s / 2, p["lfoot"].x() = s / 2;
+    return p;
+  };
+  const auto raised = [](const char* joint) {
+    return [joint](double h) {
+      Pose p = StandingPose();
+      p[joint].y() = h;
+      return p;
+    };
+  };
+  const auto shoulders = [](double d) {
+    Pose p = StandingPose();
+    p["lhumerus"].z() = d, p["rhumerus"].z() = -d;  // The elbows with them: humerus lengths stay.
+    p["lradius"].z() = d, p["rradius"].z() = -d;
+    return p;
+  };
+  const std::vector<Sweeping> cases = {
+      // Wrists apart along the shoulder line: separation / shoulder width (0.36 m).
+      {9, UpAndDown(0.4137, 1.0137, 30), wrists_apart, [](double s) { return s / 0.36; }},
+      // Toes raised above the lowest point (the other toes, 0.02 m).
+      {17, UpAndDown(0.0213, 0.4513, 43), raised("rtoes"), [&](double h) { return (h - 0.02) / hl; }},
+      {18, UpAndDown(0.0213, 0.4513, 43), raised("ltoes"), [&](double h) { return (h - 0.02) / hl; }},
+      // Ankles apart along the hip line, in humerus lengths; crossed over, in hip widths (0.2 m).
+      {19, UpAndDown(0.2013, 0.8013, 30), ankles_apart, [&](double s) { return s / hl; }},
+      {22, UpAndDown(0.1013, -0.0587, 16), ankles_apart, [](double s) { return s / 0.2; }},
+      // The root moved back from the plane of the ankles and the neck (the x-y plane here).
+      {31, UpAndDown(0.0513, -0.2487, 30),
+       [](double z) {
+         Pose p = StandingPose();
+         p["root"].z() = z;
+         return p;
+       },
+       [&](double z) { return z / hl; }},
+      // A hand lowered: its height above the lowest point other than itself and its wrist (the toes).
+      {33, UpAndDown(0.8013, 0.3013, 50), raised("rfingers"), [&](double h) { return (h - 0.02) / hl; }},
+      {34, UpAndDown(0.8013, 0.3013, 50), raised("lfingers"), [&](double h) { return (h - 0.02) / hl; }},
+      // Shoulders turned: the left one ahead by 2d (right turn), or behind (left turn).
+      {35, UpAndDown(0.0013, 0.0813, 40), shoulders, [&](double d) { return 2 * d / hl; }},
+      {36, UpAndDown(-0.0013, -0.0813, 40), shoulders, [&](double d) { return 2 * d / hl; }},
+      // Extremities spread on the floor: the wrists' separation is the diameter once over 0.2 m.
+      {38, UpAndDown(0.4213, 1.2213, 40), wrists_apart, [&](double s) { return s / hl; }},
+  };
+  for (const Sweeping& c : cases) {
+    std::vector<double> expected;
+    for (double x : c.params) expected.push_back(c.value(x));
+    ExpectHysteresis(c.id, SweepFeature(c.id, c.params, c.pose), expected);
+  }
+  // The body compressed towards the floor by f: vertical extent 1.76 f over the body height 1.65 m (tibia 0.42
+  // + femur 0.45 + root to neck 0.5 + neck to head top 0.28), measured on the standing frames, which are
+  // more than half of them (body lengths are medians over frames).
+  std::vector<double> f(101, 1.0);
+  for (double x : UpAndDown(1.0013, 0.6013, 40)) f.push_back(x);
+  const Sweep s = SweepFeature(37, f, [](double k) {
+    Pose p = StandingPose();
+    for (auto& [name, position] : p) position.y() = 0.02 + k * (position.y() - 0.02);
+    return p;
+  });
+  std::vector<double> expected;
+  for (double k : f) expected.push_back(1.76 * k / 1.65);
+  ExpectHysteresis(37, s, expected);
 }
 
 TEST(RelationalFeatures, HysteresisHoldsUnderNoiseSmallerThanTheGap) {
