@@ -1,6 +1,8 @@
-// mocap calibrate-subject --model TEMPLATE --static FILE [--rom FILE] [--rate HZ] --out OUT: the subject's
-// model from a template and a static trial (and a range-of-motion take), ik/subject_calibration.h. Marker
-// files: C3D, TRC or markers.csv (with --rate). Writes OUT/subject.json (mocap-model/1) and OUT/report.json:
+// mocap calibrate-subject --model TEMPLATE --static FILE [--rom FILE] [--scale-setup Setup_Scale.xml]
+// [--rate HZ] --out OUT: the subject's model from a template and a static trial (and a range-of-motion take),
+// ik/subject_calibration.h. With an OpenSim Scale setup, the segment scales are OpenSim's measured and manual
+// ones (ik/measured_scaling.h) and are held; report.json then lists each measurement. Marker files: C3D, TRC
+// or markers.csv (with --rate). Writes OUT/subject.json (mocap-model/1) and OUT/report.json:
 // scale_factors by segment, per marker its static RMS and how far it moved, per joint how far its centre
 // moved, the marker fit of each take, the time. Exit 1 when the subject moves in the static trial (naming
 // the markers) or the solve fails.
@@ -14,7 +16,9 @@
 #include "core/error.h"
 #include "core/io/json_util.h"
 #include "core/io/model_json.h"
+#include "core/io/osim.h"
 #include "core/io/summary_json.h"
+#include "ik/measured_scaling.h"
 #include "ik/subject_calibration.h"
 
 namespace mocap::apps {
@@ -24,7 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct CalibrateSubjectOptions {
-  std::string model, static_trial, rom, output;
+  std::string model, static_trial, rom, scale_setup, output;
   double rate_hz = 0;
   SubjectCalibrationOptions options;
 };
@@ -39,8 +43,15 @@ int CalibrateSubjectRun(const CalibrateSubjectOptions& o) {
   const MarkerTrajectories standing = ReadMarkerFile(o.static_trial, o.rate_hz);
   std::optional<MarkerTrajectories> rom;
   if (!o.rom.empty()) rom = ReadMarkerFile(o.rom, o.rate_hz);
+  SubjectCalibrationOptions options = o.options;
+  std::optional<MeasuredScaling> measured;
+  if (!o.scale_setup.empty()) {
+    measured =
+        ScaleFromSetup(model, standing, ReadOsimScaleSetup(o.scale_setup), o.scale_setup, o.static_trial);
+    options.segment_scale = measured->segment_scale;
+  }
   const SubjectCalibration c =
-      CalibrateSubject(model, standing, rom ? &*rom : nullptr, o.options, o.static_trial);
+      CalibrateSubject(model, standing, rom ? &*rom : nullptr, options, o.static_trial);
   const SubjectCalibrationSummary& s = c.summary;
   std::cout << s.BriefReport();
   if (!s.IsUsable()) throw Error(o.static_trial, "", "subject calibration failed: " + s.message);
@@ -55,6 +66,22 @@ int CalibrateSubjectRun(const CalibrateSubjectOptions& o) {
     joints[model.joint(j).name] = {{"centre_moved_m", s.joint_offset_moved_m[j]}};
   }
   report["scale_factors"] = scales;
+  if (measured) {
+    nlohmann::json m = nlohmann::json::array(), source = nlohmann::json::object();
+    for (const MeasuredScaleFactor& f : measured->measurements)
+      m.push_back({{"name", f.measurement},
+                   {"factor", f.factor},
+                   {"model_distance_m", f.model_distance_m},
+                   {"static_distance_m", f.static_distance_m}});
+    for (int j = 0; j < model.NumJoints(); ++j) source[model.joint(j).name] = measured->source[j];
+    report["scale_setup"] = {{"file", o.scale_setup},
+                             {"static_frames", measured->num_static_frames},
+                             {"measurements", m},
+                             {"scale_source", source},
+                             {"skipped_bodies", measured->skipped_bodies}};
+    for (const std::string& b : measured->skipped_bodies)
+      std::cerr << "warning: " << o.scale_setup << ": body '" << b << "' is not in the model; not scaled\n";
+  }
   report["joints"] = joints;
   nlohmann::json markers = nlohmann::json::array();
   for (const MarkerCalibrationFigures& m : s.markers)
@@ -83,6 +110,8 @@ Command CalibrateSubjectCommand() {
         app.add_option("--model", o->model, "Template model (mocap-model/1)")->required();
         app.add_option("--static", o->static_trial, "Static trial: .c3d, .trc or markers.csv")->required();
         app.add_option("--rom", o->rom, "Range-of-motion take (joint centres from functional motion)");
+        app.add_option("--scale-setup", o->scale_setup,
+                       "OpenSim Scale setup (Setup_Scale.xml): hold its measured and manual segment scales");
         app.add_option("--rate", o->rate_hz, "Frame rate of markers.csv inputs, Hz");
         app.add_option("--out", o->output, "Output folder")->required();
         app.add_option("--static-frames", o->options.static_frames, "Frames sampled from the static trial")

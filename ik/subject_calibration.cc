@@ -137,13 +137,14 @@ double VerticalExtent(const std::vector<Eigen::Vector3d>& points) {
   return points.empty() ? 0 : hi - lo;
 }
 
-// The template with every length times `scale` (joint offsets but the root's, marker offsets).
-KinematicModel Scaled(const KinematicModel& model, double scale) {
+// The template with the lengths of each segment times its scale (the joint offsets in it but the root's, the
+// markers on it).
+KinematicModel Scaled(const KinematicModel& model, const std::vector<double>& scale) {
   std::vector<Joint> joints = model.joints();
   for (Joint& j : joints)
-    if (j.parent >= 0) j.offset_in_parent *= scale;
+    if (j.parent >= 0) j.offset_in_parent *= scale[j.parent];
   std::vector<Marker> markers = model.markers();
-  for (Marker& m : markers) m.offset_in_segment *= scale;
+  for (Marker& m : markers) m.offset_in_segment *= scale[m.segment];
   return KinematicModel(model.Name(), std::move(joints), std::move(markers));
 }
 
@@ -176,6 +177,9 @@ void SubjectCalibrationOptions::Check() const {
           "SubjectCalibrationOptions: noise, prior SDs, robust scale and static motion must be positive");
   if (max_iterations < 1)
     throw std::invalid_argument("SubjectCalibrationOptions.max_iterations must be >= 1");
+  for (const double x : segment_scale)
+    if (!(x > 0) || !std::isfinite(x))
+      throw std::invalid_argument("SubjectCalibrationOptions.segment_scale: scales must be positive");
 }
 
 std::string SubjectCalibrationSummary::BriefReport() const {
@@ -191,6 +195,11 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
                                     const SubjectCalibrationOptions& options,
                                     const std::string& static_name) {
   options.Check();
+  const bool held = !options.segment_scale.empty();
+  if (held && static_cast<int>(options.segment_scale.size()) != template_model.NumJoints())
+    throw std::invalid_argument("SubjectCalibrationOptions: segment_scale has " +
+                                std::to_string(options.segment_scale.size()) + " entries for " +
+                                std::to_string(template_model.NumJoints()) + " joints");
   const Stopwatch stopwatch;
   SubjectCalibration out{template_model, {}};
   SubjectCalibrationSummary& summary = out.summary;
@@ -273,7 +282,9 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
   const int num_joints = model.NumJoints(), num_frames = static_cast<int>(sampled.size());
   auto solve_from = [&](bool from_static) {
     Solved solved;
-    const KinematicModel scaled = from_static ? static_only->model : Scaled(model, s0);
+    const std::vector<double> start_scale =
+        held ? options.segment_scale : std::vector<double>(model.NumJoints(), s0);
+    const KinematicModel scaled = from_static ? static_only->model : Scaled(model, start_scale);
     InverseKinematicsOptions ik_options;
     ik_options.num_threads = 1;
     ik_options.chunk_frames = 1 << 20;
@@ -287,7 +298,7 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
 
     // The problem.
     std::vector<Eigen::VectorXd> q = start_q;
-    std::vector<double> s(num_joints, s0), d(3 * num_joints, 0.0);
+    std::vector<double> s = start_scale, d(3 * num_joints, 0.0);
     std::vector<Eigen::Vector3d> e(model.NumMarkers(), Eigen::Vector3d::Zero());
     if (from_static) {  // The static solve's parameters, read back from its model.
       s = static_only->summary.segment_scale;
@@ -376,7 +387,9 @@ SubjectCalibration CalibrateSubject(const KinematicModel& template_model,
     const double sigma = options.marker_noise_m;
     const Eigen::VectorXd posture = StaticPosture(model);
     for (int j = 0; j < num_joints; ++j) {
-      if (problem.HasParameterBlock(&s[j])) {
+      if (held && problem.HasParameterBlock(&s[j])) {
+        problem.SetParameterBlockConstant(&s[j]);
+      } else if (problem.HasParameterBlock(&s[j])) {
         problem.AddResidualBlock(
             new Prior(Eigen::VectorXd::Constant(1, s0),
                       Eigen::VectorXd::Constant(1, sigma / (options.scale_prior_sd * s0))),

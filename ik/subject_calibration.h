@@ -25,6 +25,9 @@
 // A range-of-motion take turns every segment about its joint, which fixes the joint centres (functional
 // joint centres) and the marker offsets.
 //
+// Held scales (options.segment_scale, from OpenSim's Scale setup, ik/measured_scaling.h): every s_j is
+// fixed at its value, without the scale prior, as OpenSim's marker placer works on the scaled model.
+//
 // Start: s0 = the static markers' vertical extent over the template's at rest; the poses of the sampled frames
 // by inverse kinematics (ik/inverse_kinematics.h) of each whole take, warm-started frame to frame, with the
 // s0-scaled template, or, with a range of motion, with the subject the static trial alone gives (whose
@@ -58,7 +61,10 @@ struct SubjectCalibrationOptions {
   double robust_scale_m = 0.02;
   int max_iterations = 300;
   double max_static_motion_m =
-      0.02;            // A static marker that moves more than this (RMS about its mean): error.
+      0.02;  // A static marker that moves more than this (RMS about its mean): error.
+  // Per joint: every segment's scale held at these (OpenSim's measured scaling, ik/measured_scaling.h), so
+  // that only the joint centres, the marker offsets and the poses are solved. Empty: the scales are solved.
+  std::vector<double> segment_scale;
   void Check() const;  // Throws std::invalid_argument naming the bad field.
 };
 

@@ -440,15 +440,11 @@ KinematicModel ReadOsimModel(const std::string& path) {
   return OsimModelFromString(ReadFileToString(path), path);
 }
 
-KinematicModel ApplyOsimIkSetupFromString(const KinematicModel& model, const std::string& xml,
-                                          const std::string& source_name) {
-  const OsimReader reader(source_name);
-  tinyxml2::XMLDocument doc;
-  Parse(xml, source_name, &doc);
-  const XMLElement* root = doc.RootElement();
-  const XMLElement* tool = root ? root->FirstChildElement("InverseKinematicsTool") : nullptr;
-  if (!tool) throw Error(source_name, "", "expected an <OpenSimDocument> with an <InverseKinematicsTool>");
-  const XMLElement* set = reader.Child(tool, "IKTaskSet", "InverseKinematicsTool");
+namespace {
+
+// model with the marker weights and coordinate tasks of an IK setup's IKTaskSet.
+KinematicModel ApplyIkTaskSet(const KinematicModel& model, const OsimReader& reader, const XMLElement* set) {
+  const std::string& source_name = reader.source();
   std::vector<Marker> markers = model.markers();
   for (Marker& m : markers) m.weight = 0;
   std::vector<CoordinateTask> tasks;
@@ -494,6 +490,19 @@ KinematicModel ApplyOsimIkSetupFromString(const KinematicModel& model, const std
   });
 }
 
+}  // namespace
+
+KinematicModel ApplyOsimIkSetupFromString(const KinematicModel& model, const std::string& xml,
+                                          const std::string& source_name) {
+  const OsimReader reader(source_name);
+  tinyxml2::XMLDocument doc;
+  Parse(xml, source_name, &doc);
+  const XMLElement* root = doc.RootElement();
+  const XMLElement* tool = root ? root->FirstChildElement("InverseKinematicsTool") : nullptr;
+  if (!tool) throw Error(source_name, "", "expected an <OpenSimDocument> with an <InverseKinematicsTool>");
+  return ApplyIkTaskSet(model, reader, reader.Child(tool, "IKTaskSet", "InverseKinematicsTool"));
+}
+
 KinematicModel ApplyOsimMarkerSetFromString(const KinematicModel& model, const std::string& xml,
                                             const std::string& source_name) {
   const OsimReader reader(source_name);
@@ -513,6 +522,86 @@ KinematicModel ApplyOsimMarkerSet(const KinematicModel& model, const std::string
 
 KinematicModel ApplyOsimIkSetup(const KinematicModel& model, const std::string& setup_path) {
   return ApplyOsimIkSetupFromString(model, ReadFileToString(setup_path), setup_path);
+}
+
+OsimScaleSetup OsimScaleSetupFromString(const std::string& xml, const std::string& source_name) {
+  const OsimReader reader(source_name);
+  tinyxml2::XMLDocument doc;
+  Parse(xml, source_name, &doc);
+  const XMLElement* root = doc.RootElement();
+  const XMLElement* tool = root ? root->FirstChildElement("ScaleTool") : nullptr;
+  if (!tool) throw Error(source_name, "", "expected an <OpenSimDocument> with a <ScaleTool>");
+  const XMLElement* scaler = reader.Child(tool, "ModelScaler", "ScaleTool");
+  const std::string place = "ScaleTool/ModelScaler";
+  const auto applied = [&](const XMLElement* e, const std::string& where) {
+    const XMLElement* apply = e->FirstChildElement("apply");
+    return apply ? reader.Bool(apply, where) : true;
+  };
+  OsimScaleSetup setup;
+  if (!applied(scaler, place)) return setup;
+  const std::string order = reader.Text(reader.Child(scaler, "scaling_order", place));
+  for (std::string_view step : SplitWhitespace(order)) {
+    if (step != "measurements" && step != "manualScale")
+      reader.Fail(scaler, place,
+                  "<scaling_order>: '" + std::string(step) + "' (expected measurements or manualScale)");
+    setup.scaling_order.emplace_back(step);
+  }
+  if (const XMLElement* set = scaler->FirstChildElement("MeasurementSet")) {
+    for (const XMLElement* m : Elements(set->FirstChildElement("objects"))) {
+      OsimScaleMeasurement measurement;
+      measurement.name = m->Attribute("name") ? m->Attribute("name") : "";
+      const std::string where = place + "/MeasurementSet/" + measurement.name;
+      if (!applied(m, where)) continue;
+      const XMLElement* pairs = reader.Child(m, "MarkerPairSet", where);
+      for (const XMLElement* pair : Elements(pairs->FirstChildElement("objects"))) {
+        const XMLElement* markers = reader.Child(pair, "markers", where);
+        const std::string text = reader.Text(markers);
+        const std::vector<std::string_view> names = SplitWhitespace(text);
+        if (names.size() != 2) reader.Fail(markers, where, "<markers>: expected two marker names");
+        measurement.marker_pairs.push_back({std::string(names[0]), std::string(names[1])});
+      }
+      const XMLElement* bodies = reader.Child(m, "BodyScaleSet", where);
+      for (const XMLElement* body : Elements(bodies->FirstChildElement("objects"))) {
+        const std::string name = body->Attribute("name") ? body->Attribute("name") : "";
+        const XMLElement* axes = body->FirstChildElement("axes");
+        const std::string text = axes ? reader.Text(axes) : "X Y Z";
+        if (SplitWhitespace(text) != std::vector<std::string_view>{"X", "Y", "Z"})
+          reader.Fail(body, where + "/" + name,
+                      "<axes> '" + text + "': only uniform scaling (X Y Z) is read");
+        measurement.bodies.push_back(name);
+      }
+      if (measurement.marker_pairs.empty())
+        reader.Fail(m, where, "a measurement needs at least one marker pair");
+      setup.measurements.push_back(std::move(measurement));
+    }
+  }
+  if (const XMLElement* set = scaler->FirstChildElement("ScaleSet")) {
+    for (const XMLElement* scale : Elements(set->FirstChildElement("objects"))) {
+      const std::string where = place + "/ScaleSet";
+      const std::string body = reader.Text(reader.Child(scale, "segment", where));
+      if (!applied(scale, where + "/" + body)) continue;
+      const std::vector<double> f =
+          reader.Numbers(reader.Child(scale, "scales", where), where + "/" + body, 3);
+      if (f[0] != f[1] || f[1] != f[2])
+        reader.Fail(scale, where + "/" + body,
+                    "<scales>: only uniform scaling (three equal factors) is read");
+      if (!(f[0] > 0)) reader.Fail(scale, where + "/" + body, "<scales>: factors must be positive");
+      setup.manual_scales.push_back({body, f[0]});
+    }
+  }
+  if (const XMLElement* range = scaler->FirstChildElement("time_range")) {
+    const std::vector<double> t = reader.Numbers(range, place, 2);
+    if (!(t[0] <= t[1])) reader.Fail(range, place, "<time_range>: the start is after the end");
+    setup.start_time_s = t[0];
+    setup.end_time_s = t[1];
+  }
+  if (const XMLElement* file = scaler->FirstChildElement("marker_file"))
+    setup.marker_file = reader.Text(file);
+  return setup;
+}
+
+OsimScaleSetup ReadOsimScaleSetup(const std::string& setup_path) {
+  return OsimScaleSetupFromString(ReadFileToString(setup_path), setup_path);
 }
 
 }  // namespace mocap

@@ -33,10 +33,22 @@
 //   manual_value with value in the coordinate's unit, or from_file); apply false: no task.
 // A task naming a marker or coordinate the model lacks is a mocap::Error naming it.
 //
+// A Scale setup (OpenSimDocument > ScaleTool > ModelScaler, OpenSim 3 or 4) is read as its scaling steps:
+// - <scaling_order>: "measurements" and "manualScale", in the order given (a later step sets a body again);
+//   none when ModelScaler's <apply> is false.
+// - MeasurementSet: each applied Measurement's marker pairs and the bodies its BodyScaleSet scales.
+// - ScaleSet: each applied Scale's body (<segment>) and its factor.
+// - <time_range> of the static trial (seconds), <marker_file> as written (not opened).
+// Only uniform scaling is read: a BodyScale whose <axes> is not "X Y Z", or a Scale whose three factors
+// differ, is a mocap::Error naming it. The GenericModelMaker, MarkerPlacer and the subject's mass are not read.
+//
 // Errors: mocap::Error("FILE:PLACE: message"), PLACE naming the element ("JointSet/knee_r: ...").
 #pragma once
 
+#include <array>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "core/kinematic_model.h"
 
@@ -55,5 +67,28 @@ KinematicModel ApplyOsimMarkerSetFromString(const KinematicModel& model, const s
 KinematicModel ApplyOsimIkSetup(const KinematicModel& model, const std::string& setup_path);
 KinematicModel ApplyOsimIkSetupFromString(const KinematicModel& model, const std::string& xml,
                                           const std::string& source_name);
+
+struct OsimScaleMeasurement {
+  std::string name;
+  std::vector<std::array<std::string, 2>> marker_pairs;
+  std::vector<std::string> bodies;  // Scaled uniformly by the measurement's factor.
+};
+
+struct OsimManualScale {
+  std::string body;
+  double factor = 1;
+};
+
+struct OsimScaleSetup {
+  std::vector<std::string> scaling_order;  // "measurements", "manualScale".
+  std::vector<OsimScaleMeasurement> measurements;
+  std::vector<OsimManualScale> manual_scales;
+  double start_time_s = -std::numeric_limits<double>::infinity();
+  double end_time_s = std::numeric_limits<double>::infinity();
+  std::string marker_file;
+};
+
+OsimScaleSetup ReadOsimScaleSetup(const std::string& setup_path);
+OsimScaleSetup OsimScaleSetupFromString(const std::string& xml, const std::string& source_name);
 
 }  // namespace mocap

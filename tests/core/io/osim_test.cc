@@ -140,6 +140,53 @@ TEST(Osim, IkSetupSetsWeightsAndCoordinateTasks) {
               ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("setup.xml"), HasSubstr("RASI"))));
 }
 
+TEST(Osim, ScaleSetupReadsItsStepsInOrder) {
+  const std::string setup = R"(<OpenSimDocument Version="20302"><ScaleTool><ModelScaler><apply>true</apply>
+    <scaling_order> manualScale measurements </scaling_order>
+    <MeasurementSet><objects>
+      <Measurement name="thigh"><apply>true</apply>
+        <MarkerPairSet><objects><MarkerPair><markers> ASIS KNEE </markers></MarkerPair></objects></MarkerPairSet>
+        <BodyScaleSet><objects><BodyScale name="femur"><axes> X Y Z </axes></BodyScale></objects></BodyScaleSet>
+      </Measurement>
+      <Measurement name="off"><apply>false</apply></Measurement>
+    </objects></MeasurementSet>
+    <ScaleSet><objects>
+      <Scale><scales> 1.1 1.1 1.1 </scales><segment> tibia </segment><apply> true </apply></Scale>
+      <Scale><scales> 2 2 2 </scales><segment> femur </segment><apply> false </apply></Scale>
+    </objects></ScaleSet>
+    <marker_file> static.trc </marker_file><time_range> 0.5 1.5 </time_range>
+  </ModelScaler></ScaleTool></OpenSimDocument>)";
+  const OsimScaleSetup s = OsimScaleSetupFromString(setup, "scale.xml");
+  EXPECT_EQ(s.scaling_order, (std::vector<std::string>{"manualScale", "measurements"}));
+  ASSERT_EQ(s.measurements.size(), 1u);
+  EXPECT_EQ(s.measurements[0].name, "thigh");
+  EXPECT_EQ(s.measurements[0].marker_pairs, (std::vector<std::array<std::string, 2>>{{"ASIS", "KNEE"}}));
+  EXPECT_EQ(s.measurements[0].bodies, std::vector<std::string>{"femur"});
+  ASSERT_EQ(s.manual_scales.size(), 1u);
+  EXPECT_EQ(s.manual_scales[0].body, "tibia");
+  EXPECT_EQ(s.manual_scales[0].factor, 1.1);
+  EXPECT_EQ(s.start_time_s, 0.5);
+  EXPECT_EQ(s.end_time_s, 1.5);
+  EXPECT_EQ(s.marker_file, "static.trc");
+  // What we cannot read is named: a scaling along one axis, unequal manual factors, an unknown step.
+  const auto fails = [&](const std::string& from, const std::string& to, const std::string& expected) {
+    std::string bad = setup;
+    bad.replace(bad.find(from), from.size(), to);
+    EXPECT_THAT([&] { OsimScaleSetupFromString(bad, "scale.xml"); },
+                ::testing::ThrowsMessage<Error>(AllOf(HasSubstr("scale.xml"), HasSubstr(expected))));
+  };
+  fails("<axes> X Y Z </axes>", "<axes> Y </axes>", "femur");
+  fails("1.1 1.1 1.1", "1.1 1.2 1.1", "tibia");
+  fails("manualScale measurements", "manualScale bodies", "bodies");
+  fails("<time_range> 0.5 1.5", "<time_range> 1.5 0.5", "time_range");
+  EXPECT_THROW(OsimScaleSetupFromString(R"(<OpenSimDocument><ScaleTool/></OpenSimDocument>)", "s.xml"),
+               Error);
+  // A ModelScaler that is not applied scales nothing.
+  std::string off = setup;
+  off.replace(off.find("<apply>true</apply>"), 19, "<apply>false</apply>");
+  EXPECT_TRUE(OsimScaleSetupFromString(off, "scale.xml").scaling_order.empty());
+}
+
 TEST(Osim, MarkerSetFileReplacesTheMarkers) {
   const KinematicModel model = OsimModelFromString(SmallModel(), "small.osim");
   const std::string set = R"(<OpenSimDocument Version="20302"><MarkerSet><objects>

@@ -13,6 +13,7 @@
 #include "core/io/osim.h"
 #include "core/io/trc.h"
 #include "ik/inverse_kinematics.h"
+#include "ik/measured_scaling.h"
 #include "ik/subject_calibration.h"
 #include "tests/testing/test_data.h"
 
@@ -80,15 +81,19 @@ TEST(OpenSimIk, Subject01WalkMatchesOpenSimsCoordinates) {
   EXPECT_LT(worst_translational_m, 2e-3);
 }
 
-// Our calibration of OpenSim's generic gait2354 on subject01's static trial (the acceptance: femur, tibia
-// and pelvis scale factors within 5% of OpenSim's Scale tool, subject01_scaleSet_applied.xml; then IK of the walk
-// with our calibrated model: marker RMS < 2 cm and max < 4 cm, OpenSim's thresholds; hip and knee flexion within
-// 5 deg RMS of OpenSim's reference IK). OpenSim scales the knee's spline translations with the femur; ours stay
-// the generic model's (a few millimetres at 15% scale). Not met yet: the scale factors, within 10% only (pelvis
-// +8%, femurs -10%, tibias +7-9%): a static cannot place the knee between the femur and the tibia but by the
-// markers' template places, which our prior lets move 2 cm, where OpenSim's Scale tool takes the ratios of
-// chosen marker-pair distances. The bound below guards the figures reached.
-constexpr double kScaleBound = 0.10;
+// Our own calibration of OpenSim's generic gait2354 on subject01's static trial, without the Scale setup (the
+// issue's acceptance: femur, tibia and pelvis scale factors within 5% of OpenSim's; then IK of the walk with our
+// calibrated model: marker RMS < 2 cm and max < 4 cm, OpenSim's thresholds; hip and knee flexion within 5 deg
+// RMS of OpenSim's reference IK). OpenSim's femur and tibia factors in subject01_scaleSet_applied.xml are the
+// manual scales of subject01_Setup_Scale.xml (its scaling order: measurements, then manualScale), not figures
+// from the static trial; its own measurements of the static give thigh 1.0706 and shank 1.1140
+// (ScaleSetupGivesOpenSimsScaleFactors below, the shank's is the talus's in the applied file). So femurs and
+// tibias are compared with OpenSim's measurements (within 5%: met), the pelvis with its measured 1.0246: not
+// met, +8%: a static cannot place the hip centres but by the markers' template places, which our prior lets
+// move 2 cm, where OpenSim's pelvis factor is the inter-ASIS distance alone. OpenSim scales the knee's spline
+// translations with the femur; ours stay the generic model's (a few millimetres at 15% scale).
+constexpr double kScaleBound = 0.05;
+constexpr double kPelvisScaleBound = 0.10;
 TEST(OpenSimIk, OurCalibrationOfTheGenericModel) {
   MOCAP_TEST_DATA_PATH(osim, "ik/opensim-gait2354/gait2354_simbody.osim");
   MOCAP_TEST_DATA_PATH(marker_set, "ik/opensim-gait2354/gait2354_Scale_MarkerSet.xml");
@@ -100,17 +105,17 @@ TEST(OpenSimIk, OurCalibrationOfTheGenericModel) {
       CalibrateSubject(generic, ReadTrc(static_path).markers, nullptr, {}, static_path);
   ASSERT_TRUE(c.summary.IsUsable()) << c.summary.message;
   std::printf("%s", c.summary.BriefReport().c_str());
-  // OpenSim's scale factors (subject01_scaleSet_applied.xml).
+  // OpenSim's measured scale factors of the static trial (its Scale tool's measurements pelvis, thigh, shank).
   const std::vector<std::pair<std::string, double>> opensim = {{"pelvis", 1.02458},
-                                                               {"femur_r", 1.14724},
-                                                               {"femur_l", 1.14724},
-                                                               {"tibia_r", 0.988523},
-                                                               {"tibia_l", 0.988523}};
+                                                               {"femur_r", 1.0706},
+                                                               {"femur_l", 1.0706},
+                                                               {"tibia_r", 1.1140},
+                                                               {"tibia_l", 1.1140}};
   for (const auto& [segment, theirs] : opensim) {
     const double ours = c.summary.segment_scale[*generic.JointIndex(segment)];
-    std::printf("  %s scale %.4f (OpenSim %.4f, %+.1f%%)\n", segment.c_str(), ours, theirs,
+    std::printf("  %s scale %.4f (OpenSim's measurement %.4f, %+.1f%%)\n", segment.c_str(), ours, theirs,
                 100 * (ours / theirs - 1));
-    EXPECT_NEAR(ours / theirs, 1, kScaleBound) << segment;
+    EXPECT_NEAR(ours / theirs, 1, segment == "pelvis" ? kPelvisScaleBound : kScaleBound) << segment;
   }
   const MotTable reference = ReadMot(mot_path);
   const TrcFile trc = ReadTrc(trc_path);
@@ -150,6 +155,60 @@ TEST(OpenSimIk, OurCalibrationOfTheGenericModel) {
     std::printf("  %s %.2f deg RMS from OpenSim's\n", name, rms);
     EXPECT_LT(rms, 5.0) << name;
   }
+}
+
+// OpenSim's Scale tool on the same setup (subject01_Setup_Scale.xml: measurements, then the manual scales
+// of the femurs and tibias) gives subject01_scaleSet_applied.xml. Ours from the same files must give the
+// same factors: the measured ones (pelvis, talus, calcn, toes, torso) to the reference's six digits, up to
+// the averaging of the static's frames (OpenSim averages the positions, as we do); the manual ones exactly.
+// Then our marker placement with those scales held, and IK of the walk: OpenSim's thresholds.
+TEST(OpenSimIk, ScaleSetupGivesOpenSimsScaleFactors) {
+  MOCAP_TEST_DATA_PATH(osim, "ik/opensim-gait2354/gait2354_simbody.osim");
+  MOCAP_TEST_DATA_PATH(marker_set, "ik/opensim-gait2354/gait2354_Scale_MarkerSet.xml");
+  MOCAP_TEST_DATA_PATH(setup_path, "ik/opensim-gait2354/subject01_Setup_Scale.xml");
+  MOCAP_TEST_DATA_PATH(static_path, "ik/opensim-gait2354/subject01_static.trc");
+  MOCAP_TEST_DATA_PATH(mot_path, "ik/opensim-gait2354/OutputReference/subject01_walk1_ik.mot");
+  MOCAP_TEST_DATA_PATH(trc_path, "ik/opensim-gait2354/subject01_walk1.trc");
+  const KinematicModel generic = ApplyOsimMarkerSet(ReadOsimModel(osim), marker_set);
+  const MarkerTrajectories standing = ReadTrc(static_path).markers;
+  const OsimScaleSetup setup = ReadOsimScaleSetup(setup_path);
+  ASSERT_EQ(setup.scaling_order, (std::vector<std::string>{"measurements", "manualScale"}));
+  const MeasuredScaling measured = ScaleFromSetup(generic, standing, setup, setup_path, static_path);
+  EXPECT_EQ(measured.num_static_frames, 61);  // 1-2 s at 60 Hz.
+  EXPECT_EQ(measured.skipped_bodies, (std::vector<std::string>{"patella_r", "patella_l"}));
+  const std::vector<std::pair<std::string, double>> opensim = {
+      {"pelvis", 1.02458},   {"femur_r", 1.14724}, {"femur_l", 1.14724}, {"tibia_r", 0.988523},
+      {"tibia_l", 0.988523}, {"talus_r", 1.11398}, {"talus_l", 1.11398}, {"calcn_r", 1.02708},
+      {"calcn_l", 1.02708},  {"toes_r", 1.02708},  {"toes_l", 1.02708},  {"torso", 1.07972}};
+  for (const auto& [segment, theirs] : opensim) {
+    const int j = *generic.JointIndex(segment);
+    std::printf("  %s scale %.6f (OpenSim %.6f, %s)\n", segment.c_str(), measured.segment_scale[j], theirs,
+                measured.source[j].c_str());
+    EXPECT_NEAR(measured.segment_scale[j], theirs, 2e-5) << segment;
+  }
+  // The measurements the manual scales override, which the test of our own calibration above compares with.
+  for (const MeasuredScaleFactor& f : measured.measurements)
+    std::printf("  measurement %s: %.4f\n", f.measurement.c_str(), f.factor);
+  EXPECT_NEAR(measured.measurements[2].factor, 1.0706, 1e-4);  // thigh
+  EXPECT_NEAR(measured.measurements[3].factor, 1.1140, 1e-4);  // shank
+  SubjectCalibrationOptions options;
+  options.segment_scale = measured.segment_scale;
+  const SubjectCalibration c = CalibrateSubject(generic, standing, nullptr, options, static_path);
+  ASSERT_TRUE(c.summary.IsUsable()) << c.summary.message;
+  for (int j = 0; j < generic.NumJoints(); ++j)
+    EXPECT_EQ(c.summary.segment_scale[j], measured.segment_scale[j]) << generic.joint(j).name;
+  const MotTable reference = ReadMot(mot_path);
+  const MarkerTrajectories walk = FramesOfReference(ReadTrc(trc_path), reference);
+  // The bound: OpenSim's own scaled model and marker placement (subject01_simbody.osim) under the same IK
+  // (every marker weighted 1; OpenSim's setup weights leave the acromia 85 mm off either way).
+  MOCAP_TEST_DATA_PATH(theirs_path, "ik/opensim-gait2354/OutputReference/subject01_simbody.osim");
+  const InverseKinematics ours = SolveInverseKinematics(c.model, walk, {});
+  const InverseKinematics theirs = SolveInverseKinematics(ReadOsimModel(theirs_path), walk, {});
+  ASSERT_TRUE(ours.summary.IsUsable()) << ours.summary.message;
+  ASSERT_TRUE(theirs.summary.IsUsable()) << theirs.summary.message;
+  std::printf("  walk marker RMS %.3f mm (OpenSim's scaled model %.3f mm)\n", ours.summary.rms_m * 1e3,
+              theirs.summary.rms_m * 1e3);
+  EXPECT_LT(ours.summary.rms_m, theirs.summary.rms_m);
 }
 
 }  // namespace
