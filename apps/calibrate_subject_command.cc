@@ -1,7 +1,9 @@
 // mocap calibrate-subject --model TEMPLATE --static FILE [--rom FILE] [--scale-setup Setup_Scale.xml]
-// [--rate HZ] --out OUT: the subject's model from a template and a static trial (and a range-of-motion take),
+// [--plugin-gait] [--rate HZ] --out OUT: the subject's model from a template and a static trial (and a range-of-motion take),
 // ik/subject_calibration.h. With an OpenSim Scale setup, the segment scales are OpenSim's measured and manual
-// ones (ik/measured_scaling.h) and are held; report.json then lists each measurement. Marker files: C3D, TRC
+// ones (ik/measured_scaling.h) and are held; report.json then lists each measurement. With --plugin-gait
+// (a model with Plug-in Gait's joints, a C3D static with Vicon's PROCESSING measurements), the joint centres
+// are also fitted to Plug-in Gait's (ik/plugin_gait_joint_centres.h); report.json lists them as markers. Marker files: C3D, TRC
 // or markers.csv (with --rate). Writes OUT/subject.json (mocap-model/1) and OUT/report.json:
 // scale_factors by segment, per marker its static RMS and how far it moved, per joint how far its centre
 // moved, the marker fit of each take, the time. Exit 1 when the subject moves in the static trial (naming
@@ -14,11 +16,13 @@
 #include "apps/command.h"
 #include "apps/marker_file.h"
 #include "core/error.h"
+#include "core/io/c3d.h"
 #include "core/io/json_util.h"
 #include "core/io/model_json.h"
 #include "core/io/osim.h"
 #include "core/io/summary_json.h"
 #include "ik/measured_scaling.h"
+#include "ik/plugin_gait_joint_centres.h"
 #include "ik/subject_calibration.h"
 
 namespace mocap::apps {
@@ -30,6 +34,7 @@ namespace fs = std::filesystem;
 struct CalibrateSubjectOptions {
   std::string model, static_trial, rom, scale_setup, output;
   double rate_hz = 0;
+  bool plugin_gait = false;
   SubjectCalibrationOptions options;
 };
 
@@ -50,8 +55,14 @@ int CalibrateSubjectRun(const CalibrateSubjectOptions& o) {
         ScaleFromSetup(model, standing, ReadOsimScaleSetup(o.scale_setup), o.scale_setup, o.static_trial);
     options.segment_scale = measured->segment_scale;
   }
+  if (o.plugin_gait && (rom || fs::path(o.static_trial).extension() != ".c3d"))
+    throw UsageError("--plugin-gait needs a C3D static trial (its PROCESSING group) and no --rom");
   const SubjectCalibration c =
-      CalibrateSubject(model, standing, rom ? &*rom : nullptr, options, o.static_trial);
+      o.plugin_gait
+          ? CalibratePluginGaitSubject(
+                model, standing, PluginGaitSubjectFromC3d(ReadC3d(o.static_trial).parameters, o.static_trial),
+                options, o.static_trial)
+          : CalibrateSubject(model, standing, rom ? &*rom : nullptr, options, o.static_trial);
   const SubjectCalibrationSummary& s = c.summary;
   std::cout << s.BriefReport();
   if (!s.IsUsable()) throw Error(o.static_trial, "", "subject calibration failed: " + s.message);
@@ -112,6 +123,8 @@ Command CalibrateSubjectCommand() {
         app.add_option("--rom", o->rom, "Range-of-motion take (joint centres from functional motion)");
         app.add_option("--scale-setup", o->scale_setup,
                        "OpenSim Scale setup (Setup_Scale.xml): hold its measured and manual segment scales");
+        app.add_flag("--plugin-gait", o->plugin_gait,
+                     "Also fit the joint centres to Plug-in Gait's, from the C3D's PROCESSING measurements");
         app.add_option("--rate", o->rate_hz, "Frame rate of markers.csv inputs, Hz");
         app.add_option("--out", o->output, "Output folder")->required();
         app.add_option("--static-frames", o->options.static_frames, "Frames sampled from the static trial")
