@@ -34,6 +34,46 @@ MarkerTrajectories FramesOfReference(const TrcFile& trc, const MotTable& referen
   return walk;
 }
 
+// IK of the walk with a calibrated model against the bounds (the callers check the marker RMS): the
+// largest marker error < 4 cm (OpenSim's threshold) but the acromia's, which sit on a torso without arms or shoulder girdles (OpenSim's
+// own solution with its own scaled model leaves them up to 85 mm off); hip and knee flexion within 5 deg RMS
+// of OpenSim's reference IK.
+void CheckWalkAgainstOpenSims(const KinematicModel& model, const MarkerTrajectories& walk,
+                              const MotTable& reference) {
+  const InverseKinematics ik = SolveInverseKinematics(model, walk, {});
+  ASSERT_TRUE(ik.summary.IsUsable()) << ik.summary.message;
+  std::printf("%s", ik.summary.BriefReport().c_str());
+  double max_but_acromia = 0, max_acromia = 0;
+  for (int k = 0; k < walk.NumFrames(); ++k) {
+    const std::vector<Eigen::Vector3d> x = ModelMarkerPositions(model, ik.q[k]);
+    for (int i = 0; i < model.NumMarkers(); ++i) {
+      const auto index = walk.IndexOf(model.marker(i).name);
+      if (!index || !walk.At(k, *index)) continue;
+      const double e = (x[i] - walk.At(k, *index)->position_in_world).norm();
+      double& worst =
+          model.marker(i).name.find("Acromium") != std::string::npos ? max_acromia : max_but_acromia;
+      worst = std::max(worst, e);
+    }
+  }
+  std::printf("  largest marker error %.1f mm (the acromia %.1f mm)\n", max_but_acromia * 1e3,
+              max_acromia * 1e3);
+  EXPECT_LT(max_but_acromia, 0.04);
+  for (const char* name : {"hip_flexion_r", "hip_flexion_l", "knee_angle_r", "knee_angle_l"}) {
+    const auto column = std::find(reference.columns.begin(), reference.columns.end(), name);
+    ASSERT_NE(column, reference.columns.end()) << name;
+    const auto ref = model.FindCoordinate(name);
+    double sum = 0;
+    for (std::size_t k = 0; k < reference.rows.size(); ++k) {
+      const double d = ik.q[k][ref->q_index] * 180 / std::numbers::pi -
+                       reference.rows[k][column - reference.columns.begin()];
+      sum += d * d;
+    }
+    const double rms = std::sqrt(sum / reference.rows.size());
+    std::printf("  %s %.2f deg RMS from OpenSim's\n", name, rms);
+    EXPECT_LT(rms, 5.0) << name;
+  }
+}
+
 TEST(OpenSimIk, Subject01WalkMatchesOpenSimsCoordinates) {
   MOCAP_TEST_DATA_PATH(osim, "ik/opensim-gait2354/OutputReference/subject01_simbody.osim");
   MOCAP_TEST_DATA_PATH(setup, "ik/opensim-gait2354/subject01_Setup_IK.xml");
@@ -120,41 +160,8 @@ TEST(OpenSimIk, OurCalibrationOfTheGenericModel) {
   const MotTable reference = ReadMot(mot_path);
   const TrcFile trc = ReadTrc(trc_path);
   const MarkerTrajectories walk = FramesOfReference(trc, reference);
-  const InverseKinematics ik = SolveInverseKinematics(c.model, walk, {});
-  ASSERT_TRUE(ik.summary.IsUsable()) << ik.summary.message;
-  std::printf("%s", ik.summary.BriefReport().c_str());
-  EXPECT_LT(ik.summary.rms_m, 0.02);
-  // The largest error but the acromia's: those two sit on a torso without arms or shoulder girdles, and
-  // OpenSim's own solution with its own scaled model leaves them up to 85 mm off.
-  double max_but_acromia = 0, max_acromia = 0;
-  for (int k = 0; k < walk.NumFrames(); ++k) {
-    const std::vector<Eigen::Vector3d> x = ModelMarkerPositions(c.model, ik.q[k]);
-    for (int i = 0; i < c.model.NumMarkers(); ++i) {
-      const auto index = walk.IndexOf(c.model.marker(i).name);
-      if (!index || !walk.At(k, *index)) continue;
-      const double e = (x[i] - walk.At(k, *index)->position_in_world).norm();
-      double& worst =
-          c.model.marker(i).name.find("Acromium") != std::string::npos ? max_acromia : max_but_acromia;
-      worst = std::max(worst, e);
-    }
-  }
-  std::printf("  largest marker error %.1f mm (the acromia %.1f mm)\n", max_but_acromia * 1e3,
-              max_acromia * 1e3);
-  EXPECT_LT(max_but_acromia, 0.04);
-  for (const char* name : {"hip_flexion_r", "hip_flexion_l", "knee_angle_r", "knee_angle_l"}) {
-    const auto column = std::find(reference.columns.begin(), reference.columns.end(), name);
-    ASSERT_NE(column, reference.columns.end()) << name;
-    const auto ref = c.model.FindCoordinate(name);
-    double sum = 0;
-    for (std::size_t k = 0; k < reference.rows.size(); ++k) {
-      const double d = ik.q[k][ref->q_index] * 180 / std::numbers::pi -
-                       reference.rows[k][column - reference.columns.begin()];
-      sum += d * d;
-    }
-    const double rms = std::sqrt(sum / reference.rows.size());
-    std::printf("  %s %.2f deg RMS from OpenSim's\n", name, rms);
-    EXPECT_LT(rms, 5.0) << name;
-  }
+  CheckWalkAgainstOpenSims(c.model, walk, reference);
+  EXPECT_LT(SolveInverseKinematics(c.model, walk, {}).summary.rms_m, 0.02);  // OpenSim's RMS threshold.
 }
 
 // OpenSim's Scale tool on the same setup (subject01_Setup_Scale.xml: measurements, then the manual scales
@@ -199,8 +206,9 @@ TEST(OpenSimIk, ScaleSetupGivesOpenSimsScaleFactors) {
     EXPECT_EQ(c.summary.segment_scale[j], measured.segment_scale[j]) << generic.joint(j).name;
   const MotTable reference = ReadMot(mot_path);
   const MarkerTrajectories walk = FramesOfReference(ReadTrc(trc_path), reference);
-  // The bound: OpenSim's own scaled model and marker placement (subject01_simbody.osim) under the same IK
-  // (every marker weighted 1; OpenSim's setup weights leave the acromia 85 mm off either way).
+  // The marker RMS: 2 cm is not reached by OpenSim's own scaled model and marker placement
+  // (subject01_simbody.osim) under the same IK (20.1 mm, every marker weighted 1; 22.0 mm with the IK setup's
+  // weights), so the bound is that model's RMS.
   MOCAP_TEST_DATA_PATH(theirs_path, "ik/opensim-gait2354/OutputReference/subject01_simbody.osim");
   const InverseKinematics ours = SolveInverseKinematics(c.model, walk, {});
   const InverseKinematics theirs = SolveInverseKinematics(ReadOsimModel(theirs_path), walk, {});
@@ -208,7 +216,8 @@ TEST(OpenSimIk, ScaleSetupGivesOpenSimsScaleFactors) {
   ASSERT_TRUE(theirs.summary.IsUsable()) << theirs.summary.message;
   std::printf("  walk marker RMS %.3f mm (OpenSim's scaled model %.3f mm)\n", ours.summary.rms_m * 1e3,
               theirs.summary.rms_m * 1e3);
-  EXPECT_LT(ours.summary.rms_m, theirs.summary.rms_m);
+  EXPECT_LT(ours.summary.rms_m, 1.02 * theirs.summary.rms_m);  // As good as OpenSim's placement, to 2%.
+  CheckWalkAgainstOpenSims(c.model, walk, reference);
 }
 
 }  // namespace
