@@ -16,6 +16,7 @@ void WandOptions::Check() const {
     MOCAP_CHECK(marker_positions_m[i] > marker_positions_m[i - 1], "wand marker positions must increase");
   }
   MOCAP_CHECK(num_frames >= 1, "wand num_frames must be at least 1");
+  MOCAP_CHECK(duration_s > 0 && std::isfinite(duration_s), "wand duration_s must be positive");
   MOCAP_CHECK((volume_max_m.array() > volume_min_m.array()).all(),
               "wand volume needs min < max on every axis");
   MOCAP_CHECK(marker_diameter_m > 0, "marker diameter must be positive");
@@ -28,16 +29,20 @@ void LFrameOptions::Check() const {
               "L-frame marker size and height must be positive");
 }
 
-PointTrack WandWave(const WandOptions& options, double frame_rate_hz, std::uint64_t seed) {
+double WandFrameRateHz(const WandOptions& options) {
   options.Check();
-  MOCAP_CHECK(frame_rate_hz > 0, "frame rate must be positive");
+  return options.num_frames / options.duration_s;
+}
+
+PointTrack WandWave(const WandOptions& options, std::uint64_t seed) {
+  options.Check();
   std::mt19937_64 rng = StreamRng(seed, "wand");
   const Eigen::Vector3d centre = 0.5 * (options.volume_min_m + options.volume_max_m);
   // The wand's half length keeps its markers inside the volume.
   const double length = options.marker_positions_m.back() - options.marker_positions_m.front();
   const Eigen::Vector3d half =
       (0.5 * (options.volume_max_m - options.volume_min_m).array() - 0.5 * length).max(0.05);
-  const double k[3] = {1.0, 1.5, 2.5};
+  const double k[3] = {0.05, 0.25, 1.0 / 15};  // Hz.
   double freq[3], phase[3];
   for (int i = 0; i < 3; ++i) {
     freq[i] = k[i] * (1 + 0.1 * Uniform(rng, -1, 1));
@@ -45,7 +50,6 @@ PointTrack WandWave(const WandOptions& options, double frame_rate_hz, std::uint6
   }
   const double azimuth_phase = Uniform(rng, 0, 2 * std::numbers::pi),
                elevation_phase = Uniform(rng, 0, 2 * std::numbers::pi);
-  const double duration = std::max(1, options.num_frames - 1) / frame_rate_hz;
   PointTrack track;
   for (std::size_t i = 0; i < options.marker_positions_m.size(); ++i) {
     track.names.push_back("wand" + std::to_string(i + 1));
@@ -53,12 +57,12 @@ PointTrack WandWave(const WandOptions& options, double frame_rate_hz, std::uint6
   }
   const double mid = 0.5 * (options.marker_positions_m.front() + options.marker_positions_m.back());
   for (int f = 0; f < options.num_frames; ++f) {
-    const double s = f / frame_rate_hz / duration;
+    const double t = f / WandFrameRateHz(options);
     Eigen::Vector3d c;
     for (int i = 0; i < 3; ++i)
-      c[i] = centre[i] + half[i] * std::sin(2 * std::numbers::pi * freq[i] * s + phase[i]);
-    const double azimuth = 2 * std::numbers::pi * 1.5 * s + azimuth_phase;
-    const double elevation = 0.7 * std::sin(2 * std::numbers::pi * 2 * s + elevation_phase);
+      c[i] = centre[i] + half[i] * std::sin(2 * std::numbers::pi * freq[i] * t + phase[i]);
+    const double azimuth = 2 * std::numbers::pi * (1.0 / 3) * t + azimuth_phase;
+    const double elevation = 0.7 * std::sin(2 * std::numbers::pi * 0.2 * t + elevation_phase);
     const Eigen::Vector3d d(std::cos(elevation) * std::sin(azimuth), std::sin(elevation),
                             std::cos(elevation) * std::cos(azimuth));
     std::vector<Eigen::Vector3d> points;

@@ -375,6 +375,7 @@ void VisitScenario(V& v, Scenario& s) {
     c("enabled", s.wand_enabled);
     c("marker_positions_m", s.wand.marker_positions_m);
     c("num_frames", s.wand.num_frames);
+    c("duration_s", s.wand.duration_s);
     c("marker_diameter_m", s.wand.marker_diameter_m);
   });
   v.Object("lframe", [&](V& c) {

@@ -17,7 +17,8 @@
 //   "volume": {"min_m": [x,y,z], "max_m": [x,y,z]},          capture volume, for the rig checks and the wand
 //   "observation": {"noise_px", "dropout_rate", "occlusion", "merging", "min_blob_diameter_px", "ghost_rate",
 //                   "reflection_rate", "reflection_min_frames", "reflection_max_frames", "near_m"},
-//   "wand": {"enabled": true, "marker_positions_m": [0, 0.2, 0.5], "num_frames": 600, "marker_diameter_m"},
+//   "wand": {"enabled": true, "marker_positions_m": [0, 0.2, 0.5], "num_frames": 600, "duration_s": 60,
+//            "marker_diameter_m"},                  the wave's frames spread over duration_s (10 Hz here)
 //   "lframe": {"enabled": true, "points_m": [[x,y,z], ...], "names": [...], "marker_height_m", "num_frames"},
 //   "images": {"enabled": false, "every_n_frames": 1, "max_frames": -1, "background", "peak", "sensor_noise",
 //              "edge_px", "ghost_diameter_min_px", "ghost_diameter_max_px"},

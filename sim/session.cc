@@ -113,10 +113,10 @@ CaptureFigures FiguresOf(const SimulatedCapture& capture) {
 
 // Step: a calibration object's points seen by the rig.
 SimulatedCapture CapturePoints(const Scenario& s, const CameraRig& rig, const std::string& stream,
-                               const PointTrack& track) {
-  ObservationSynthesizer synth(rig, s.observation, s.frame_rate_hz, s.seed, stream);
+                               const PointTrack& track, double frame_rate_hz) {
+  ObservationSynthesizer synth(rig, s.observation, frame_rate_hz, s.seed, stream);
   SimulatedCapture capture{
-      {}, MarkerTrajectories(track.names, track.NumFrames(), s.frame_rate_hz), track.names, {}};
+      {}, MarkerTrajectories(track.names, track.NumFrames(), frame_rate_hz), track.names, {}};
   for (int f = 0; f < track.NumFrames(); ++f) {
     synth.AddFrame(track.frames[f], track.diameters_m, {});
     for (std::size_t i = 0; i < track.names.size(); ++i)
@@ -248,13 +248,14 @@ SimulatedSession SimulateSessionAt(const Scenario& s, const SimulationOptions& o
     WandOptions wand = s.wand;
     wand.volume_min_m = s.volume_min_m + Eigen::Vector3d(0.3, 0.2, 0.3);
     wand.volume_max_m = s.volume_max_m - Eigen::Vector3d(0.3, 0.1, 0.3);
-    session.wand = CapturePoints(s, session.rig, "calibration/wand", WandWave(wand, s.frame_rate_hz, s.seed));
+    session.wand =
+        CapturePoints(s, session.rig, "calibration/wand", WandWave(wand, s.seed), WandFrameRateHz(wand));
     VisibilityWarnings("calibration/wand", *session.wand, &summary.warnings);
     summary.calibration["wand"] = FiguresOf(*session.wand);
   }
   place = "lframe";
   if (s.lframe_enabled) {
-    session.lframe = CapturePoints(s, session.rig, "calibration/lframe", LFrame(s.lframe));
+    session.lframe = CapturePoints(s, session.rig, "calibration/lframe", LFrame(s.lframe), s.frame_rate_hz);
     VisibilityWarnings("calibration/lframe", *session.lframe, &summary.warnings);
     summary.calibration["lframe"] = FiguresOf(*session.lframe);
   }

@@ -8,7 +8,7 @@ namespace {
 TEST(CalibrationCaptures, WandIsRigidAndSweepsTheVolume) {
   WandOptions options;
   options.num_frames = 600;
-  const PointTrack wand = WandWave(options, 120, 5);
+  const PointTrack wand = WandWave(options, 5);
   ASSERT_EQ(wand.NumFrames(), 600);
   ASSERT_EQ(wand.names.size(), 3u);
   constexpr double kTolM = 1e-12;
@@ -40,7 +40,7 @@ TEST(CalibrationCaptures, LFrameLiesOnTheFloorAtTheOrigin) {
 TEST(CalibrationCaptures, RejectsBadOptions) {
   WandOptions wand;
   wand.marker_positions_m = {0, 0.5, 0.2};
-  EXPECT_THROW(WandWave(wand, 120, 1), std::invalid_argument);
+  EXPECT_THROW(WandWave(wand, 1), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // The calibration issue's acceptance on the default scenario's calibration captures: 12 cameras, a 600-frame
-// wand wave and a 60-frame L-frame at sigma = 0.2 px with the lab's ghosts and reflections, no intrinsics
+// wand wave (spread over a 60-s wave, sim/calibration_captures.h) and a 5-s L-frame at sigma = 0.2 px with the lab's ghosts and reflections, no intrinsics
 // given; the rig is compared with the simulator's truth without any alignment.
 #include <cmath>
 
@@ -27,17 +27,18 @@ TEST(WandCalibration, DefaultScenarioMatchesTheTruthWithoutAlignment) {
       WorldFrameFromLFrame(calibration.rig, session.lframe->observed.take, WorldFrameOptions{});
   ASSERT_TRUE(frame.summary.IsUsable()) << frame.summary.message;
   const CameraRig rig = TransformRig(calibration.rig, frame.world_from_rig);
-  // Acceptance bounds where this wave meets them: focal lengths within 0.1%, the RMS within 10% of
-  // sigma sqrt(1 - p / n), the wand length SD below 0.5 mm. Centres and orientations: the issue asks for 1 mm
-  // and 0.05 degrees, more than a 600-frame wave at 0.2 px holds. The adjustment's covariance (checked below
-  // against the errors) leaves each focal length to 1.2-2.9e-4 (one SD, relative), which at 4-6 m moves a
-  // centre along its optical axis by 0.6-1.5 mm (the depth-focal coupling of a volume much shallower than its
-  // distance), and each orientation relative to the first camera to 0.03-0.06 degrees; the largest of 12
-  // cameras is 2-3 SD. These bounds are what the noise allows at this length; the 2000-frame wave meets the
-  // orientation bound and comes closer on the centres (docs/BENCHMARKS.md).
+  // The acceptance's bounds: focal lengths within 0.1%, orientations within 0.05 degrees, the RMS within 10%
+  // of sigma sqrt(1 - p / n), the wand length SD below 0.5 mm. Centres: the issue asks for 1 mm, about what
+  // a 600-frame wave at 0.2 px holds, not less: seeds 1-4 of this scenario give 1.11, 0.92, 1.35 and 1.47 mm
+  // (the largest of 12 cameras; orientations 0.032-0.043 degrees). The adjustment's covariance (checked
+  // below against the errors) leaves each focal length to 0.9-1.4e-4 (one SD, relative), which at 4-6 m
+  // moves a centre along its optical axis by 0.4-0.8 mm (the depth-focal coupling of a volume much
+  // shallower than its distance); the L-frame's 5 s set the world's orientation to about 0.003 degrees
+  // (0.3 mm at 5 m); the largest of 12 cameras is 2-3 SD. So the centres' bound is 2 mm; the 2000-frame wave
+  // meets the issue's 1 mm (wand_calibration_robustness_test.cc).
   constexpr double kMaxFocalErrorRel = 1e-3;
-  constexpr double kMaxCentreErrorM = 3e-3;
-  constexpr double kMaxRotationErrorDeg = 0.12;
+  constexpr double kMaxCentreErrorM = 2e-3;
+  constexpr double kMaxRotationErrorDeg = 0.05;
   for (int k = 0; k < rig.NumCameras(); ++k) {
     const Camera& got = rig.cameras[k];
     const Camera& want = session.rig.cameras[k];

@@ -74,30 +74,26 @@ WandCalibrationSummary CalibrateAndCompare(const sim::SimulatedSession& session,
 
 TEST(WandCalibration, LongWaveMatchesTheTruthWithoutAlignment) {
   const sim::SimulatedSession session = DefaultSession(2000, 0);
-  // Measured on this wave: focal errors of RMS 1.2e-4 over the 12 cameras (largest 3.4e-4, fx or fy), down
-  // from 2.0e-4 on the 600-frame wave by sqrt(2000 / 600), as noise averaging predicts. The centre error is
-  // almost all along the optical axis and follows the focal error (the depth-focal coupling: distance times
-  // focal error; 5.64 m x 1.2e-4 = 0.7 mm RMS, 1.75 mm largest, where the acceptance asks for 1 mm), the
-  // lateral part below 0.3 mm: 3.5 sigma of that coupling (a 0.6% chance that one of 12 cameras exceeds it)
-  // plus the lateral part is 2.5 mm. Orientations: RMS 0.017 degrees, largest 0.030; the acceptance's 0.05
-  // is 3 sigma. Focal lengths: the acceptance's 1e-3 is 8 sigma.
-  const Bounds bounds{.focal_rel = 1e-3, .centre_m = 2.5e-3, .rotation_deg = 0.05};
+  // The acceptance's bounds. Errors shrink as sqrt(2000 / 600) from the 600-frame wave's (1.1-1.5 mm
+  // largest over seeds 1-4): measured on seeds 1-3 of this wave 0.82, 0.68 and 0.46 mm, orientations
+  // 0.016-0.018 degrees, focal lengths within 1.4e-4.
+  const Bounds bounds{.focal_rel = 1e-3, .centre_m = 1e-3, .rotation_deg = 0.05};
   CalibrateAndCompare(session, bounds);
 }
 
 TEST(WandCalibration, ExtraGrossOutliersAreRejectedAndCounted) {
-  // 0.3 extra ghosts per camera frame, uniform over the image: 2298 false blobs, 11% of the wand's 20 650.
+  // 0.3 extra ghosts per camera frame, uniform over the image: 2298 false blobs, 11% of the wand's 20 538.
   constexpr double kExtraGhostRate = 0.3;
   const sim::SimulatedSession session = DefaultSession(600, kExtraGhostRate);
   ASSERT_GT(session.wand->observed.counts.ghosts, 2000);
   // The clean 600-frame wave's bounds (wand_calibration_integration_test.cc): the ghosts must cost no
-  // accuracy. Measured: centres 1.7 mm, orientations 0.105 degrees, focal lengths 3.1e-4.
-  const Bounds bounds{.focal_rel = 1e-3, .centre_m = 3e-3, .rotation_deg = 0.12};
+  // accuracy. Measured: centres 1.00 mm, orientations 0.028 degrees, focal lengths 1.9e-4.
+  const Bounds bounds{.focal_rel = 1e-3, .centre_m = 2e-3, .rotation_deg = 0.05};
   const WandCalibrationSummary s = CalibrateAndCompare(session, bounds);
   // Detection drops a ghost unless it lies on the wand's line at the right spacing ratio, where it makes the
   // camera frame ambiguous; one that slips into a detection is an outlier of the adjustment. Both are
-  // counted; together they may cost at most 1% of the wand's camera frames and points (measured: 27
-  // ambiguous camera frames of 6900, 3 outliers of 20 650 points), and the fit keeps the wand's blobs of
+  // counted; together they may cost at most 1% of the wand's camera frames and points (measured: 31
+  // ambiguous camera frames of 6877, 3 outliers of 20 538 points), and the fit keeps the wand's blobs of
   // every frame it found.
   int found = 0, ambiguous = 0, outliers = 0, points = 0;
   for (const CameraCalibrationFigures& c : s.cameras)
@@ -173,7 +169,9 @@ TEST(WandCalibration, ACameraWithTwentyPointsIsPlacedByResection) {
   const CameraCalibrationFigures& f = s.cameras[sparse];
   ASSERT_EQ(f.name, "cam06");
   EXPECT_EQ(f.num_points, 3 * kSparseFrames);
-  EXPECT_TRUE(Warned(s, "cam06: placed by resection from 21 wand points")) << s.BriefReport();
+  // The resection's RANSAC may leave a point out (its count of inliers); the adjustment then uses all 21.
+  EXPECT_TRUE(Warned(s, "cam06: placed by resection from ")) << s.BriefReport();
+  EXPECT_TRUE(Warned(s, "wand points of 21 ")) << s.BriefReport();
   EXPECT_TRUE(Warned(s, "cam06: 21 wand points, nominal intrinsics solved")) << s.BriefReport();
   EXPECT_TRUE(Warned(s, "cam06: only 21 wand points")) << s.BriefReport();
   const CameraRig rig = InWorld(calibration, session), full_rig = InWorld(full, session);
