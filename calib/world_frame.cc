@@ -28,11 +28,16 @@ struct Cluster {
   Eigen::Vector3d Mean() const { return sum / count; }
 };
 
-// Points seen by min_cameras or more cameras in one frame; blobs[c] are camera c's blobs (rig order).
+// Points seen by min_cameras or more cameras in one frame; blobs[c] are camera c's blobs (rig order). The
+// points at `seeds` (the static points of the frames before) are solved first from the blobs nearest their
+// projections; the search over camera pairs then runs on the blobs they leave (new points, ghosts).
 std::vector<Eigen::Vector3d> FramePoints(const CameraRig& rig, const std::vector<std::vector<Blob>>& blobs,
+                                         const std::vector<Eigen::Vector3d>& seeds,
                                          const WorldFrameOptions& options) {
   std::vector<Eigen::Vector3d> points;
   const int n = rig.NumCameras();
+  std::vector<std::vector<bool>> used(n);
+  for (int c = 0; c < n; ++c) used[c].assign(blobs[c].size(), false);
   auto nearest = [&](int c, const Eigen::Vector3d& x) -> int {
     const auto pixel = rig.cameras[c].Project(x);
     if (!pixel) return -1;
@@ -40,29 +45,38 @@ std::vector<Eigen::Vector3d> FramePoints(const CameraRig& rig, const std::vector
     double best_d = options.max_reprojection_px;
     for (std::size_t i = 0; i < blobs[c].size(); ++i) {
       const double d = (blobs[c][i].pixel_px - *pixel).norm();
-      if (d < best_d) best = static_cast<int>(i), best_d = d;
+      if (!used[c][i] && d < best_d) best = static_cast<int>(i), best_d = d;
     }
     return best;
   };
+  // The point that the blobs nearest x's projections give, kept (and its blobs used) unless known.
+  auto solve_at = [&](const Eigen::Vector3d& x) {
+    std::vector<TriangulationView> views;
+    std::vector<std::pair<int, int>> taken;
+    for (int c = 0; c < n; ++c) {
+      const int i = nearest(c, x);
+      if (i >= 0) views.push_back(blobs[c][i].view), taken.emplace_back(c, i);
+    }
+    if (static_cast<int>(views.size()) < options.min_cameras) return;
+    const auto refined = Triangulate(views);
+    if (!refined) return;
+    const bool known = std::any_of(points.begin(), points.end(), [&](const Eigen::Vector3d& p) {
+      return (p - *refined).norm() < options.cluster_radius_m;
+    });
+    if (known) return;
+    points.push_back(*refined);
+    for (const auto& [c, i] : taken) used[c][i] = true;
+  };
+  for (const Eigen::Vector3d& seed : seeds) solve_at(seed);
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
-      for (const Blob& ba : blobs[a]) {
-        for (const Blob& bb : blobs[b]) {
-          const TriangulationView pair[] = {ba.view, bb.view};
+      for (std::size_t i = 0; i < blobs[a].size(); ++i) {
+        for (std::size_t j = 0; j < blobs[b].size(); ++j) {
+          if (used[a][i] || used[b][j]) continue;
+          const TriangulationView pair[] = {blobs[a][i].view, blobs[b][j].view};
           const auto x = TriangulateDlt(pair);
           if (!x || nearest(a, *x) < 0 || nearest(b, *x) < 0) continue;
-          std::vector<TriangulationView> views;
-          for (int c = 0; c < n; ++c) {
-            const int i = nearest(c, *x);
-            if (i >= 0) views.push_back(blobs[c][i].view);
-          }
-          if (static_cast<int>(views.size()) < options.min_cameras) continue;
-          const auto refined = Triangulate(views);
-          if (!refined) continue;
-          const bool known = std::any_of(points.begin(), points.end(), [&](const Eigen::Vector3d& p) {
-            return (p - *refined).norm() < options.cluster_radius_m;
-          });
-          if (!known) points.push_back(*refined);
+          solve_at(*x);
         }
       }
     }
@@ -123,7 +137,9 @@ WorldFrame WorldFrameFromLFrame(const CameraRig& rig, const Take& take, const Wo
       if (const auto view = TriangulationViewOf(rig.cameras[k], o.pixel_px))
         blobs[k].push_back({o.pixel_px, *view});
     }
-    for (const Eigen::Vector3d& p : FramePoints(rig, blobs, options)) {
+    std::vector<Eigen::Vector3d> seeds;
+    for (const Cluster& c : clusters) seeds.push_back(c.Mean());
+    for (const Eigen::Vector3d& p : FramePoints(rig, blobs, seeds, options)) {
       auto it = std::find_if(clusters.begin(), clusters.end(), [&](const Cluster& c) {
         return (c.Mean() - p).norm() < options.cluster_radius_m;
       });

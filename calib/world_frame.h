@@ -4,7 +4,9 @@
 //
 // Method: in every frame of the L-frame take, blobs of camera pairs whose rays meet (reprojection within a
 // pixel tolerance in both) are triangulated and kept when at least min_cameras cameras see the point
-// (DLT over all of them, refined to the least reprojection error); the L-frame does not move, so the points of all frames are clustered and averaged.
+// (DLT over all of them, refined to the least reprojection error), each blob in one point; the points found
+// in the frames before are looked for first at their projections, so that the pairs search only the blobs
+// they leave. The L-frame does not move, so the points of all frames are clustered and averaged.
 // The clusters that best fit the L-frame's known marker positions under a rigid motion (Umeyama, no scale:
 // the rig is metric already) give rig_from_world; every ordered choice of clusters is tried.
 #pragma once
