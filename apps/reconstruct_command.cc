@@ -271,6 +271,7 @@ int ReconstructWithModel(const ReconstructCommandOptions& o, const CameraRig& ri
   report["num_frames"] = r.summary.num_frames;
   report["num_tracks"] = l.summary.num_tracks;
   report["num_named_tracks"] = l.summary.num_named_tracks;
+  report["num_names_withdrawn"] = l.summary.num_names_withdrawn;
   report["num_track_samples"] = l.summary.num_samples;
   report["num_unnamed_samples"] = l.summary.num_unnamed_samples;
   report["never_named"] = l.summary.never_named;

@@ -30,6 +30,9 @@ struct Span {
 void TrackLabellingOptions::Check() const {
   if (!(max_marker_distance_m > 0) || !std::isfinite(max_marker_distance_m))
     throw std::invalid_argument("TrackLabellingOptions.max_marker_distance_m must be positive");
+  if (!(max_named_distance_m > max_marker_distance_m))
+    throw std::invalid_argument(
+        "TrackLabellingOptions.max_named_distance_m must exceed max_marker_distance_m");
   if (min_named_for_pose < 3)
     throw std::invalid_argument("TrackLabellingOptions.min_named_for_pose must be >= 3");
   if (retry_interval_frames < 1)
@@ -148,6 +151,9 @@ TrackLabelling LabelTracks(const MarkerTrajectories& tracks, const KinematicMode
     if (seed < 0) break;
     Eigen::VectorXd q = seed_fit.q;
     std::vector<int> next_try(num_tracks, direction > 0 ? 0 : tracks.NumFrames());
+    // Per track: the first frame of the current run of checks that found it far from its marker.
+    constexpr int kNone = std::numeric_limits<int>::min();
+    std::vector<int> misfit_since(num_tracks, kNone);
     const int end = direction > 0 ? tracks.NumFrames() : -1;
     for (int f = direction > 0 ? seed : seed - 1; f != end; f += direction) {
       std::vector<int> to_name, present;
@@ -162,19 +168,46 @@ TrackLabelling LabelTracks(const MarkerTrajectories& tracks, const KinematicMode
           to_name.push_back(t);
         }
       }
-      if (to_name.empty()) continue;
+      const bool check = direction * (f - seed) % options.retry_interval_frames == 0;
+      if (to_name.empty() && !check) continue;
       if (f == seed) {
         q = seed_fit.q;
       } else if (num_named >= options.min_named_for_pose) {
-        const ModelPoseFit fit = FitModelPose(subject, targets, q, {}, options.pose);
+        ModelPoseFit fit = FitModelPose(subject, targets, q, {}, options.pose);
+        // A named track far from where the fitted pose puts its marker for retry_interval_frames or more
+        // carries a wrong name, given at its birth beside another marker (two feet crossing): it loses the
+        // name and is named again. (A shorter misfit, such as a few frames merged with a neighbour's blob,
+        // does not take the name of a track that is right for the rest of its life.)
+        bool renamed = false;
+        for (const int t : present) {
+          const int m = out.marker_of_track[t];
+          if (m < 0) continue;
+          if (!(fit.distance_m[m] > options.max_named_distance_m)) {
+            misfit_since[t] = kNone;
+            continue;
+          }
+          if (misfit_since[t] == kNone) misfit_since[t] = f;
+          if (direction * (f - misfit_since[t]) < options.retry_interval_frames) continue;
+          misfit_since[t] = kNone;
+          out.marker_of_track[t] = -1;
+          std::erase(tracks_of_marker[m], t);
+          targets[m].reset();
+          to_name.push_back(t);
+          ++summary.num_names_withdrawn;
+          renamed = true;
+        }
+        if (renamed) fit = FitModelPose(subject, targets, fit.q, {}, options.pose);
         q = fit.q;
         sum_fit_rms += fit.rms_m;
         ++summary.num_pose_fits;
+      } else if (to_name.empty()) {
+        continue;
       } else {
         q = FitTemplateToCloud(subject, cloud, q, template_options).q;
         ++summary.num_template_fits;
       }
-      name_tracks(f, to_name, ScaledMarkerPositions(subject, q, {}), targets, &next_try, direction);
+      if (!to_name.empty())
+        name_tracks(f, to_name, ScaledMarkerPositions(subject, q, {}), targets, &next_try, direction);
     }
   }
 

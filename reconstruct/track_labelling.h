@@ -2,9 +2,12 @@
 // from a subject's marker template (reconstruct/template_fit.h SubjectTemplate, fitted on the static trial):
 // one trajectory per model marker, made of the tracks that carry its name.
 //
-// A track keeps the name it gets for its whole life: tracking does not swap identities, so naming happens
-// when a track is born (and again every retry_interval_frames while it has no name). In a frame with tracks
-// to name:
+// Tracking does not swap identities, so naming happens when a track is born (and again every
+// retry_interval_frames while it has no name), and a track keeps its name unless the name was wrong: one
+// given at birth beside another marker (two feet crossing) shows when the track and its marker part. So every
+// retry_interval_frames, and in every frame with tracks to name, the pose is fitted to the named tracks and a
+// track found more than max_named_distance_m from its marker's fitted place over retry_interval_frames or
+// more loses its name (for all its frames) and is named again. In a frame with tracks to name:
 //  - With at least min_named_for_pose named tracks present, the subject's pose is fitted to them
 //    (reconstruct/model_pose_fit.h, from the last fitted pose): the chain carries the named markers' positions
 //    to where the others must be, through the joints, so that a marker alone on its segment (an elbow, a
@@ -36,6 +39,7 @@ namespace mocap {
 
 struct TrackLabellingOptions {
   double max_marker_distance_m = 0.04;
+  double max_named_distance_m = 0.08;  // A named track further from its marker's fitted place: renamed.
   int min_named_for_pose = 10;
   int retry_interval_frames = 12;   // 0.1 s at 120 Hz.
   int num_seed_candidates = 6;      // Frames the first template fit is tried on (the best seeds).
@@ -49,7 +53,8 @@ struct TrackLabellingSummary : StageSummary {
   int num_tracks = 0, num_named_tracks = 0;
   long long num_samples = 0, num_unnamed_samples = 0;  // Track samples in all, and of unnamed tracks.
   int num_pose_fits = 0, num_template_fits = 0;
-  double mean_fit_rms_m = 0;             // Of the pose fits.
+  int num_names_withdrawn = 0;  // Wrong names taken back (the track then named again or left unnamed).
+  double mean_fit_rms_m = 0;    // Of the pose fits.
   std::vector<std::string> never_named;  // Model markers no track was named after.
 };
 

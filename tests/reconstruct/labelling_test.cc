@@ -5,6 +5,7 @@
 #include <numbers>
 #include <numeric>
 #include <random>
+#include <set>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -166,6 +167,50 @@ TEST(TrackLabelling, NamesTheTracksOfAWalk) {
   EXPECT_EQ(l.marker_of_track[pieces.size()], -1) << "the ghost";
   EXPECT_EQ(l.summary.num_unnamed_samples, 30);
   EXPECT_TRUE(l.summary.never_named.empty());
+}
+
+// A track born where another marker is (the left toe's blob merged with the right toe's as the feet pass,
+// then following the right toe) is first named after the left toe; once it and the left toe part, the name
+// is withdrawn and the track named after the right toe, and the left toe's next track takes its name back.
+TEST(TrackLabelling, AWrongNameGivenAtBirthIsWithdrawn) {
+  const KinematicModel model = testing::FullBody();
+  const sim::Subject subject = VariedSubject(5);
+  const Motion standing = sim::StaticPose(subject.model, {}, 120);
+  const Motion walk = sim::Walk(subject.model, {}, 120);
+  const std::vector<Eigen::Vector3d> static_markers = MarkersAt(subject.model, standing, 0);
+  TemplateFitOptions options;
+  options.fit_segment_scales = true;
+  const TemplateFit fit = FitTemplateToCloud(model, static_markers, {}, options);
+  const KinematicModel subject_template = SubjectTemplate(model, static_markers, fit);
+  const int ltoe = *model.MarkerIndex("LTOE"), rtoe = *model.MarkerIndex("RTOE");
+  const int num_frames = walk.NumFrames(), m = model.NumMarkers();
+  // Tracks 0..m-1: every marker whole, but LTOE and RTOE end at frame 100; m: LTOE again from frame 104;
+  // m + 1: the trap, from frame 101, at LTOE for 3 frames, then on RTOE. Five head and arm markers also end
+  // at frame 100, so that the labelling's seed (a frame where 90% of the most tracks are present) is before
+  // the trap's birth and the trap is first named there, after the left toe.
+  std::set<int> ends = {ltoe, rtoe};
+  for (const char* name : {"LFHD", "RFHD", "LBHD", "RBHD", "LELB"}) ends.insert(*model.MarkerIndex(name));
+  std::vector<std::string> names;
+  for (int t = 0; t < m + 2; ++t) names.push_back("T" + std::to_string(t));
+  MarkerTrajectories tracks(names, num_frames, 120);
+  auto sample = [](const Eigen::Vector3d& x) {
+    MarkerSample s;
+    s.position_in_world = x;
+    return s;
+  };
+  for (int f = 0; f < num_frames; ++f) {
+    const std::vector<Eigen::Vector3d> x = MarkersAt(subject.model, walk, f);
+    for (int t = 0; t < m; ++t)
+      if (!ends.contains(t) || f <= 100) tracks.Set(f, t, sample(x[t]));
+    if (f >= 104) tracks.Set(f, m, sample(x[ltoe]));
+    if (f >= 101) tracks.Set(f, m + 1, sample(x[f <= 103 ? ltoe : rtoe]));
+  }
+  const TrackLabelling l = LabelTracks(tracks, subject_template, fit.q, {});
+  ASSERT_TRUE(l.summary.IsUsable()) << l.summary.message;
+  EXPECT_GE(l.summary.num_names_withdrawn, 1);
+  EXPECT_EQ(l.marker_of_track[m + 1], rtoe) << "the trap";
+  EXPECT_EQ(l.marker_of_track[m], ltoe) << "the left toe's next track";
+  for (int t = 0; t < m; ++t) EXPECT_EQ(l.marker_of_track[t], t) << names[t];
 }
 
 // Three tracks (a wand's markers, say) against the model's dozens of markers: not this marker set. The
