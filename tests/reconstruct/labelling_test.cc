@@ -113,18 +113,31 @@ TEST(TemplateFit, PlacesEveryMarkerOfAVariedSubject) {
 // Tracks cut from a walk's true markers (every marker in two to four pieces, one piece a fresh track after a
 // gap), with a ghost track: every piece is named after its marker, the ghost is left unnamed, and the named
 // trajectories are the truth wherever a piece was.
+// A varied subject's walk, with the subject's template as its static trial gives it.
+struct WalkWithTemplate {
+  KinematicModel model = testing::FullBody();
+  sim::Subject subject = VariedSubject(5);
+  Motion walk = sim::Walk(subject.model, {}, 120);
+  TemplateFit fit;
+  KinematicModel subject_template;
+  WalkWithTemplate() {
+    const std::vector<Eigen::Vector3d> static_markers =
+        MarkersAt(subject.model, sim::StaticPose(subject.model, {}, 120), 0);
+    TemplateFitOptions options;
+    options.fit_segment_scales = true;
+    fit = FitTemplateToCloud(model, static_markers, {}, options);
+    subject_template = SubjectTemplate(model, static_markers, fit);
+  }
+};
+
 TEST(TrackLabelling, NamesTheTracksOfAWalk) {
-  const KinematicModel model = testing::FullBody();
-  const sim::Subject subject = VariedSubject(5);
-  const Motion standing = sim::StaticPose(subject.model, {}, 120);
-  const Motion walk = sim::Walk(subject.model, {}, 120);
-  // The subject's template, as the static trial gives it.
-  const std::vector<Eigen::Vector3d> static_markers = MarkersAt(subject.model, standing, 0);
-  TemplateFitOptions options;
-  options.fit_segment_scales = true;
-  const TemplateFit fit = FitTemplateToCloud(model, static_markers, {}, options);
+  const WalkWithTemplate w;
+  const KinematicModel& model = w.model;
+  const sim::Subject& subject = w.subject;
+  const Motion& walk = w.walk;
+  const TemplateFit& fit = w.fit;
+  const KinematicModel& subject_template = w.subject_template;
   ASSERT_TRUE(fit.unplaced.empty());
-  const KinematicModel subject_template = SubjectTemplate(model, static_markers, fit);
 
   const int num_frames = walk.NumFrames();
   std::mt19937 rng(11);
@@ -173,15 +186,9 @@ TEST(TrackLabelling, NamesTheTracksOfAWalk) {
 // then following the right toe) is first named after the left toe; once it and the left toe part, the name
 // is withdrawn and the track named after the right toe, and the left toe's next track takes its name back.
 TEST(TrackLabelling, AWrongNameGivenAtBirthIsWithdrawn) {
-  const KinematicModel model = testing::FullBody();
-  const sim::Subject subject = VariedSubject(5);
-  const Motion standing = sim::StaticPose(subject.model, {}, 120);
-  const Motion walk = sim::Walk(subject.model, {}, 120);
-  const std::vector<Eigen::Vector3d> static_markers = MarkersAt(subject.model, standing, 0);
-  TemplateFitOptions options;
-  options.fit_segment_scales = true;
-  const TemplateFit fit = FitTemplateToCloud(model, static_markers, {}, options);
-  const KinematicModel subject_template = SubjectTemplate(model, static_markers, fit);
+  const WalkWithTemplate w;
+  const KinematicModel& model = w.model;
+  const Motion& walk = w.walk;
   const int ltoe = *model.MarkerIndex("LTOE"), rtoe = *model.MarkerIndex("RTOE");
   const int num_frames = walk.NumFrames(), m = model.NumMarkers();
   // Tracks 0..m-1: every marker whole, but LTOE and RTOE end at frame 100; m: LTOE again from frame 104;
@@ -199,13 +206,13 @@ TEST(TrackLabelling, AWrongNameGivenAtBirthIsWithdrawn) {
     return s;
   };
   for (int f = 0; f < num_frames; ++f) {
-    const std::vector<Eigen::Vector3d> x = MarkersAt(subject.model, walk, f);
+    const std::vector<Eigen::Vector3d> x = MarkersAt(w.subject.model, walk, f);
     for (int t = 0; t < m; ++t)
       if (!ends.contains(t) || f <= 100) tracks.Set(f, t, sample(x[t]));
     if (f >= 104) tracks.Set(f, m, sample(x[ltoe]));
     if (f >= 101) tracks.Set(f, m + 1, sample(x[f <= 103 ? ltoe : rtoe]));
   }
-  const TrackLabelling l = LabelTracks(tracks, subject_template, fit.q, {});
+  const TrackLabelling l = LabelTracks(tracks, w.subject_template, w.fit.q, {});
   ASSERT_TRUE(l.summary.IsUsable()) << l.summary.message;
   EXPECT_GE(l.summary.num_names_withdrawn, 1);
   EXPECT_EQ(l.marker_of_track[m + 1], rtoe) << "the trap";
