@@ -126,22 +126,34 @@ struct QueryArgs {
   double max_gap_s = 1;
 };
 
-// "0,120,300" -> the example's feature frames nearest those source frames (UsageError outside the example).
-std::vector<int> KeyframeFrames(const std::string& list, const RelationalFeatures& example) {
-  std::vector<int> frames;
+// "3,5,17" -> 3, 5, 17; an item that is not one integer in [lo, hi] is a UsageError naming the option and the
+// item: "OPTION: 'ITEM' is not WHAT (LO-HI)".
+std::vector<int> CommaSeparatedInts(const std::string& list, const std::string& option,
+                                    const std::string& what, int lo, int hi) {
+  std::vector<int> values;
   std::stringstream in(list);
   std::string item;
   while (std::getline(in, item, ',')) {
-    int frame = -1;
+    int value = 0;
     std::size_t used = 0;
     try {
-      frame = std::stoi(item, &used);
+      value = std::stoi(item, &used);
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != item.size() || frame < 0 || frame >= example.source_frames)
-      throw UsageError("--keyframes: '" + item + "' is not a frame of the example (0-" +
-                       std::to_string(example.source_frames - 1) + ")");
+    if (used != item.size() || value < lo || value > hi)
+      throw UsageError(option + ": '" + item + "' is not " + what + " (" + std::to_string(lo) + "-" +
+                       std::to_string(hi) + ")");
+    values.push_back(value);
+  }
+  return values;
+}
+
+// "0,120,300" -> the example's feature frames nearest those source frames (UsageError outside the example).
+std::vector<int> KeyframeFrames(const std::string& list, const RelationalFeatures& example) {
+  std::vector<int> frames;
+  for (const int frame :
+       CommaSeparatedInts(list, "--keyframes", "a frame of the example", 0, example.source_frames - 1)) {
     const double t = frame / example.source_frame_rate_hz;
     frames.push_back(
         std::min(example.NumFrames() - 1, static_cast<int>(std::lround(t * example.frame_rate_hz))));
@@ -156,21 +168,11 @@ std::uint64_t FreeMask(const std::string& ids, IndexGroup group) {
   std::uint64_t mask = 0;
   if (ids.empty()) return mask;
   const std::vector<int> members = IndexGroupMembers(group);
-  std::stringstream in(ids);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    int id = 0;
-    std::size_t used = 0;
-    try {
-      id = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || id < 1 || id > kNumRelationalFeatures)
-      throw UsageError("--fuzzy: '" + item + "' is not a feature id (1-39)");
+  for (const int id : CommaSeparatedInts(ids, "--fuzzy", "a feature id", 1, kNumRelationalFeatures)) {
     const auto it = std::find(members.begin(), members.end(), id - 1);
     if (it == members.end())
-      throw UsageError("--fuzzy: feature " + item + " is not in the " + IndexGroupName(group) + " group");
+      throw UsageError("--fuzzy: feature " + std::to_string(id) + " is not in the " + IndexGroupName(group) +
+                       " group");
     mask |= std::uint64_t{1} << (it - members.begin());
   }
   return mask;
