@@ -55,10 +55,7 @@ int RunAllpairs(const AllpairsArgs& args) {
   nlohmann::json skipped = nlohmann::json::array();
   for (const MotionDatabaseEntry& e : entries) {
     try {
-      if (LowerCaseExtension(e.path) == ".amc" && e.skeleton.empty())
-        throw Error(e.path.string(), "",
-                    "no ASF skeleton whose name is a prefix of it (searched " + e.skeleton_searched +
-                        "; give --skeletons DIR)");
+      RequireSkeleton(e);
       const CompareInput input = ReadCompareInput(e.path.string(), {e.skeleton.string(), "", 0});
       CheckCostApplies(input, args.cost.cost);
       if (!clips.empty() && input.features.joint_names != clips[0].joint_names)

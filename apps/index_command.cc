@@ -54,12 +54,8 @@ int RunBuild(const BuildArgs& args) {
               e.path.string() + ": the name holds a comma or a line break, which hits.csv cannot hold";
           return;
         }
-        if (LowerCaseExtension(e.path) == ".amc" && e.skeleton.empty()) {
-          errors[i] = e.path.string() + ": no ASF skeleton whose name is a prefix of it (searched " +
-                      e.skeleton_searched + "; give --skeletons DIR)";
-          return;
-        }
         try {
+          RequireSkeleton(e);
           features[i] = ReadRelationalFeatures(e.path.string(), e.skeleton.string());
         } catch (const std::exception& ex) {
           errors[i] = ex.what();

@@ -96,10 +96,7 @@ int RunSearch(const SearchArgs& args) {
       [&](int i) {
         const MotionDatabaseEntry& e = entries[i];
         try {
-          if (LowerCaseExtension(e.path) == ".amc" && e.skeleton.empty())
-            throw Error(e.path.string(), "",
-                        "no ASF skeleton whose name is a prefix of it (searched " + e.skeleton_searched +
-                            "; give --skeletons DIR)");
+          RequireSkeleton(e);
           const RelationalFeatures f = ReadRelationalFeatures(e.path.string(), e.skeleton.string());
           if (f.frame_rate_hz != t.motion_template.frame_rate_hz)
             throw Error(e.path.string(), "", "features at another rate than the template's");

@@ -67,4 +67,11 @@ std::vector<MotionDatabaseEntry> ListMotionDatabase(const fs::path& folder, cons
   return entries;
 }
 
+void RequireSkeleton(const MotionDatabaseEntry& entry) {
+  if (LowerCaseExtension(entry.path) == ".amc" && entry.skeleton.empty())
+    throw Error(entry.path.string(), "",
+                "no ASF skeleton whose name is a prefix of it (searched " + entry.skeleton_searched +
+                    "; give --skeletons DIR)");
+}
+
 }  // namespace mocap

@@ -30,6 +30,9 @@ struct MotionDatabaseEntry {
 std::vector<MotionDatabaseEntry> ListMotionDatabase(const std::filesystem::path& folder,
                                                     const std::filesystem::path& extra_skeletons = {});
 
+// Throws mocap::Error naming the entry's file when it is an AMC without a skeleton (the folders searched).
+void RequireSkeleton(const MotionDatabaseEntry& entry);
+
 // The ASF in `folders` (in order) whose name is the longest word-boundary prefix of the AMC's name; empty when
 // none matches.
 std::filesystem::path FindAmcSkeleton(const std::filesystem::path& amc,
