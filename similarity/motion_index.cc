@@ -1,49 +1,15 @@
 #include "similarity/motion_index.h"
 
 #include <algorithm>
-#include <cstring>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/io/byte_buffer.h"
 
 namespace mocap {
 namespace {
 
 using PositionRun = std::pair<int, int>;  // First and last position, inclusive.
-
-template <typename T>
-void PutSegmentField(std::string& out, T value) {
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));
-  out.append(bytes, sizeof(T));
-}
-
-template <typename T>
-T Take(const std::string& bytes, std::size_t& offset, const std::string& name) {
-  if (offset + sizeof(T) > bytes.size()) {
-    std::ostringstream m;
-    m << "byte " << offset << ": truncated: needs " << sizeof(T) << " bytes, " << bytes.size() - offset
-      << " left";
-    throw Error(name, "", m.str());
-  }
-  T value;
-  std::memcpy(&value, bytes.data() + offset, sizeof(T));
-  offset += sizeof(T);
-  return value;
-}
-
-int TakeCount(const std::string& bytes, std::size_t& offset, const std::string& name, std::size_t item_bytes,
-              const char* what) {
-  const std::size_t at = offset;
-  const auto n = Take<std::int32_t>(bytes, offset, name);
-  if (n < 0 || static_cast<std::size_t>(n) * item_bytes > bytes.size() - offset) {
-    std::ostringstream m;
-    m << "byte " << at << ": " << what << " count " << n << " does not fit the " << bytes.size() - offset
-      << " bytes left";
-    throw Error(name, "", m.str());
-  }
-  return n;
-}
 
 // Sorted, deduplicated copy of a set.
 std::vector<std::uint64_t> Sorted(std::vector<std::uint64_t> v) {
@@ -192,41 +158,37 @@ std::vector<IndexHit> MotionIndex::QueryKeyframes(const std::vector<std::vector<
 }
 
 void MotionIndex::Write(std::string& out) const {
-  PutSegmentField<std::int32_t>(out, num_clips_);
-  PutSegmentField<std::int32_t>(out, NumSegments());
+  AppendField<std::int32_t>(out, num_clips_);
+  AppendField<std::int32_t>(out, NumSegments());
   for (const FeatureSegment& s : segments_) {
-    PutSegmentField<std::int32_t>(out, s.clip);
-    PutSegmentField<std::int32_t>(out, s.first_frame);
-    PutSegmentField<std::int32_t>(out, s.last_frame);
-    PutSegmentField<std::uint64_t>(out, s.vector);
+    AppendField<std::int32_t>(out, s.clip);
+    AppendField<std::int32_t>(out, s.first_frame);
+    AppendField<std::int32_t>(out, s.last_frame);
+    AppendField<std::uint64_t>(out, s.vector);
   }
   // The inverted file: per distinct vector, its list.
-  PutSegmentField<std::int32_t>(out, NumDistinctVectors());
+  AppendField<std::int32_t>(out, NumDistinctVectors());
   for (std::size_t k = 0; k < keys_.size(); ++k) {
-    PutSegmentField<std::uint64_t>(out, keys_[k]);
-    PutSegmentField<std::int32_t>(out, list_begin_[k + 1] - list_begin_[k]);
-    for (int i = list_begin_[k]; i < list_begin_[k + 1]; ++i)
-      PutSegmentField<std::int32_t>(out, positions_[i]);
+    AppendField<std::uint64_t>(out, keys_[k]);
+    AppendField<std::int32_t>(out, list_begin_[k + 1] - list_begin_[k]);
+    for (int i = list_begin_[k]; i < list_begin_[k + 1]; ++i) AppendField<std::int32_t>(out, positions_[i]);
   }
 }
 
 MotionIndex MotionIndex::Read(const std::string& bytes, std::size_t& offset, const std::string& name) {
   MotionIndex index;
-  const std::size_t clips_at = offset;
-  index.num_clips_ = Take<std::int32_t>(bytes, offset, name);
-  if (index.num_clips_ < 0) {
-    std::ostringstream m;
-    m << "byte " << clips_at << ": negative clip count " << index.num_clips_;
-    throw Error(name, "", m.str());
-  }
-  const int n = TakeCount(bytes, offset, name, 20, "segment");
+  ByteReader r(bytes, offset, name);
+  const std::size_t clips_at = r.offset();
+  index.num_clips_ = r.Take<std::int32_t>();
+  if (index.num_clips_ < 0) r.Fail("negative clip count " + std::to_string(index.num_clips_), clips_at);
+  const int n = r.TakeCount(20, "segment");
   for (int s = 0; s < n; ++s) {
-    const std::size_t at = offset;
+    const std::size_t at = r.offset();
     FeatureSegment seg;
-    seg.clip = Take<std::int32_t>(bytes, offset, name);
-    seg.first_frame = Take<std::int32_t>(bytes, offset, name);
-    seg.last_frame = Take<std::int32_t>(bytes, offset, name);
-    seg.vector = Take<std::uint64_t>(bytes, offset, name);
+    seg.clip = r.Take<std::int32_t>();
+    seg.first_frame = r.Take<std::int32_t>();
+    seg.last_frame = r.Take<std::int32_t>();
+    seg.vector = r.Take<std::uint64_t>();
     const FeatureSegment* prev = s > 0 ? &index.segments_.back() : nullptr;
     const bool ordered = seg.clip >= 0 && seg.clip < index.num_clips_ && seg.last_frame >= seg.first_frame &&
                          (!prev ? seg.first_frame == 0
@@ -234,29 +196,25 @@ MotionIndex MotionIndex::Read(const std::string& bytes, std::size_t& offset, con
                                    (seg.clip == prev->clip && seg.first_frame == prev->last_frame + 1)));
     if (!ordered) {
       std::ostringstream m;
-      m << "byte " << at << ": segment " << s << " (clip " << seg.clip << ", frames " << seg.first_frame
-        << "-" << seg.last_frame << ") does not follow the one before it";
-      throw Error(name, "", m.str());
+      m << "segment " << s << " (clip " << seg.clip << ", frames " << seg.first_frame << "-" << seg.last_frame
+        << ") does not follow the one before it";
+      r.Fail(m.str(), at);
     }
     index.segments_.push_back(seg);
   }
   index.BuildLists();
   // The stored inverted file must be the one the segments give: read it and compare.
-  const std::size_t at = offset;
-  const int keys = TakeCount(bytes, offset, name, 12, "vector");
+  const std::size_t at = r.offset();
+  const int keys = r.TakeCount(12, "vector");
   bool same = keys == index.NumDistinctVectors();
   for (int k = 0; k < keys && same; ++k) {
-    same = Take<std::uint64_t>(bytes, offset, name) == index.keys_[k];
-    const int len = TakeCount(bytes, offset, name, 4, "list");
+    same = r.Take<std::uint64_t>() == index.keys_[k];
+    const int len = r.TakeCount(4, "list");
     same = same && len == index.list_begin_[k + 1] - index.list_begin_[k];
     for (int i = 0; i < len && same; ++i)
-      same = Take<std::int32_t>(bytes, offset, name) == index.positions_[index.list_begin_[k] + i];
+      same = r.Take<std::int32_t>() == index.positions_[index.list_begin_[k] + i];
   }
-  if (!same) {
-    std::ostringstream m;
-    m << "byte " << at << ": the inverted file does not match the segments before it";
-    throw Error(name, "", m.str());
-  }
+  if (!same) r.Fail("the inverted file does not match the segments before it", at);
   return index;
 }
 

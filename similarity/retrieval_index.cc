@@ -2,67 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <sstream>
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/io/byte_buffer.h"
 
 namespace mocap {
 namespace {
 
 constexpr char kMagic[] = "MOCAPIDX";
 constexpr std::uint32_t kVersion = 1;
-
-template <typename T>
-void PutIndexField(std::string& out, T value) {
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));
-  out.append(bytes, sizeof(T));
-}
-
-void PutString(std::string& out, const std::string& s) {
-  PutIndexField<std::uint32_t>(out, static_cast<std::uint32_t>(s.size()));
-  out += s;
-}
-
-class Reader {
- public:
-  Reader(const std::string& bytes, const std::string& name) : bytes_(bytes), name_(name) {}
-  template <typename T>
-  T Take() {
-    Need(sizeof(T));
-    T value;
-    std::memcpy(&value, bytes_.data() + offset_, sizeof(T));
-    offset_ += sizeof(T);
-    return value;
-  }
-  std::string TakeString() {
-    const auto n = Take<std::uint32_t>();
-    Need(n);
-    std::string s = bytes_.substr(offset_, n);
-    offset_ += n;
-    return s;
-  }
-  [[noreturn]] void Fail(const std::string& what, std::size_t at) const {
-    std::ostringstream m;
-    m << "byte " << at << ": " << what;
-    throw Error(name_, "", m.str());
-  }
-  std::size_t& offset() { return offset_; }
-
- private:
-  void Need(std::size_t n) const {
-    if (n > bytes_.size() - offset_) {
-      std::ostringstream m;
-      m << "truncated: needs " << n << " bytes, " << bytes_.size() - offset_ << " left";
-      Fail(m.str(), offset_);
-    }
-  }
-  const std::string& bytes_;
-  const std::string& name_;
-  std::size_t offset_ = 0;
-};
 
 }  // namespace
 
@@ -127,25 +76,26 @@ RetrievalIndex BuildRetrievalIndex(std::vector<IndexedClip> clips,
 
 std::string EncodeRetrievalIndex(const RetrievalIndex& index) {
   std::string out(kMagic, 8);
-  PutIndexField<std::uint32_t>(out, kVersion);
-  PutIndexField<double>(out, index.feature_rate_hz);
-  PutIndexField<std::uint32_t>(out, static_cast<std::uint32_t>(index.clips.size()));
+  AppendField<std::uint32_t>(out, kVersion);
+  AppendField<double>(out, index.feature_rate_hz);
+  AppendField<std::uint32_t>(out, static_cast<std::uint32_t>(index.clips.size()));
   for (const IndexedClip& c : index.clips) {
-    PutString(out, c.file);
-    PutString(out, c.skeleton);
-    PutIndexField<std::int32_t>(out, c.source_frames);
-    PutIndexField<double>(out, c.source_rate_hz);
-    PutIndexField<std::int32_t>(out, c.feature_frames);
+    AppendString(out, c.file);
+    AppendString(out, c.skeleton);
+    AppendField<std::int32_t>(out, c.source_frames);
+    AppendField<double>(out, c.source_rate_hz);
+    AppendField<std::int32_t>(out, c.feature_frames);
   }
   for (const MotionIndex& g : index.groups) g.Write(out);
   return out;
 }
 
 RetrievalIndex DecodeRetrievalIndex(const std::string& bytes, const std::string& name) {
-  Reader r(bytes, name);
+  std::size_t offset = 0;
+  ByteReader r(bytes, offset, name);
   if (bytes.size() < 8 || bytes.compare(0, 8, kMagic) != 0)
     r.Fail("not a mocap index (expected the magic \"MOCAPIDX\")", 0);
-  r.offset() = 8;
+  offset = 8;
   const std::size_t version_at = r.offset();
   if (const auto v = r.Take<std::uint32_t>(); v != kVersion)
     r.Fail("version " + std::to_string(v) + ", this build reads version 1", version_at);
@@ -170,7 +120,7 @@ RetrievalIndex DecodeRetrievalIndex(const std::string& bytes, const std::string&
   }
   for (int g = 0; g < kNumIndexGroups; ++g) {
     const std::size_t at = r.offset();
-    index.groups[g] = MotionIndex::Read(bytes, r.offset(), name);
+    index.groups[g] = MotionIndex::Read(bytes, offset, name);
     const MotionIndex& m = index.groups[g];
     bool fits = m.NumClips() == static_cast<int>(n);
     for (const FeatureSegment& s : m.segments())
