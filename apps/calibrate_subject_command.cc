@@ -1,10 +1,11 @@
 // mocap calibrate-subject --model TEMPLATE --static FILE [--rom FILE] [--scale-setup Setup_Scale.xml]
-// [--plugin-gait] [--rate HZ] --out OUT: the subject's model from a template and a static trial (and a range-of-motion take),
-// ik/subject_calibration.h. With an OpenSim Scale setup, the segment scales are OpenSim's measured and manual
-// ones (ik/measured_scaling.h) and are held; report.json then lists each measurement. With --plugin-gait
-// (a model with Plug-in Gait's joints, a C3D static with Vicon's PROCESSING measurements), the joint centres
-// are also fitted to Plug-in Gait's (ik/plugin_gait_joint_centres.h); report.json lists them as markers. Marker files: C3D, TRC
-// or markers.csv (with --rate). Writes OUT/subject.json (mocap-model/1) and OUT/report.json:
+// [--plugin-gait] [--rate HZ] --out OUT: the subject's model from a template and a static trial (and a
+// range-of-motion take), ik/subject_calibration.h. With an OpenSim Scale setup, the segment scales are
+// OpenSim's measured and manual ones (ik/measured_scaling.h) and are held; report.json then lists each
+// measurement. With --plugin-gait (a model with Plug-in Gait's joints, a C3D static with Vicon's PROCESSING
+// measurements), the joint centres are also fitted to Plug-in Gait's (ik/plugin_gait_joint_centres.h);
+// report.json lists them as markers. Marker files: C3D, TRC or markers.csv (with --rate). Writes
+// OUT/subject.json (mocap-model/1) and OUT/report.json:
 // scale_factors by segment, per marker its static RMS and how far it moved, per joint how far its centre
 // moved, the marker fit of each take, the time. Exit 1 when the subject moves in the static trial (naming
 // the markers) or the solve fails.
@@ -16,7 +17,7 @@
 #include "apps/command.h"
 #include "apps/marker_file.h"
 #include "core/error.h"
-#include "core/io/c3d.h"
+#include "core/io/file_util.h"
 #include "core/io/json_util.h"
 #include "core/io/model_json.h"
 #include "core/io/osim.h"
@@ -45,7 +46,10 @@ int CalibrateSubjectRun(const CalibrateSubjectOptions& o) {
     throw UsageError(e.what());
   }
   const KinematicModel model = ReadModelJson(o.model);
-  const MarkerTrajectories standing = ReadMarkerFile(o.static_trial, o.rate_hz);
+  if (o.plugin_gait && (!o.rom.empty() || LowerCaseExtension(o.static_trial) != ".c3d"))
+    throw UsageError("--plugin-gait needs a C3D static trial (its PROCESSING group) and no --rom");
+  C3dParameterTree static_parameters;
+  const MarkerTrajectories standing = ReadMarkerFile(o.static_trial, o.rate_hz, &static_parameters);
   std::optional<MarkerTrajectories> rom;
   if (!o.rom.empty()) rom = ReadMarkerFile(o.rom, o.rate_hz);
   SubjectCalibrationOptions options = o.options;
@@ -55,14 +59,11 @@ int CalibrateSubjectRun(const CalibrateSubjectOptions& o) {
         ScaleFromSetup(model, standing, ReadOsimScaleSetup(o.scale_setup), o.scale_setup, o.static_trial);
     options.segment_scale = measured->segment_scale;
   }
-  if (o.plugin_gait && (rom || fs::path(o.static_trial).extension() != ".c3d"))
-    throw UsageError("--plugin-gait needs a C3D static trial (its PROCESSING group) and no --rom");
   const SubjectCalibration c =
-      o.plugin_gait
-          ? CalibratePluginGaitSubject(
-                model, standing, PluginGaitSubjectFromC3d(ReadC3d(o.static_trial).parameters, o.static_trial),
-                options, o.static_trial)
-          : CalibrateSubject(model, standing, rom ? &*rom : nullptr, options, o.static_trial);
+      o.plugin_gait ? CalibratePluginGaitSubject(model, standing,
+                                                 PluginGaitSubjectFromC3d(static_parameters, o.static_trial),
+                                                 options, o.static_trial)
+                    : CalibrateSubject(model, standing, rom ? &*rom : nullptr, options, o.static_trial);
   const SubjectCalibrationSummary& s = c.summary;
   std::cout << s.BriefReport();
   if (!s.IsUsable()) throw Error(o.static_trial, "", "subject calibration failed: " + s.message);

@@ -13,11 +13,12 @@
 
 namespace mocap::apps {
 
-MarkerTrajectories ReadMarkerFile(const std::string& path, double rate_hz) {
+MarkerTrajectories ReadMarkerFile(const std::string& path, double rate_hz, C3dParameterTree* c3d_parameters) {
   const std::string ext = LowerCaseExtension(path);
   if (ext == ".c3d") {
     C3dFile c3d = ReadC3d(path);
     for (const std::string& w : c3d.warnings) std::cerr << path << ": warning: " << w << "\n";
+    if (c3d_parameters) *c3d_parameters = std::move(c3d.parameters);
     return c3d.points;
   }
   if (ext == ".trc") {

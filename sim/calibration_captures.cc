@@ -56,8 +56,9 @@ PointTrack WandWave(const WandOptions& options, std::uint64_t seed) {
     track.diameters_m.push_back(options.marker_diameter_m);
   }
   const double mid = 0.5 * (options.marker_positions_m.front() + options.marker_positions_m.back());
+  const double frame_rate_hz = WandFrameRateHz(options);
   for (int f = 0; f < options.num_frames; ++f) {
-    const double t = f / WandFrameRateHz(options);
+    const double t = f / frame_rate_hz;
     Eigen::Vector3d c;
     for (int i = 0; i < 3; ++i)
       c[i] = centre[i] + half[i] * std::sin(2 * std::numbers::pi * freq[i] * t + phase[i]);

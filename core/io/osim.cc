@@ -70,6 +70,12 @@ class OsimReader {
     Fail(e, place, "<" + std::string(e->Name()) + ">: expected true or false, found '" + t + "'");
   }
 
+  // An element's <apply> (true when absent: OpenSim's default).
+  bool Applied(const XMLElement* e, const std::string& place) const {
+    const XMLElement* apply = e->FirstChildElement("apply");
+    return apply ? Bool(apply, place) : true;
+  }
+
   const std::string& source() const { return source_; }
 
  private:
@@ -84,6 +90,16 @@ void Parse(const std::string& xml, const std::string& source, tinyxml2::XMLDocum
     throw Error(source, "line " + std::to_string(doc->ErrorLineNum()),
                 std::string("not XML: ") + doc->ErrorName());
   }
+}
+
+// The element `name` under the document's root, or mocap::Error("expected an <OpenSimDocument> with EXPECTED").
+const XMLElement* TopElement(const std::string& xml, const std::string& source, tinyxml2::XMLDocument* doc,
+                             const char* name, const char* expected) {
+  Parse(xml, source, doc);
+  const XMLElement* root = doc->RootElement();
+  const XMLElement* e = root ? root->FirstChildElement(name) : nullptr;
+  if (!e) throw Error(source, "", std::string("expected an <OpenSimDocument> with ") + expected);
+  return e;
 }
 
 std::vector<const XMLElement*> Elements(const XMLElement* parent) {
@@ -440,11 +456,13 @@ KinematicModel ReadOsimModel(const std::string& path) {
   return OsimModelFromString(ReadFileToString(path), path);
 }
 
-namespace {
-
-// model with the marker weights and coordinate tasks of an IK setup's IKTaskSet.
-KinematicModel ApplyIkTaskSet(const KinematicModel& model, const OsimReader& reader, const XMLElement* set) {
-  const std::string& source_name = reader.source();
+KinematicModel ApplyOsimIkSetupFromString(const KinematicModel& model, const std::string& xml,
+                                          const std::string& source_name) {
+  const OsimReader reader(source_name);
+  tinyxml2::XMLDocument doc;
+  const XMLElement* tool =
+      TopElement(xml, source_name, &doc, "InverseKinematicsTool", "an <InverseKinematicsTool>");
+  const XMLElement* set = reader.Child(tool, "IKTaskSet", "InverseKinematicsTool");
   std::vector<Marker> markers = model.markers();
   for (Marker& m : markers) m.weight = 0;
   std::vector<CoordinateTask> tasks;
@@ -452,8 +470,7 @@ KinematicModel ApplyIkTaskSet(const KinematicModel& model, const OsimReader& rea
     const std::string kind = t->Name();
     const std::string name = t->Attribute("name") ? t->Attribute("name") : "";
     const std::string place = "IKTaskSet/" + name;
-    const bool apply =
-        t->FirstChildElement("apply") ? reader.Bool(t->FirstChildElement("apply"), place) : true;
+    const bool apply = reader.Applied(t, place);
     const double weight =
         t->FirstChildElement("weight") ? reader.Number(t->FirstChildElement("weight"), place) : 1;
     if (!(weight >= 0)) reader.Fail(t, place, "weight must not be negative");
@@ -490,27 +507,11 @@ KinematicModel ApplyIkTaskSet(const KinematicModel& model, const OsimReader& rea
   });
 }
 
-}  // namespace
-
-KinematicModel ApplyOsimIkSetupFromString(const KinematicModel& model, const std::string& xml,
-                                          const std::string& source_name) {
-  const OsimReader reader(source_name);
-  tinyxml2::XMLDocument doc;
-  Parse(xml, source_name, &doc);
-  const XMLElement* root = doc.RootElement();
-  const XMLElement* tool = root ? root->FirstChildElement("InverseKinematicsTool") : nullptr;
-  if (!tool) throw Error(source_name, "", "expected an <OpenSimDocument> with an <InverseKinematicsTool>");
-  return ApplyIkTaskSet(model, reader, reader.Child(tool, "IKTaskSet", "InverseKinematicsTool"));
-}
-
 KinematicModel ApplyOsimMarkerSetFromString(const KinematicModel& model, const std::string& xml,
                                             const std::string& source_name) {
   const OsimReader reader(source_name);
   tinyxml2::XMLDocument doc;
-  Parse(xml, source_name, &doc);
-  const XMLElement* root = doc.RootElement();
-  const XMLElement* set = root ? root->FirstChildElement("MarkerSet") : nullptr;
-  if (!set) throw Error(source_name, "", "expected an <OpenSimDocument> with a <MarkerSet>");
+  const XMLElement* set = TopElement(xml, source_name, &doc, "MarkerSet", "a <MarkerSet>");
   std::vector<Marker> markers = ReadMarkers(reader, Elements(set->FirstChildElement("objects")),
                                             [&](const std::string& body) { return model.JointIndex(body); });
   return WithInputContext(source_name, "MarkerSet", [&] { return model.WithMarkers(std::move(markers)); });
@@ -527,18 +528,11 @@ KinematicModel ApplyOsimIkSetup(const KinematicModel& model, const std::string& 
 OsimScaleSetup OsimScaleSetupFromString(const std::string& xml, const std::string& source_name) {
   const OsimReader reader(source_name);
   tinyxml2::XMLDocument doc;
-  Parse(xml, source_name, &doc);
-  const XMLElement* root = doc.RootElement();
-  const XMLElement* tool = root ? root->FirstChildElement("ScaleTool") : nullptr;
-  if (!tool) throw Error(source_name, "", "expected an <OpenSimDocument> with a <ScaleTool>");
+  const XMLElement* tool = TopElement(xml, source_name, &doc, "ScaleTool", "a <ScaleTool>");
   const XMLElement* scaler = reader.Child(tool, "ModelScaler", "ScaleTool");
   const std::string place = "ScaleTool/ModelScaler";
-  const auto applied = [&](const XMLElement* e, const std::string& where) {
-    const XMLElement* apply = e->FirstChildElement("apply");
-    return apply ? reader.Bool(apply, where) : true;
-  };
   OsimScaleSetup setup;
-  if (!applied(scaler, place)) return setup;
+  if (!reader.Applied(scaler, place)) return setup;
   const std::string order = reader.Text(reader.Child(scaler, "scaling_order", place));
   for (std::string_view step : SplitWhitespace(order)) {
     if (step != "measurements" && step != "manualScale")
@@ -551,7 +545,7 @@ OsimScaleSetup OsimScaleSetupFromString(const std::string& xml, const std::strin
       OsimScaleMeasurement measurement;
       measurement.name = m->Attribute("name") ? m->Attribute("name") : "";
       const std::string where = place + "/MeasurementSet/" + measurement.name;
-      if (!applied(m, where)) continue;
+      if (!reader.Applied(m, where)) continue;
       const XMLElement* pairs = reader.Child(m, "MarkerPairSet", where);
       for (const XMLElement* pair : Elements(pairs->FirstChildElement("objects"))) {
         const XMLElement* markers = reader.Child(pair, "markers", where);
@@ -579,7 +573,7 @@ OsimScaleSetup OsimScaleSetupFromString(const std::string& xml, const std::strin
     for (const XMLElement* scale : Elements(set->FirstChildElement("objects"))) {
       const std::string where = place + "/ScaleSet";
       const std::string body = reader.Text(reader.Child(scale, "segment", where));
-      if (!applied(scale, where + "/" + body)) continue;
+      if (!reader.Applied(scale, where + "/" + body)) continue;
       const std::vector<double> f =
           reader.Numbers(reader.Child(scale, "scales", where), where + "/" + body, 3);
       if (f[0] != f[1] || f[1] != f[2])
