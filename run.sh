@@ -51,16 +51,16 @@ build() {
 
 # Sanitizer runs (docs/RELIABILITY.md). CI runs the subsets that fit its time: under AddressSanitizer +
 # UndefinedBehaviorSanitizer the readers' and solvers' tests (core: every reader and the geometry; similarity;
-# ik); under ThreadSanitizer the tests whose code runs more than one thread: core/parallel.h's own, the cost
-# matrices and DTW, IK's chunks and the subject calibration's two starts. `all` runs the whole suite under
-# ASan+UBSan, and under TSan adds image detection, the job graph and a whole pipeline with its stages side by
-# side (about four minutes under TSan).
+# ik); under ThreadSanitizer the tests whose code runs more than one thread: core/parallel.h's own, the job
+# graph that runs the pipeline's stages side by side, the cost matrices and DTW, IK's chunks and the subject
+# calibration's two starts. `all` runs the whole suite under ASan+UBSan, and under TSan adds image detection
+# and a whole pipeline with its stages side by side (about four minutes under TSan).
 ASAN_TARGETS=(core_tests similarity_tests ik_tests)
 ASAN_TESTS='^(core|similarity|ik)\.'
 TSAN_TARGETS=(core_tests similarity_tests ik_tests)
-TSAN_TESTS='^(core\.Parallel|core\.RunConcurrently|similarity\.|ik\.)'
+TSAN_TESTS='^(core\.Parallel|core\.RunConcurrently|core\.JobGraph|similarity\.|ik\.)'
 TSAN_ALL_TARGETS=("${TSAN_TARGETS[@]}" reconstruct_tests apps_tests mocap)
-TSAN_ALL_TESTS='^(core\.Parallel|core\.RunConcurrently|similarity\.|ik\.|reconstruct\.|apps\.JobGraph|cli\.PipelineRunsATiny)'
+TSAN_ALL_TESTS='^(core\.Parallel|core\.RunConcurrently|core\.JobGraph|similarity\.|ik\.|reconstruct\.|cli\.PipelineRunsATiny)'
 
 
 run_tests() {

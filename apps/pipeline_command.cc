@@ -43,7 +43,7 @@
 
 #include "apps/command.h"
 #include "apps/exit_status.h"
-#include "apps/job_graph.h"
+#include "core/job_graph.h"
 #include "apps/report.h"
 #include "apps/run_command.h"
 #include "apps/stage_inputs_hash.h"

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "apps/job_graph.h"
+#include "core/job_graph.h"
 
 namespace mocap::apps {
 

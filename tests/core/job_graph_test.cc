@@ -1,4 +1,4 @@
-#include "apps/job_graph.h"
+#include "core/job_graph.h"
 
 #include <atomic>
 #include <chrono>
@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-namespace mocap::apps {
+namespace mocap {
 namespace {
 
 TEST(JobGraph, RunsAJobOnlyAfterTheJobsItNeeds) {
@@ -99,4 +99,4 @@ TEST(JobGraph, RejectsADependencyOnALaterJob) {
 }
 
 }  // namespace
-}  // namespace mocap::apps
+}  // namespace mocap

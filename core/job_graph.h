@@ -1,4 +1,4 @@
-// apps/job_graph.h — running jobs that depend on each other in parallel, as `mocap pipeline` runs its stages
+// core/job_graph.h — running jobs that depend on each other in parallel, as `mocap pipeline` runs its stages
 // and takes: a job starts once every job it needs has succeeded (and every job it waits for has finished), at most `num_threads` at a time, the
 // ready job with the smallest index first. A job whose prerequisite failed is not run and is reported as
 // blocked by that prerequisite, so that the jobs that do not need it still complete.
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace mocap::apps {
+namespace mocap {
 
 struct JobOutcome {
   int code = 0;         // Exit code: 0 success.
@@ -32,4 +32,4 @@ std::vector<JobOutcome> RunJobGraph(const std::vector<JobDependencies>& deps, in
                                     const std::function<JobOutcome(int)>& run,
                                     const std::function<void(int, const JobOutcome&)>& on_finished = {});
 
-}  // namespace mocap::apps
+}  // namespace mocap

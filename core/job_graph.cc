@@ -1,6 +1,6 @@
-// apps/job_graph.cc — one mutex guards the job states; workers take the first ready job and wait on a
+// core/job_graph.cc — one mutex guards the job states; workers take the first ready job and wait on a
 // condition variable when none is ready yet.
-#include "apps/job_graph.h"
+#include "core/job_graph.h"
 
 #include <algorithm>
 #include <condition_variable>
@@ -9,7 +9,7 @@
 
 #include "core/error.h"
 
-namespace mocap::apps {
+namespace mocap {
 
 std::vector<JobOutcome> RunJobGraph(const std::vector<JobDependencies>& deps, int num_threads,
                                     const std::function<JobOutcome(int)>& run,
@@ -72,4 +72,4 @@ std::vector<JobOutcome> RunJobGraph(const std::vector<JobDependencies>& deps, in
   return outcomes;
 }
 
-}  // namespace mocap::apps
+}  // namespace mocap
