@@ -43,13 +43,13 @@
 
 #include "apps/command.h"
 #include "apps/exit_status.h"
-#include "core/job_graph.h"
 #include "apps/report.h"
 #include "apps/run_command.h"
 #include "apps/stage_inputs_hash.h"
 #include "core/data_dir.h"
 #include "core/error.h"
 #include "core/io/json_util.h"
+#include "core/job_graph.h"
 
 namespace mocap::apps {
 
