@@ -7,6 +7,8 @@
 // mocap calibrate --chessboard 9x6 --square 0.025 --images 'cam1/*.png' ['cam2/*.png' ...] --out DIR: the
 //                 same from chessboard images, one glob per camera, images of one index simultaneous
 //                 (calib/chessboard_detection.h); the detected corners go to DIR/observations.csv.
+// Targets and chessboards calibrate in the first camera's frame, or with --floor-frame F in the world of the
+// target lying flat on the floor in frame F (calib/target_world_frame.h).
 // Each writes DIR/report.json, and DIR/rig.json and the figures of apps/calibration_figures.h (unless
 // --no-figures) when usable; exit 1 without rig.json when the calibration is not usable (for a wand, also when
 // its last adjustment round stopped on --max-iterations).
@@ -22,6 +24,7 @@
 #include "apps/command.h"
 #include "calib/chessboard_detection.h"
 #include "calib/target_calibration.h"
+#include "calib/target_world_frame.h"
 #include "calib/wand_calibration.h"
 #include "calib/world_frame.h"
 #include "core/error.h"
@@ -47,6 +50,7 @@ struct CalibrateArgs {
   std::vector<std::string> fix, share;  // Wand: intrinsics groups.
   int threads = 1;
   int max_iterations = WandCalibrationOptions{}.max_iterations;
+  int floor_frame = -1;  // Targets: the frame whose target pose sets the world (calib/target_world_frame.h).
 };
 
 std::vector<double> ParseNumbers(const std::string& option, const std::string& text) {
@@ -253,19 +257,33 @@ int RunTargetCalibration(const CalibrateArgs& args) {
   const TargetCalibration calibration = CalibrateWithTarget(observations, target, initial, options);
   json report = TargetCalibrationReport(calibration.summary);
   if (chessboard) report["detection"] = detection;
-  report["world"] = "the first camera's frame";
+  report["world"] = "the first camera's frame (no --floor-frame)";
+  CameraRig rig = calibration.rig;
+  Rigid3d world_from_rig;
+  if (calibration.summary.IsUsable() && args.floor_frame >= 0) {
+    const auto pose = calibration.world_from_target.find(args.floor_frame);
+    if (pose == calibration.world_from_target.end())
+      throw Error(source, "frame " + std::to_string(args.floor_frame),
+                  "--floor-frame: no camera has a usable view of the target in this frame");
+    const TargetWorldFrame frame = WorldFrameFromTargetOnFloor(rig, pose->second);
+    world_from_rig = frame.world_from_rig;
+    rig = TransformRig(rig, world_from_rig);
+    report["world"] = "the target's on the floor at frame " + std::to_string(args.floor_frame);
+    report["world_frame"] = {{"floor_frame", args.floor_frame}, {"warnings", frame.warnings}};
+    for (const std::string& w : frame.warnings) std::cerr << "mocap calibrate: warning: " << w << "\n";
+  }
   fs::create_directories(args.out);
   if (chessboard)
     WriteTargetObservationsCsv((fs::path(args.out) / "observations.csv").string(), observations);
   if (calibration.summary.IsUsable()) {
-    WriteRigJson((fs::path(args.out) / "rig.json").string(), calibration.rig);
+    WriteRigJson((fs::path(args.out) / "rig.json").string(), rig);
     if (!args.no_figures) {
       std::vector<Eigen::Vector3d> points;
-      for (const auto& [frame, world_from_target] : calibration.world_from_target)
+      for (const auto& [frame, rig_from_target] : calibration.world_from_target)
         for (const auto& [id, point_in_target] : target.points_in_target)
-          points.push_back(world_from_target * point_in_target);
+          points.push_back(world_from_rig * (rig_from_target * point_in_target));
       report["figures"] =
-          WriteCalibrationFigures(args.out, calibration.rig, points, "target points",
+          WriteCalibrationFigures(args.out, rig, points, "target points",
                                   ResidualsPerCamera(calibration.summary.cameras, calibration.residuals_px));
     }
   }
@@ -282,7 +300,14 @@ int RunTargetCalibration(const CalibrateArgs& args) {
 int RunCalibrate(const CalibrateArgs& args) {
   const int modes = !args.wand.empty() + !args.targets.empty() + !args.chessboard.empty();
   if (modes != 1) throw std::invalid_argument("give exactly one of --wand, --targets and --chessboard");
-  if (args.wand.empty()) return RunTargetCalibration(args);
+  if (args.wand.empty()) {
+    if (!args.lframe.empty())
+      throw std::invalid_argument("--lframe: only with --wand (a target sets the world with --floor-frame)");
+    return RunTargetCalibration(args);
+  }
+  if (args.floor_frame >= 0)
+    throw std::invalid_argument(
+        "--floor-frame: only with --targets or --chessboard (a wand's world: --lframe)");
   if (!args.intrinsics.empty() && !args.image_size.empty())
     throw std::invalid_argument("give at most one of --intrinsics rig.json and --image-size WxH");
   WandCalibrationOptions options;
@@ -379,6 +404,10 @@ Command CalibrateCommand() {
                      "Targets and chessboards: hold fy / fx at its initial value (1 when nominal)");
         app.add_flag("--fix-k3", args->fix_k3, "Targets and chessboards: hold k3 at its initial value");
         app.add_option("--lframe", args->lframe, "Take folder of the L-frame on the floor (sets the world)");
+        app.add_option("--floor-frame", args->floor_frame,
+                       "Targets and chessboards: the frame (image index) in which the target lies flat on "
+                       "the floor sets the world: origin at its first point, x along its x axis, y up")
+            ->check(CLI::NonNegativeNumber);
         app.add_option("--wand-geometry", args->wand_geometry,
                        "Marker positions along the wand, metres, from its first marker")
             ->capture_default_str();

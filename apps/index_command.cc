@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "apps/command.h"
+#include "apps/hits_csv.h"
 #include "apps/relational_input.h"
 #include "core/error.h"
 #include "core/io/file_util.h"
@@ -37,6 +38,15 @@ struct BuildArgs {
   std::string database, skeletons, out;
   int threads = 0;
 };
+
+// An AMC's skeleton as index.bin keeps it: relative to the database folder when inside it, so that the
+// index and its database can move together; absolute otherwise.
+std::string StoredSkeletonPath(const fs::path& skeleton, const fs::path& database) {
+  if (skeleton.empty()) return "";
+  const fs::path absolute = fs::absolute(skeleton).lexically_normal();
+  const fs::path relative = absolute.lexically_relative(fs::absolute(database).lexically_normal());
+  return !relative.empty() && *relative.begin() != ".." ? relative.generic_string() : absolute.string();
+}
 
 int RunBuild(const BuildArgs& args) {
   const Stopwatch start;
@@ -74,8 +84,8 @@ int RunBuild(const BuildArgs& args) {
       continue;
     }
     const RelationalFeatures& f = features[i];
-    clips.push_back({entries[i].relative, entries[i].skeleton.string(), f.source_frames,
-                     f.source_frame_rate_hz, f.NumFrames()});
+    clips.push_back({entries[i].relative, StoredSkeletonPath(entries[i].skeleton, args.database),
+                     f.source_frames, f.source_frame_rate_hz, f.NumFrames()});
     source_frames += f.source_frames;
     feature_frames += f.NumFrames();
     kept.push_back(std::move(features[i]));
@@ -214,12 +224,7 @@ int RunQuery(const QueryArgs& args) {
     hits = m.Query(sets);
   }
   const double query_s = t_query.ElapsedS();
-  struct Row {
-    std::string file;
-    int first, last;
-    double cost;
-  };
-  std::vector<Row> rows;
+  std::vector<Hit> rows;
   for (const IndexHit& h : hits) {
     const IndexedClip& clip = index.clips[h.clip];
     const double cost = std::abs(std::log(static_cast<double>(h.last_frame - h.first_frame + 1) /
@@ -227,14 +232,8 @@ int RunQuery(const QueryArgs& args) {
     rows.push_back({clip.file, clip.SourceFrame(h.first_frame, index.feature_rate_hz),
                     clip.SourceFrame(h.last_frame, index.feature_rate_hz), cost});
   }
-  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
-    return a.cost != b.cost ? a.cost < b.cost : a.file != b.file ? a.file < b.file : a.first < b.first;
-  });
-  std::ostringstream csv;
-  csv << "file,first_frame,last_frame,cost\n";
-  for (const Row& r : rows) csv << r.file << ',' << r.first << ',' << r.last << ',' << r.cost << '\n';
   fs::create_directories(args.out);
-  WriteFileAtomically(fs::path(args.out) / "hits.csv", csv.str());
+  WriteHitsCsv(fs::path(args.out) / "hits.csv", rows);
   const nlohmann::json report = {
       {"index", args.index},
       {"example", args.example},
@@ -245,13 +244,7 @@ int RunQuery(const QueryArgs& args) {
       {"query_segments", sets.size()},
       {"database_segments", m.NumSegments()},
       {"hits", rows.size()},
-      {"clips_hit",
-       [&] {
-         std::vector<std::string> files;
-         for (const Row& r : rows) files.push_back(r.file);
-         std::sort(files.begin(), files.end());
-         return std::unique(files.begin(), files.end()) - files.begin();
-       }()},
+      {"clips_hit", NumFilesHit(rows)},
       {"timings_s", {{"load", load_s}, {"query", query_s}, {"total", start.ElapsedS()}}}};
   WriteJsonFile((fs::path(args.out) / "report.json").string(), report);
   std::cout << rows.size() << " hits for " << sets.size() << " query segments (" << IndexGroupName(group)

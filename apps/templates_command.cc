@@ -8,13 +8,12 @@
 // [0, 1]), best first, and DIR/report.json. Every non-overlapping match is listed with its cost, so that a
 // threshold can be chosen afterwards (--max-cost keeps those at or below it).
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include "apps/command.h"
+#include "apps/hits_csv.h"
 #include "apps/relational_input.h"
 #include "core/error.h"
 #include "core/io/file_util.h"
@@ -83,12 +82,7 @@ int RunSearch(const SearchArgs& args) {
       MotionTemplateFromJson(ReadJsonFile(template_path.string()), template_path.string());
   const std::vector<MotionDatabaseEntry> entries = ListMotionDatabase(args.database, args.skeletons);
   const int n = static_cast<int>(entries.size());
-  struct Row {
-    std::string file;
-    int first, last;
-    double cost;
-  };
-  std::vector<std::vector<Row>> per_clip(n);
+  std::vector<std::vector<Hit>> per_clip(n);
   std::vector<std::string> errors(n);
   std::vector<double> search_s(n, 0);
   ParallelFor(
@@ -104,19 +98,16 @@ int RunSearch(const SearchArgs& args) {
           const std::vector<TemplateMatch> matches =
               SearchTemplate(t.motion_template, TemplateFeatureMatrix(f));
           search_s[i] = s.ElapsedS();
-          const auto source = [&](int frame) {
-            return std::clamp(static_cast<int>(std::lround(frame / f.frame_rate_hz * f.source_frame_rate_hz)),
-                              0, f.source_frames - 1);
-          };
           for (const TemplateMatch& m : matches)
             if (m.cost <= args.max_cost)
-              per_clip[i].push_back({e.relative, source(m.first_frame), source(m.last_frame), m.cost});
+              per_clip[i].push_back(
+                  {e.relative, f.SourceFrame(m.first_frame), f.SourceFrame(m.last_frame), m.cost});
         } catch (const std::exception& ex) {
           errors[i] = ex.what();
         }
       },
       args.threads);
-  std::vector<Row> rows;
+  std::vector<Hit> rows;
   nlohmann::json skipped = nlohmann::json::array();
   int searched = 0;
   std::vector<double> times;
@@ -133,14 +124,8 @@ int RunSearch(const SearchArgs& args) {
   if (searched == 0)
     throw Error(args.database, "",
                 "no motion could be searched (" + std::to_string(n) + " motion files found)");
-  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
-    return a.cost != b.cost ? a.cost < b.cost : a.file != b.file ? a.file < b.file : a.first < b.first;
-  });
-  std::ostringstream csv;
-  csv << "file,first_frame,last_frame,cost\n";
-  for (const Row& r : rows) csv << r.file << ',' << r.first << ',' << r.last << ',' << r.cost << '\n';
   fs::create_directories(args.out);
-  WriteFileAtomically(fs::path(args.out) / "hits.csv", csv.str());
+  WriteHitsCsv(fs::path(args.out) / "hits.csv", rows);
   std::sort(times.begin(), times.end());
   const nlohmann::json report = {
       {"template", args.templ},

@@ -246,6 +246,16 @@ std::vector<int> FeatureGroupMembers(FeatureGroup group) {
   return members;
 }
 
+int FeatureToSourceFrame(int feature_frame, double feature_rate_hz, double source_rate_hz,
+                         int source_frames) {
+  const double t = feature_frame / feature_rate_hz;
+  return std::clamp(static_cast<int>(std::lround(t * source_rate_hz)), 0, std::max(0, source_frames - 1));
+}
+
+int RelationalFeatures::SourceFrame(int feature_frame) const {
+  return FeatureToSourceFrame(feature_frame, frame_rate_hz, source_frame_rate_hz, source_frames);
+}
+
 std::uint64_t GroupBits(std::uint64_t all_bits, FeatureGroup group) {
   std::uint64_t out = 0;
   int k = 0;

@@ -136,7 +136,13 @@ struct RelationalFeatures {
   std::vector<std::uint64_t> bits;
 
   int NumFrames() const { return static_cast<int>(bits.size()); }
+  // The motion's frame nearest in time to a feature frame (FeatureToSourceFrame).
+  int SourceFrame(int feature_frame) const;
 };
+
+// The frame of a motion at source_rate_hz with source_frames frames nearest in time to frame feature_frame
+// of its features at feature_rate_hz, clamped to the motion's frames.
+int FeatureToSourceFrame(int feature_frame, double feature_rate_hz, double source_rate_hz, int source_frames);
 
 // Features of every frame of a motion's joint positions. Throws std::invalid_argument when a required role is
 // missing, the motion has no frames, or a body length is zero (the message names it).

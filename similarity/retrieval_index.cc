@@ -50,8 +50,7 @@ std::uint64_t IndexGroupBits(std::uint64_t all_bits, IndexGroup group) {
 }
 
 int IndexedClip::SourceFrame(int feature_frame, double feature_rate_hz) const {
-  const double t = feature_frame / feature_rate_hz;
-  return std::clamp(static_cast<int>(std::lround(t * source_rate_hz)), 0, std::max(0, source_frames - 1));
+  return FeatureToSourceFrame(feature_frame, feature_rate_hz, source_rate_hz, source_frames);
 }
 
 RetrievalIndex BuildRetrievalIndex(std::vector<IndexedClip> clips,

@@ -32,11 +32,11 @@ std::vector<int> IndexGroupMembers(IndexGroup group);
 
 struct IndexedClip {
   std::string file;      // Relative to the database folder.
-  std::string skeleton;  // The ASF an AMC was read with; empty otherwise.
+  std::string skeleton;  // The ASF an AMC was read with (relative to the database folder when inside it).
   int source_frames = 0;
   double source_rate_hz = 0;
   int feature_frames = 0;
-  // The source frame of a feature frame (nearest in time, clamped).
+  // The source frame of a feature frame (FeatureToSourceFrame, similarity/relational_features.h).
   int SourceFrame(int feature_frame, double feature_rate_hz) const;
 };
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # mocap calibrate --chessboard on OpenCV's real left chessboard images (13 of 640x480, 9x6, 25 mm): a rig.json
 # that mocap info reads, a report.json with 13 views and an RMS near OpenCV's own 0.41 px; a bad board size is a
-# usage error; the figures are drawn unless --no-figures. Usage: calibrate_chessboard_test.sh MOCAP DATA_DIR SCRATCH_DIR ($MOCAP_TEST_DATA overrides
+# usage error; the figures are drawn unless --no-figures; --floor-frame sets the world from a board (and names a frame without one). Usage: calibrate_chessboard_test.sh MOCAP DATA_DIR SCRATCH_DIR ($MOCAP_TEST_DATA overrides
 # DATA_DIR). Exits 77 (skipped) when the real data is absent.
 set -u
 mocap=$1 data=${MOCAP_TEST_DATA:-$2} dir=$3
@@ -37,6 +37,21 @@ fi
 ls "$dir/targets"/*.png >/dev/null 2>&1 && { echo "FAIL: --no-figures drew figures"; status=1; }
 grep -q '"figures"' "$dir/targets/report.json" && { echo "FAIL: --no-figures lists figures"; status=1; }
 grep -q "left: 13 views, 702 points, RMS 0.4088 px" <<<"$out" || { echo "FAIL: --targets differs: $out"; status=1; }
+# --floor-frame: the board of the first image sets the world; the camera is on the board's side that is up.
+if ! out=$("$mocap" calibrate --targets "$dir/calib/observations.csv" --object "$dir/object.csv" \
+             --image-size 640x480 --fix-aspect-ratio --no-figures --floor-frame 0 --out "$dir/floor" 2>&1); then
+  echo "FAIL: calibrate --floor-frame 0: $out"; status=1
+fi
+grep -q "the target's on the floor at frame 0" "$dir/floor/report.json" ||
+  { echo "FAIL: --floor-frame 0: the report's world is not the target's"; status=1; }
+grep -q "warning" <<<"$out" && { echo "FAIL: --floor-frame 0 warns: $out"; status=1; }
+"$mocap" calibrate --targets "$dir/calib/observations.csv" --object "$dir/object.csv" --image-size 640x480 \
+  --floor-frame 99 --no-figures --out "$dir/bad" >"$dir/floor99.log" 2>&1
+[[ $? -eq 1 ]] || { echo "FAIL: --floor-frame 99 (no such view) does not exit 1"; status=1; }
+grep -q "observations.csv:frame 99" "$dir/floor99.log" || { echo "FAIL: no file and frame: $(cat "$dir/floor99.log")"; status=1; }
+"$mocap" calibrate --targets "$dir/calib/observations.csv" --object "$dir/object.csv" --image-size 640x480 \
+  --lframe "$dir" --out "$dir/bad" 2>/dev/null
+[[ $? -eq 2 ]] || { echo "FAIL: --lframe with --targets does not exit 2"; status=1; }
 { head -3 "$dir/calib/observations.csv"; echo "0,left,7,12.5"; } >"$dir/truncated.csv"
 err=$("$mocap" calibrate --targets "$dir/truncated.csv" --object "$dir/object.csv" --image-size 640x480 \
         --out "$dir/bad" 2>&1)

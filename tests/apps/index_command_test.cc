@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "similarity/retrieval_index.h"
 #include "tests/apps/run_mocap.h"
 #include "tests/testing/test_data.h"
 
@@ -42,6 +43,13 @@ TEST(IndexCommand, BuildsHdm05AndAnswersExactAndFuzzyQueries) {
   EXPECT_EQ(report["source_frames"], 44740);  // SOURCE.txt's count.
   EXPECT_TRUE(report["skipped"].empty());
   for (const char* g : {"upper", "lower", "mix", "all"}) EXPECT_GT(report["groups"][g]["segments"], 188) << g;
+  // Every clip is an AMC; its skeleton is kept relative to the database folder, as its file is.
+  const RetrievalIndex index = DecodeRetrievalIndex(ReadFile(dir / "idx/index.bin"), "index.bin");
+  ASSERT_EQ(index.clips.size(), 188u);
+  for (const IndexedClip& c : index.clips) {
+    EXPECT_EQ(fs::path(c.skeleton).parent_path(), "skeletons") << c.file << ": " << c.skeleton;
+    EXPECT_TRUE(fs::exists(fs::path(db) / c.skeleton)) << c.skeleton;
+  }
 
   const std::string clip = "squat1Reps/HDM_bd_squat1Reps_001_120.amc";
   ASSERT_EQ(RunMocap(dir,

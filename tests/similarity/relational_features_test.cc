@@ -133,42 +133,35 @@ TEST(RelationalFeatures, HandAboveNeckSwitchesAtItsThresholds) {
   }
 }
 
+// The standing pose with the limb below `joint` bent by deg degrees: the distal joint moved to `length_m`
+// from `joint`, swung from the straight line through `proximal` towards `direction`.
+Pose BentLimb(const char* proximal, const char* joint, const char* distal, double length_m,
+              const Eigen::Vector3d& direction, double deg) {
+  Pose p = StandingPose();
+  const double a = deg * std::numbers::pi / 180;
+  const Eigen::Vector3d j = p[joint], up = (p[proximal] - j).normalized();
+  p[distal] = j + length_m * (std::cos(a) * up + std::sin(a) * direction);
+  return p;
+}
+
 TEST(RelationalFeatures, ElbowAndKneeBentSwitchAtTheirAngles) {
   const std::vector<double> angles = UpAndDown(179, 89, 45);
-  const Sweep elbow = SweepFeature(7, angles, [](double deg) {
-    Pose p = StandingPose();
-    const double a = deg * std::numbers::pi / 180;  // Forearm swings forward in the sagittal plane.
-    const Eigen::Vector3d e = p["rradius"], s = p["rhumerus"];
-    const Eigen::Vector3d up = (s - e).normalized(), fwd(0, 0, 1);
-    p["rwrist"] = e + 0.25 * (std::cos(a) * up + std::sin(a) * fwd);
-    return p;
-  });
-  ExpectHysteresis(7, elbow, angles);
-  const Sweep knee = SweepFeature(21, angles, [](double deg) {
-    Pose p = StandingPose();
-    const double a = deg * std::numbers::pi / 180;  // Shank swings back.
-    const Eigen::Vector3d k = p["ltibia"], h = p["lfemur"];
-    const Eigen::Vector3d up = (h - k).normalized(), back(0, 0, -1);
-    p["lfoot"] = k + 0.42 * (std::cos(a) * up + std::sin(a) * back);
-    return p;
-  });
-  ExpectHysteresis(21, knee, angles);
-  const Sweep left_elbow = SweepFeature(8, angles, [](double deg) {
-    Pose p = StandingPose();
-    const double a = deg * std::numbers::pi / 180;
-    const Eigen::Vector3d e = p["lradius"], up = (p["lhumerus"] - e).normalized();
-    p["lwrist"] = e + 0.25 * (std::cos(a) * up + std::sin(a) * Eigen::Vector3d(0, 0, 1));
-    return p;
-  });
-  ExpectHysteresis(8, left_elbow, angles);
-  const Sweep right_knee = SweepFeature(20, angles, [](double deg) {
-    Pose p = StandingPose();
-    const double a = deg * std::numbers::pi / 180;
-    const Eigen::Vector3d k = p["rtibia"], up = (p["rfemur"] - k).normalized();
-    p["rfoot"] = k + 0.42 * (std::cos(a) * up + std::sin(a) * Eigen::Vector3d(0, 0, -1));
-    return p;
-  });
-  ExpectHysteresis(20, right_knee, angles);
+  const Eigen::Vector3d forward(0, 0, 1), back(0, 0, -1);  // Forearms swing forward, shanks back.
+  struct Limb {
+    int id;
+    const char *proximal, *joint, *distal;
+    double length_m;
+    Eigen::Vector3d direction;
+  };
+  for (const Limb& l : {Limb{7, "rhumerus", "rradius", "rwrist", 0.25, forward},
+                        Limb{8, "lhumerus", "lradius", "lwrist", 0.25, forward},
+                        Limb{20, "rfemur", "rtibia", "rfoot", 0.42, back},
+                        Limb{21, "lfemur", "ltibia", "lfoot", 0.42, back}}) {
+    const Sweep sweep = SweepFeature(l.id, angles, [&](double deg) {
+      return BentLimb(l.proximal, l.joint, l.distal, l.length_m, l.direction, deg);
+    });
+    ExpectHysteresis(l.id, sweep, angles);
+  }
 }
 
 TEST(RelationalFeatures, FootBehindTheOtherLegOnBothSides) {
