@@ -51,16 +51,19 @@ build() {
 
 # Sanitizer runs (docs/RELIABILITY.md). CI runs the subsets that fit its time: under AddressSanitizer +
 # UndefinedBehaviorSanitizer the readers' and solvers' tests (core: every reader and the geometry; similarity;
-# ik); under ThreadSanitizer the tests whose code runs more than one thread: core/parallel.h's own, the job
-# graph that runs the pipeline's stages side by side, the cost matrices and DTW, IK's chunks and the subject
-# calibration's two starts. `all` runs the whole suite under ASan+UBSan, and under TSan adds image detection
-# and a whole pipeline with its stages side by side (about four minutes under TSan).
+# ik); under ThreadSanitizer every test whose code runs more than one thread: core/parallel.h's own, the job
+# graph, the cost matrices and DTW, IK's chunks and the subject calibration's two starts, `mocap index build`
+# and `mocap templates search` (their loops over clips), then `mocap detect` on rendered images (its loop over
+# images) and a whole pipeline with its stages side by side (about four minutes under TSan). `all` runs the
+# whole suite under ASan+UBSan, and under TSan adds the reconstruction's unit tests (single-threaded, with
+# OpenCV's blob detection).
 ASAN_TARGETS=(core_tests similarity_tests ik_tests)
 ASAN_TESTS='^(core|similarity|ik)\.'
-TSAN_TARGETS=(core_tests similarity_tests ik_tests)
-TSAN_TESTS='^(core\.Parallel|core\.RunConcurrently|core\.JobGraph|similarity\.|ik\.)'
-TSAN_ALL_TARGETS=("${TSAN_TARGETS[@]}" reconstruct_tests apps_tests mocap)
-TSAN_ALL_TESTS='^(core\.Parallel|core\.RunConcurrently|core\.JobGraph|similarity\.|ik\.|reconstruct\.|cli\.PipelineRunsATiny)'
+TSAN_TARGETS=(core_tests similarity_tests ik_tests apps_tests mocap)
+TSAN_TESTS='^(core\.Parallel|core\.RunConcurrently|core\.JobGraph|similarity\.|ik\.|apps\.IndexCommand\.|apps\.TemplatesCommand\.)'
+TSAN_CLI_TESTS='^cli\.(PipelineRunsATinySessionSideBySide|DetectFindsSimulatedBlobs)$'
+TSAN_ALL_TARGETS=("${TSAN_TARGETS[@]}" reconstruct_tests)
+TSAN_ALL_TESTS='^(core\.Parallel|core\.RunConcurrently|core\.JobGraph|similarity\.|ik\.|apps\.IndexCommand\.|apps\.TemplatesCommand\.|reconstruct\.|cli\.PipelineRunsATinySessionSideBySide$|cli\.DetectFindsSimulatedBlobs$)'
 
 
 run_tests() {
@@ -89,6 +92,7 @@ case "${1:-}" in
       shift; build tsan --target "${TSAN_ALL_TARGETS[@]}"; ctest --preset tsan -j2 -R "$TSAN_ALL_TESTS" "$@"
     else
       build tsan --target "${TSAN_TARGETS[@]}"; ctest --preset tsan -j2 -LE integration -R "$TSAN_TESTS" "$@"
+      ctest --preset tsan -j2 -R "$TSAN_CLI_TESTS" "$@"
     fi ;;
   demo)
     shift; build release >/dev/null
