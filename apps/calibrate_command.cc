@@ -7,7 +7,9 @@
 // mocap calibrate --chessboard 9x6 --square 0.025 --images 'cam1/*.png' ['cam2/*.png' ...] --out DIR: the
 //                 same from chessboard images, one glob per camera, images of one index simultaneous
 //                 (calib/chessboard_detection.h); the detected corners go to DIR/observations.csv.
-// Targets and chessboards calibrate in the first camera's frame, or with --floor-frame F in the world of the
+// mocap calibrate --charuco 5x7 --square 0.04 --marker 0.03 [--dictionary DICT_4X4_50] --images ... --out DIR:
+//                 the same from ChArUco board images (calib/charuco_detection.h).
+// Targets and boards calibrate in the first camera's frame, or with --floor-frame F in the world of the
 // target lying flat on the floor in frame F (calib/target_world_frame.h).
 // Each writes DIR/report.json, and DIR/rig.json and the figures of apps/calibration_figures.h (unless
 // --no-figures) when usable; exit 1 without rig.json when the calibration is not usable (for a wand, also when
@@ -22,6 +24,7 @@
 
 #include "apps/calibration_figures.h"
 #include "apps/command.h"
+#include "calib/charuco_detection.h"
 #include "calib/chessboard_detection.h"
 #include "calib/target_calibration.h"
 #include "calib/target_world_frame.h"
@@ -42,9 +45,9 @@ using nlohmann::json;
 
 struct CalibrateArgs {
   std::string wand, lframe, intrinsics, image_size, wand_geometry = "0,0.2,0.5", out;
-  std::string targets, object, chessboard, camera_names;
+  std::string targets, object, chessboard, charuco, dictionary = CharucoPattern{}.dictionary, camera_names;
   std::vector<std::string> images;
-  double square_m = 0;
+  double square_m = 0, marker_m = 0;
   double fov_deg = 60;
   bool refine_k3 = false, fix_aspect_ratio = false, fix_k3 = false, no_figures = false;
   std::vector<std::string> fix, share;  // Wand: intrinsics groups.
@@ -71,7 +74,7 @@ std::vector<double> ParseNumbers(const std::string& option, const std::string& t
 
 // The cameras to calibrate: their names from the take, sizes and initial intrinsics from --intrinsics, or
 // nominal from --image-size.
-// "WxH" (--image-size, --chessboard): two integers of at least `min`.
+// "WxH" (--image-size, --chessboard, --charuco): two integers of at least `min`.
 std::pair<int, int> ParseSize(const std::string& option, const std::string& text, int min,
                               const std::string& example) {
   int width = 0, height = 0;
@@ -195,7 +198,9 @@ std::vector<std::string> Glob(const std::string& pattern) {
 }
 
 int RunTargetCalibration(const CalibrateArgs& args) {
-  const bool chessboard = !args.chessboard.empty();
+  const bool chessboard = !args.chessboard.empty(), charuco = !args.charuco.empty();
+  const bool from_images = chessboard || charuco;
+  const std::string board_option = chessboard ? "--chessboard" : "--charuco";
   TargetCalibrationOptions options;
   options.intrinsics_given = !args.intrinsics.empty();
   options.fix_aspect_ratio = args.fix_aspect_ratio;
@@ -207,14 +212,13 @@ int RunTargetCalibration(const CalibrateArgs& args) {
   CameraRig initial;
   json detection;
   std::string source;
-  if (chessboard) {
-    const auto [columns, rows] = ParseSize("--chessboard", args.chessboard, 2, "9x6 (inner corners)");
+  if (from_images) {
     if (!(args.square_m > 0))
       throw std::invalid_argument("--square: give the square size in metres, e.g. 0.025");
     if (args.images.empty()) throw std::invalid_argument("--images: give one glob per camera");
     if (!args.image_size.empty())
-      throw std::invalid_argument("--image-size: not used with --chessboard (the images give the size)");
-    const ChessboardPattern pattern{columns, rows, args.square_m};
+      throw std::invalid_argument("--image-size: not used with " + board_option +
+                                  " (the images give the size)");
     std::vector<std::string> names;
     if (!args.camera_names.empty()) {
       std::stringstream list(args.camera_names);
@@ -225,14 +229,25 @@ int RunTargetCalibration(const CalibrateArgs& args) {
     } else {
       for (std::size_t k = 0; k < args.images.size(); ++k) names.push_back("cam" + std::to_string(k + 1));
     }
-    std::vector<ChessboardCameraImages> cameras;
+    std::vector<CameraImages> cameras;
     for (std::size_t k = 0; k < args.images.size(); ++k) cameras.push_back({names[k], Glob(args.images[k])});
     const auto detection_start = std::chrono::steady_clock::now();
-    const ChessboardDetections d = DetectChessboards(cameras, pattern, ChessboardDetectionOptions{});
+    TargetImageDetections d;
+    if (chessboard) {
+      const auto [columns, rows] = ParseSize("--chessboard", args.chessboard, 2, "9x6 (inner corners)");
+      const ChessboardPattern pattern{columns, rows, args.square_m};
+      d = DetectChessboards(cameras, pattern, ChessboardDetectionOptions{});
+      target = pattern.Target();
+    } else {
+      const auto [squares_x, squares_y] = ParseSize("--charuco", args.charuco, 2, "5x7 (squares)");
+      const CharucoPattern pattern{squares_x, squares_y, args.square_m, args.marker_m, args.dictionary};
+      pattern.Check();
+      d = DetectCharucoBoards(cameras, pattern, CharucoDetectionOptions{});
+      target = pattern.Target();
+    }
     const double detection_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - detection_start).count();
     observations = d.observations;
-    target = pattern.Target();
     if (!args.intrinsics.empty()) {
       initial = InitialRig(args, names, "--cameras");
     } else {
@@ -256,7 +271,7 @@ int RunTargetCalibration(const CalibrateArgs& args) {
   }
   const TargetCalibration calibration = CalibrateWithTarget(observations, target, initial, options);
   json report = TargetCalibrationReport(calibration.summary);
-  if (chessboard) report["detection"] = detection;
+  if (from_images) report["detection"] = detection;
   report["world"] = "the first camera's frame (no --floor-frame)";
   CameraRig rig = calibration.rig;
   Rigid3d world_from_rig;
@@ -273,7 +288,7 @@ int RunTargetCalibration(const CalibrateArgs& args) {
     for (const std::string& w : frame.warnings) std::cerr << "mocap calibrate: warning: " << w << "\n";
   }
   fs::create_directories(args.out);
-  if (chessboard)
+  if (from_images)
     WriteTargetObservationsCsv((fs::path(args.out) / "observations.csv").string(), observations);
   if (calibration.summary.IsUsable()) {
     WriteRigJson((fs::path(args.out) / "rig.json").string(), rig);
@@ -298,8 +313,10 @@ int RunTargetCalibration(const CalibrateArgs& args) {
 }
 
 int RunCalibrate(const CalibrateArgs& args) {
-  const int modes = !args.wand.empty() + !args.targets.empty() + !args.chessboard.empty();
-  if (modes != 1) throw std::invalid_argument("give exactly one of --wand, --targets and --chessboard");
+  const int modes =
+      !args.wand.empty() + !args.targets.empty() + !args.chessboard.empty() + !args.charuco.empty();
+  if (modes != 1)
+    throw std::invalid_argument("give exactly one of --wand, --targets, --chessboard and --charuco");
   if (args.wand.empty()) {
     if (!args.lframe.empty())
       throw std::invalid_argument("--lframe: only with --wand (a target sets the world with --floor-frame)");
@@ -307,7 +324,7 @@ int RunCalibrate(const CalibrateArgs& args) {
   }
   if (args.floor_frame >= 0)
     throw std::invalid_argument(
-        "--floor-frame: only with --targets or --chessboard (a wand's world: --lframe)");
+        "--floor-frame: only with --targets, --chessboard or --charuco (a wand's world: --lframe)");
   if (!args.intrinsics.empty() && !args.image_size.empty())
     throw std::invalid_argument("give at most one of --intrinsics rig.json and --image-size WxH");
   WandCalibrationOptions options;
@@ -383,8 +400,7 @@ Command CalibrateCommand() {
   return {
       "calibrate",
       "Calibrate a rig from a wand wave (and an L-frame for the world frame), from target observations or "
-      "from "
-      "chessboard images: rig.json, report.json",
+      "from chessboard or ChArUco images: rig.json, report.json",
       [](CLI::App& app) {
         auto args = std::make_shared<CalibrateArgs>();
         app.add_option("--wand", args->wand, "Take folder of the wand wave (obs.csv + take.json)");
@@ -393,19 +409,25 @@ Command CalibrateCommand() {
         app.add_option("--object", args->object, "The target's points CSV: point_id,x_m,y_m,z_m");
         app.add_option("--chessboard", args->chessboard,
                        "Chessboard inner corners, COLUMNSxROWS such as 9x6");
-        app.add_option("--square", args->square_m, "Chessboard square size, metres");
+        app.add_option("--charuco", args->charuco,
+                       "ChArUco board squares, COLUMNSxROWS such as 5x7 (with --square, --marker, --images)");
+        app.add_option("--marker", args->marker_m, "ChArUco marker size, metres");
+        app.add_option("--dictionary", args->dictionary, "ChArUco markers' ArUco dictionary (OpenCV's name)")
+            ->capture_default_str();
+        app.add_option("--square", args->square_m, "Chessboard or ChArUco square size, metres");
         app.add_option("--images", args->images,
-                       "With --chessboard: one quoted glob per camera ('cam1/*.png'); sorted, the same index "
+                       "With --chessboard or --charuco: one quoted glob per camera ('cam1/*.png'); sorted, "
+                       "the same index "
                        "is the same instant");
         app.add_option("--cameras", args->camera_names,
-                       "With --chessboard: camera names, comma-separated "
+                       "With --chessboard or --charuco: camera names, comma-separated "
                        "(default cam1, cam2, ...)");
         app.add_flag("--fix-aspect-ratio", args->fix_aspect_ratio,
-                     "Targets and chessboards: hold fy / fx at its initial value (1 when nominal)");
-        app.add_flag("--fix-k3", args->fix_k3, "Targets and chessboards: hold k3 at its initial value");
+                     "Targets and boards: hold fy / fx at its initial value (1 when nominal)");
+        app.add_flag("--fix-k3", args->fix_k3, "Targets and boards: hold k3 at its initial value");
         app.add_option("--lframe", args->lframe, "Take folder of the L-frame on the floor (sets the world)");
         app.add_option("--floor-frame", args->floor_frame,
-                       "Targets and chessboards: the frame (image index) in which the target lies flat on "
+                       "Targets and boards: the frame (image index) in which the target lies flat on "
                        "the floor sets the world: origin at its first point, x along its x axis, y up")
             ->check(CLI::NonNegativeNumber);
         app.add_option("--wand-geometry", args->wand_geometry,

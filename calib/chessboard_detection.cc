@@ -52,39 +52,17 @@ std::optional<std::vector<Eigen::Vector2d>> DetectChessboardCorners(const std::s
   return result;
 }
 
-ChessboardDetections DetectChessboards(const std::vector<ChessboardCameraImages>& cameras,
-                                       const ChessboardPattern& pattern,
-                                       const ChessboardDetectionOptions& options) {
-  ChessboardDetections d;
-  for (std::size_t k = 0; k < cameras.size(); ++k) {
-    d.observations.cameras.push_back(cameras[k].camera);
-    d.image_size_px.emplace_back(0, 0);
-    d.found.push_back(0);
-    d.not_found.push_back(0);
-    for (std::size_t i = 0; i < cameras[k].images.size(); ++i) {
-      const std::string& path = cameras[k].images[i];
-      Eigen::Vector2i size;
-      const auto corners = DetectChessboardCorners(path, pattern, options, &size);
-      if (i == 0) {
-        d.image_size_px[k] = size;
-      } else if (size != d.image_size_px[k]) {
-        throw Error(path, "",
-                    "image size " + std::to_string(size.x()) + "x" + std::to_string(size.y()) +
-                        " differs from the camera's first image (" + std::to_string(d.image_size_px[k].x()) +
-                        "x" + std::to_string(d.image_size_px[k].y()) + ")");
-      }
-      if (!corners) {
-        ++d.not_found[k];
-        d.images_not_found.push_back(path);
-        continue;
-      }
-      ++d.found[k];
+TargetImageDetections DetectChessboards(const std::vector<CameraImages>& cameras,
+                                        const ChessboardPattern& pattern,
+                                        const ChessboardDetectionOptions& options) {
+  return DetectTargetInImages(cameras, [&](const std::string& path, Eigen::Vector2i* size_px) {
+    std::vector<std::pair<int, Eigen::Vector2d>> points;
+    const auto corners = DetectChessboardCorners(path, pattern, options, size_px);
+    if (corners)
       for (std::size_t c = 0; c < corners->size(); ++c)
-        d.observations.observations.push_back(
-            {static_cast<int>(i), static_cast<int>(k), static_cast<int>(c), (*corners)[c]});
-    }
-  }
-  return d;
+        points.emplace_back(static_cast<int>(c), (*corners)[c]);
+    return points;
+  });
 }
 
 }  // namespace mocap

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "calib/target_image_detection.h"
 #include "calib/target_observations.h"
 
 namespace mocap {
@@ -43,22 +44,9 @@ std::optional<std::vector<Eigen::Vector2d>> DetectChessboardCorners(const std::s
                                                                     const ChessboardDetectionOptions& options,
                                                                     Eigen::Vector2i* image_size_px = nullptr);
 
-struct ChessboardCameraImages {
-  std::string camera;  // Name.
-  std::vector<std::string>
-      images;  // The frame of an image is its index: images of one index are simultaneous.
-};
-
-struct ChessboardDetections {
-  TargetObservations observations;             // Frame = image index; cameras in the order given.
-  std::vector<Eigen::Vector2i> image_size_px;  // Per camera.
-  std::vector<int> found, not_found;           // Images per camera.
-  std::vector<std::string> images_not_found;   // Paths of images without the board.
-};
-
-// Throws mocap::Error when an image cannot be read or a camera's images differ in size.
-ChessboardDetections DetectChessboards(const std::vector<ChessboardCameraImages>& cameras,
-                                       const ChessboardPattern& pattern,
-                                       const ChessboardDetectionOptions& options);
+// Every camera's images (calib/target_image_detection.h); point ids as above.
+TargetImageDetections DetectChessboards(const std::vector<CameraImages>& cameras,
+                                        const ChessboardPattern& pattern,
+                                        const ChessboardDetectionOptions& options);
 
 }  // namespace mocap

@@ -5,6 +5,7 @@
 #include <optional>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
 #include <ceres/ceres.h>
 #include <ceres/product_manifold.h>
 #include <opencv2/calib3d.hpp>
@@ -32,6 +33,19 @@ struct View {
   std::vector<PointObservation> points;
   Rigid3d cam_from_target;
 };
+
+// How far a view's target points spread off the line that best fits them: the second principal standard
+// deviation of their positions over the first (0 for points on one line).
+double SpreadOffTheirLine(const std::vector<PointObservation>& points) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const PointObservation& p : points) mean += p.point_in_target;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const PointObservation& p : points)
+    scatter += (p.point_in_target - mean) * (p.point_in_target - mean).transpose();
+  const Eigen::Vector3d variances = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvalues();
+  return variances(2) > 0 ? std::sqrt(std::max(0.0, variances(1)) / variances(2)) : 0;
+}
 
 // world_from_target as one Ceres block, so that a frame's pose is one independent set for Schur elimination:
 // the rotation (x, y, z, w, Eigen's order), then the translation.
@@ -110,6 +124,7 @@ double MedianPredictionErrorPx(const Rigid3d& b_from_a, const Camera& b,
 
 void TargetCalibrationOptions::Check() const {
   MOCAP_CHECK(min_points_per_view >= 4, "min_points_per_view must be >= 4");
+  MOCAP_CHECK(min_view_spread >= 0 && min_view_spread <= 1, "min_view_spread must be in [0, 1]");
   MOCAP_CHECK(min_views_for_intrinsics >= 1, "min_views_for_intrinsics must be >= 1");
   MOCAP_CHECK(huber_px >= 0, "huber_px must be >= 0");
   MOCAP_CHECK(outlier_threshold_sigmas == 0 || outlier_threshold_sigmas >= 2,
@@ -184,7 +199,8 @@ TargetCalibration CalibrateWithTarget(const TargetObservations& observations, co
   }
   std::vector<View> views;
   for (auto& [key, v] : by_camera_frame) {
-    if (static_cast<int>(v.points.size()) >= options.min_points_per_view) {
+    if (static_cast<int>(v.points.size()) >= options.min_points_per_view &&
+        SpreadOffTheirLine(v.points) >= options.min_view_spread) {
       views.push_back(std::move(v));
     } else {
       summary.cameras[v.camera].num_outliers += static_cast<int>(v.points.size());

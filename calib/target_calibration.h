@@ -4,7 +4,7 @@
 //
 // Method:
 //  1. Views: a camera's observations of one frame, used when they hold at least min_points_per_view points
-//     of the target.
+//     of the target, not all near one line.
 //  2. Intrinsics per camera: OpenCV calibrateCamera (Zhang's method, then its Levenberg-Marquardt) over the
 //     camera's views when it has min_views_for_intrinsics or more and the intrinsics are not given; else the
 //     initial rig's intrinsics (nominal or measured) are the start. A non-planar target needs the initial
@@ -39,7 +39,11 @@
 namespace mocap {
 
 struct TargetCalibrationOptions {
-  int min_points_per_view = 6;       // A view with fewer target points is not used.
+  int min_points_per_view = 6;  // A view with fewer target points is not used.
+  // Nor is one whose points lie near one line (a row of a board cut by the image border): the second
+  // principal standard deviation of their spread under this share of the first. Such a view fixes no pose,
+  // and calibrateCamera's homographies fail on it.
+  double min_view_spread = 0.1;
   int min_views_for_intrinsics = 3;  // Fewer views: calibrateCamera does not run for that camera.
   bool intrinsics_given = false;     // The initial rig's intrinsics are measured: start from them.
   bool fix_intrinsics = false;       // Hold every camera's intrinsics at their initial values.

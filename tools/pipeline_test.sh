@@ -5,7 +5,8 @@
 # (as a real session): exit 0, the outputs, no validation.json. Then with extra takes that cannot be processed
 # (one with no blobs, one at another frame rate than the static, one with far fewer markers than the model):
 # each is named with its stage on stderr and in report.json, the other takes complete, exit 1. Then without
-# its calibration captures: the calibration is named and exit 1.
+# its calibration captures: the calibration is named and exit 1. The output is also indexed as a motion
+# database (mocap index), in which a walk finds itself.
 set -u
 mocap=$1 dir=$2
 rm -rf "$dir"
@@ -25,6 +26,17 @@ grep -q '"num_failures": 0' "$dir/out/report.json" || { echo "FAIL: failures rep
 [[ -s $dir/out/validation.json ]] || { echo "FAIL: no validation.json with truth"; status=1; }
 grep -q '"walk_a__walk_b"' "$dir/out/validation.json" || { echo "FAIL: the comparison is not validated"; status=1; }
 grep -q '"wall_seconds"' "$dir/out/report.json" || { echo "FAIL: no wall time in report.json"; status=1; }
+# The pipeline's output as a motion database: every take's IK output (angles.csv with root.csv) and BVH are
+# indexed, and walk_a's IK output as the example finds both of walk_a's files first, from their first frame
+# at cost 0.
+clips=$(($(find "$dir/out/takes" -name angles.csv | wc -l) + $(find "$dir/out/takes" -name '*.bvh' | wc -l)))
+"$mocap" index build "$dir/out/takes" --out "$dir/index" >"$dir/index.log" 2>&1 ||
+  { echo "FAIL: index build of the output: $(cat "$dir/index.log")"; status=1; }
+grep -q "indexed $clips clips" "$dir/index.log" || { echo "FAIL: not $clips clips: $(cat "$dir/index.log")"; status=1; }
+"$mocap" index query "$dir/index" --example "$dir/out/takes/walk_a/ik/angles.csv" --out "$dir/query" >/dev/null 2>&1 ||
+  { echo "FAIL: index query with walk_a"; status=1; }
+[[ $(sed -n '2,3p' "$dir/query/hits.csv" | cut -d, -f1,2,4 | sort | tr '\n' ' ') == "walk_a/ik/angles.csv,0,0 walk_a/ik/motion.bvh,0,0 " ]] ||
+  { echo "FAIL: walk_a does not find itself first: $(head -4 "$dir/query/hits.csv")"; status=1; }
 # Without truth.
 cp -r "$dir/session" "$dir/notruth"
 find "$dir/notruth" -name truth -type d -prune -exec rm -rf {} + && rm -rf "$dir/notruth/pairs"

@@ -51,6 +51,17 @@ inline CameraRig NominalRig(const CameraRig& truth) {
   return rig;
 }
 
+// cam_from_world of a camera at `centre` looking at `aim`, image x level and y towards the floor (world -Y).
+inline Rigid3d CamFromWorldLookingAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& aim) {
+  const Eigen::Vector3d z = (aim - centre).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d(0, 1, 0)).normalized();
+  Eigen::Matrix3d r;
+  r.row(0) = x;
+  r.row(1) = z.cross(x);
+  r.row(2) = z;
+  return Rigid3d::FromMatrix(r, -r * centre);
+}
+
 inline double AngleDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return Eigen::AngleAxisd(a.conjugate() * b).angle() * 180 / M_PI;
 }

@@ -25,14 +25,7 @@ Camera LookingAtOrigin(const std::string& name, const Eigen::Vector3d& centre) {
   c.cx_px() = 322;
   c.cy_px() = 236;
   c.SetDistortion({-0.2, 0.08, 0.001, -0.0005, 0});
-  const Eigen::Vector3d z = -centre.normalized();
-  const Eigen::Vector3d y = (Eigen::Vector3d(0, -1, 0) + z * z.y()).normalized();
-  const Eigen::Vector3d x = y.cross(z);
-  Eigen::Matrix3d r;
-  r.row(0) = x;
-  r.row(1) = y;
-  r.row(2) = z;
-  c.cam_from_world = Rigid3d::FromMatrix(r, -r * centre);
+  c.cam_from_world = testing::CamFromWorldLookingAt(centre, Eigen::Vector3d::Zero());
   return c;
 }
 

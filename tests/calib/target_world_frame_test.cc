@@ -26,14 +26,7 @@ Camera LookingAt(const std::string& name, const Eigen::Vector3d& centre, const E
   c.cx_px() = 645;
   c.cy_px() = 396;
   c.SetDistortion({-0.1, 0.02, 0.0005, -0.0003, 0});
-  const Eigen::Vector3d z = (aim - centre).normalized();
-  const Eigen::Vector3d x = z.cross(Eigen::Vector3d(0, 1, 0)).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Matrix3d r;
-  r.row(0) = x;
-  r.row(1) = y;
-  r.row(2) = z;
-  c.cam_from_world = Rigid3d::FromMatrix(r, -r * centre);
+  c.cam_from_world = testing::CamFromWorldLookingAt(centre, aim);
   return c;
 }
 

@@ -27,7 +27,7 @@ std::vector<std::string> Images(const std::string& folder, const std::string& si
   return paths;
 }
 
-CameraRig NominalRig(const ChessboardDetections& d) {
+CameraRig NominalRig(const TargetImageDetections& d) {
   CameraRig rig;
   for (std::size_t k = 0; k < d.observations.cameras.size(); ++k) {
     Camera c;
@@ -45,7 +45,7 @@ CameraRig NominalRig(const ChessboardDetections& d) {
 TEST(TargetCalibrationReal, LeftCameraMatchesOpenCvsCalibration) {
   MOCAP_TEST_DATA_PATH(folder, "calib/opencv-stereo-chessboard");
   const ChessboardPattern pattern{9, 6, 0.025};
-  const ChessboardDetections d = DetectChessboards({{"left", Images(folder, "left")}}, pattern, {});
+  const TargetImageDetections d = DetectChessboards({{"left", Images(folder, "left")}}, pattern, {});
   ASSERT_EQ(d.found[0], kNumPairs);
   TargetCalibrationOptions options;
   options.fix_aspect_ratio = true;
@@ -72,7 +72,7 @@ TEST(TargetCalibrationReal, LeftCameraMatchesOpenCvsCalibration) {
 TEST(TargetCalibrationReal, StereoPairGivesTheBaselineAndTheSquareSize) {
   MOCAP_TEST_DATA_PATH(folder, "calib/opencv-stereo-chessboard");
   const ChessboardPattern pattern{9, 6, 0.025};
-  const ChessboardDetections d =
+  const TargetImageDetections d =
       DetectChessboards({{"left", Images(folder, "left")}, {"right", Images(folder, "right")}}, pattern, {});
   ASSERT_EQ(d.found[0], kNumPairs);
   ASSERT_EQ(d.found[1], kNumPairs);
