@@ -14,6 +14,7 @@
 // Each writes DIR/report.json, and DIR/rig.json and the figures of apps/calibration_figures.h (unless
 // --no-figures) when usable; exit 1 without rig.json when the calibration is not usable (for a wand, also when
 // its last adjustment round stopped on --max-iterations).
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -240,6 +241,9 @@ int RunTargetCalibration(const CalibrateArgs& args) {
       target = pattern.Target();
     } else {
       const auto [squares_x, squares_y] = ParseSize("--charuco", args.charuco, 2, "5x7 (squares)");
+      if (!(args.marker_m > 0 && args.marker_m < args.square_m))
+        throw std::invalid_argument(
+            "--marker: give the marker size in metres, under the square's (--square)");
       const CharucoPattern pattern{squares_x, squares_y, args.square_m, args.marker_m, args.dictionary};
       pattern.Check();
       d = DetectCharucoBoards(cameras, pattern, CharucoDetectionOptions{});
@@ -269,28 +273,41 @@ int RunTargetCalibration(const CalibrateArgs& args) {
     initial = InitialRig(args, observations.cameras, args.targets);
     source = args.targets;
   }
+  if (args.floor_frame >= 0 &&
+      std::none_of(observations.observations.begin(), observations.observations.end(),
+                   [&](const TargetObservation& o) { return o.frame == args.floor_frame; }))
+    throw std::invalid_argument("--floor-frame " + std::to_string(args.floor_frame) + ": no observation of " +
+                                source + " is of this frame");
   const TargetCalibration calibration = CalibrateWithTarget(observations, target, initial, options);
   json report = TargetCalibrationReport(calibration.summary);
   if (from_images) report["detection"] = detection;
   report["world"] = "the first camera's frame (no --floor-frame)";
   CameraRig rig = calibration.rig;
   Rigid3d world_from_rig;
-  if (calibration.summary.IsUsable() && args.floor_frame >= 0) {
+  bool usable = calibration.summary.IsUsable();
+  std::string failure = calibration.summary.message;
+  if (usable && args.floor_frame >= 0) {
     const auto pose = calibration.world_from_target.find(args.floor_frame);
-    if (pose == calibration.world_from_target.end())
-      throw Error(source, "frame " + std::to_string(args.floor_frame),
-                  "--floor-frame: no camera has a usable view of the target in this frame");
-    const TargetWorldFrame frame = WorldFrameFromTargetOnFloor(rig, pose->second);
-    world_from_rig = frame.world_from_rig;
-    rig = TransformRig(rig, world_from_rig);
-    report["world"] = "the target's on the floor at frame " + std::to_string(args.floor_frame);
-    report["world_frame"] = {{"floor_frame", args.floor_frame}, {"warnings", frame.warnings}};
-    for (const std::string& w : frame.warnings) std::cerr << "mocap calibrate: warning: " << w << "\n";
+    if (pose == calibration.world_from_target.end()) {
+      usable = false;
+      failure = "--floor-frame " + std::to_string(args.floor_frame) +
+                ": no camera has a usable view of the target in this frame";
+      report["world"] = "none: " + failure;
+    } else {
+      const TargetWorldFrame frame = WorldFrameFromTargetOnFloor(rig, pose->second);
+      world_from_rig = frame.world_from_rig;
+      rig = TransformRig(rig, world_from_rig);
+      report["world"] = "the target's on the floor at frame " + std::to_string(args.floor_frame);
+      report["world_frame"] = {{"floor_frame", args.floor_frame}, {"warnings", frame.warnings}};
+      for (const std::string& w : frame.warnings) std::cerr << "mocap calibrate: warning: " << w << "\n";
+    }
+  } else if (args.floor_frame >= 0) {
+    report["world"] = "none: no usable calibration";
   }
   fs::create_directories(args.out);
   if (from_images)
     WriteTargetObservationsCsv((fs::path(args.out) / "observations.csv").string(), observations);
-  if (calibration.summary.IsUsable()) {
+  if (usable) {
     WriteRigJson((fs::path(args.out) / "rig.json").string(), rig);
     if (!args.no_figures) {
       std::vector<Eigen::Vector3d> points;
@@ -304,9 +321,8 @@ int RunTargetCalibration(const CalibrateArgs& args) {
   }
   WriteJsonFile((fs::path(args.out) / "report.json").string(), report);
   std::cout << calibration.summary.BriefReport();
-  if (!calibration.summary.IsUsable()) {
-    std::cerr << "mocap calibrate: no usable calibration (" << source << "): " << calibration.summary.message
-              << "\n";
+  if (!usable) {
+    std::cerr << "mocap calibrate: no usable calibration (" << source << "): " << failure << "\n";
     return kExitFailure;
   }
   return kExitSuccess;
@@ -317,6 +333,8 @@ int RunCalibrate(const CalibrateArgs& args) {
       !args.wand.empty() + !args.targets.empty() + !args.chessboard.empty() + !args.charuco.empty();
   if (modes != 1)
     throw std::invalid_argument("give exactly one of --wand, --targets, --chessboard and --charuco");
+  if (args.charuco.empty() && (args.marker_m != 0 || args.dictionary != CharucoPattern{}.dictionary))
+    throw std::invalid_argument("--marker and --dictionary: only with --charuco");
   if (args.wand.empty()) {
     if (!args.lframe.empty())
       throw std::invalid_argument("--lframe: only with --wand (a target sets the world with --floor-frame)");
@@ -427,8 +445,10 @@ Command CalibrateCommand() {
         app.add_flag("--fix-k3", args->fix_k3, "Targets and boards: hold k3 at its initial value");
         app.add_option("--lframe", args->lframe, "Take folder of the L-frame on the floor (sets the world)");
         app.add_option("--floor-frame", args->floor_frame,
-                       "Targets and boards: the frame (image index) in which the target lies flat on "
-                       "the floor sets the world: origin at its first point, x along its x axis, y up")
+                       "Targets and boards: the frame (an image's index; --targets: the CSV's frame) in "
+                       "which the target lies flat on the floor sets the world: origin at the target's "
+                       "(0, 0, 0) (a chessboard's first inner corner, a ChArUco board's outer corner), x "
+                       "along its x axis, y up")
             ->check(CLI::NonNegativeNumber);
         app.add_option("--wand-geometry", args->wand_geometry,
                        "Marker positions along the wand, metres, from its first marker")

@@ -61,7 +61,8 @@ cv::Ptr<cv::aruco::CharucoBoard> Board(const CharucoPattern& pattern) {
 }  // namespace
 
 void CharucoPattern::Check() const {
-  MOCAP_CHECK(squares_x >= 2 && squares_y >= 2, "a ChArUco board needs at least 2x2 squares");
+  MOCAP_CHECK(squares_x >= 2 && squares_y >= 2 && (squares_x - 1) * (squares_y - 1) >= 4,
+              "a ChArUco board needs at least 4 inner corners (3x3 squares)");
   MOCAP_CHECK(square_m > 0 && std::isfinite(square_m), "the square size must be positive");
   MOCAP_CHECK(marker_m > 0 && marker_m < square_m, "the marker size must be positive and under the square's");
   const auto d = Dictionaries().find(DictionaryKey(dictionary));
@@ -111,7 +112,8 @@ std::vector<std::pair<int, Eigen::Vector2d>> DetectCharucoCorners(const std::str
   if (static_cast<int>(ids.size()) < options.min_corners) return found;
   // interpolateCornersCharuco's own refinement (OpenCV 4.6) lands half a pixel off on both axes (measured on
   // rendered boards: +0.495 px where cornerSubPix alone finds the saddle), so each corner is refined again
-  // from there with a window of a quarter of the distance to its nearest neighbour (inside its own squares).
+  // from there with a half-window of a tenth of the distance to its nearest neighbour, which keeps the window
+  // inside the corner's own four squares (a marker's border starts an eighth of a square from the corner).
   for (std::size_t i = 0; i < ids.size(); ++i) {
     double nearest_px = 1e9;
     for (std::size_t j = 0; j < ids.size(); ++j)

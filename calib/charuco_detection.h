@@ -39,7 +39,7 @@ struct CharucoPattern {
 
 struct CharucoDetectionOptions {
   int min_corners = 4;          // An image with fewer corners gives none (four off one line fix a view).
-  int max_half_window_px = 10;  // Of the final cornerSubPix (a quarter of the corner spacing, at most this).
+  int max_half_window_px = 10;  // Of the final cornerSubPix (a tenth of the corner spacing, at most this).
   void Check() const;           // Throws std::invalid_argument naming the bad field.
 };
 

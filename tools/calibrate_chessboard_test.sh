@@ -44,14 +44,26 @@ if ! out=$("$mocap" calibrate --targets "$dir/calib/observations.csv" --object "
 fi
 grep -q "the target's on the floor at frame 0" "$dir/floor/report.json" ||
   { echo "FAIL: --floor-frame 0: the report's world is not the target's"; status=1; }
-grep -q "warning" <<<"$out" && { echo "FAIL: --floor-frame 0 warns: $out"; status=1; }
+# The rig is in that world: the camera, in the first camera's frame at the origin, is now above the floor
+# (the board was held 0.3-0.5 m from it).
+height=$("$mocap" info "$dir/floor/rig.json" | grep -o '"centre_in_world_m":\[[^]]*' | cut -d, -f2)
+awk -v y="$height" 'BEGIN { exit !(y > 0.1) }' || { echo "FAIL: --floor-frame 0: the camera is at y = $height m"; status=1; }
 "$mocap" calibrate --targets "$dir/calib/observations.csv" --object "$dir/object.csv" --image-size 640x480 \
   --floor-frame 99 --no-figures --out "$dir/bad" >"$dir/floor99.log" 2>&1
-[[ $? -eq 1 ]] || { echo "FAIL: --floor-frame 99 (no such view) does not exit 1"; status=1; }
-grep -q "observations.csv:frame 99" "$dir/floor99.log" || { echo "FAIL: no file and frame: $(cat "$dir/floor99.log")"; status=1; }
-"$mocap" calibrate --targets "$dir/calib/observations.csv" --object "$dir/object.csv" --image-size 640x480 \
-  --lframe "$dir" --out "$dir/bad" 2>/dev/null
+[[ $? -eq 2 ]] || { echo "FAIL: --floor-frame 99 (no such frame) does not exit 2"; status=1; }
+grep -q "floor-frame 99: no observation" "$dir/floor99.log" || { echo "FAIL: frame not named: $(cat "$dir/floor99.log")"; status=1; }
+# A frame seen, but by no usable view (3 corners): exit 1, report.json saying so, no rig.json.
+{ cat "$dir/calib/observations.csv"; sed -n '2,4p' "$dir/calib/observations.csv" | sed 's/^[0-9]*,/50,/'; } >"$dir/obs50.csv"
+"$mocap" calibrate --targets "$dir/obs50.csv" --object "$dir/object.csv" --image-size 640x480 \
+  --floor-frame 50 --no-figures --out "$dir/floor50" >"$dir/floor50.log" 2>&1
+[[ $? -eq 1 ]] || { echo "FAIL: --floor-frame 50 (no usable view) does not exit 1"; status=1; }
+grep -q "floor-frame 50: no camera has a usable view" "$dir/floor50/report.json" ||
+  { echo "FAIL: report.json does not say why: $(cat "$dir/floor50.log")"; status=1; }
+[[ -e $dir/floor50/rig.json ]] && { echo "FAIL: a rig.json without its world"; status=1; }
+err=$("$mocap" calibrate --targets "$dir/calib/observations.csv" --object "$dir/object.csv" --image-size 640x480 \
+        --lframe "$dir" --out "$dir/bad" 2>&1)
 [[ $? -eq 2 ]] || { echo "FAIL: --lframe with --targets does not exit 2"; status=1; }
+grep -q -- "--lframe: only with --wand" <<<"$err" || { echo "FAIL: --lframe not named: $err"; status=1; }
 { head -3 "$dir/calib/observations.csv"; echo "0,left,7,12.5"; } >"$dir/truncated.csv"
 err=$("$mocap" calibrate --targets "$dir/truncated.csv" --object "$dir/object.csv" --image-size 640x480 \
         --out "$dir/bad" 2>&1)

@@ -69,7 +69,8 @@ while ((partial_runs < 50 && runs < 150)); do
   sleep "$(random_delay "$writing_ms")"
   kill -KILL "$pid" 2>/dev/null && kills=$((kills + 1))
   wait "$pid" 2>/dev/null
-  [[ -d kill ]] && [[ $(find kill -type f | wc -l) -lt $(find ref -type f | wc -l) ]] && partial_runs=$((partial_runs + 1))
+  [[ -d kill ]] && [[ $(find kill -type f ! -name '*.tmp-*' | wc -l) -lt $(find ref -type f | wc -l) ]] &&
+    partial_runs=$((partial_runs + 1))
   bad=$(check_complete kill) || fail "SIGKILL run $runs: $bad is not complete"
   leftovers=$(find kill -name '*.tmp-*' 2>/dev/null | wc -l)
   ((leftovers <= 1)) || fail "SIGKILL run $runs: $leftovers temporary files (at most the one being written)"

@@ -48,13 +48,19 @@ TEST(CalibrateCharucoCommand, CalibratesACameraFromBoardImages) {
       RunMocap(dir, "calibrate --charuco 5x7 --square 0.04 --marker 0.05 --images 'cam1/view*.png' --out bad",
                &out),
       2);
-  EXPECT_THAT(out, HasSubstr("the marker size must be positive and under the square's"));
+  EXPECT_THAT(out, HasSubstr("--marker: give the marker size in metres, under the square's"));
   EXPECT_EQ(RunMocap(dir,
                      "calibrate --charuco 5x7 --chessboard 9x6 --square 0.04 --marker 0.03 --images "
                      "'cam1/view*.png' --out bad",
                      &out),
             2);
   EXPECT_THAT(out, HasSubstr("give exactly one of --wand, --targets, --chessboard and --charuco"));
+  EXPECT_EQ(
+      RunMocap(dir,
+               "calibrate --chessboard 9x6 --square 0.04 --marker 0.03 --images 'cam1/view*.png' --out bad",
+               &out),
+      2);
+  EXPECT_THAT(out, HasSubstr("--marker and --dictionary: only with --charuco"));
 }
 
 }  // namespace

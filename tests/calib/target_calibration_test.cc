@@ -197,6 +197,26 @@ TEST(TargetCalibration, OutlierRoundsDropMisidentifiedCorners) {
   EXPECT_NEAR(calibration.summary.rms_reprojection_px / (kSigmaPx * std::sqrt(2)), 1, kMaxRmsRelativeError);
 }
 
+TEST(TargetCalibration, AViewOfOneRowOfCornersIsLeftOut) {
+  BoardScene scene = MakeScene({});
+  // cam1 sees only the board's first row (9 corners on one line) in frame 3.
+  std::vector<TargetObservation> kept;
+  for (const TargetObservation& o : scene.observations.observations)
+    if (!(o.camera == 0 && o.frame == 3 && o.point_id >= 9)) kept.push_back(o);
+  scene.observations.observations = kept;
+  const TargetCalibration calibration =
+      CalibrateWithTarget(scene.observations, scene.target, Nominal(scene.truth), TargetCalibrationOptions{});
+  ASSERT_EQ(calibration.summary.termination, Termination::kConverged) << calibration.summary.message;
+  EXPECT_EQ(calibration.summary.cameras[0].num_views, 14);
+  EXPECT_EQ(calibration.summary.cameras[0].num_outliers, 9);
+  EXPECT_NEAR(calibration.rig.cameras[0].fx_px(), scene.truth.cameras[0].fx_px(), 1e-6);
+  TargetCalibrationOptions keep_lines;
+  keep_lines.min_view_spread = 0;
+  const TargetCalibration with_line =
+      CalibrateWithTarget(scene.observations, scene.target, Nominal(scene.truth), keep_lines);
+  EXPECT_EQ(with_line.summary.cameras[0].num_views, 15);
+}
+
 TEST(TargetCalibration, ACameraSharingNoFrameFailsNamingIt) {
   BoardScene scene = MakeScene({.num_cameras = 3});
   // cam3 keeps only the frames no other camera keeps.

@@ -133,8 +133,8 @@ TEST(RelationalFeatures, HandAboveNeckSwitchesAtItsThresholds) {
   }
 }
 
-// The standing pose with the limb below `joint` bent by deg degrees: the distal joint moved to `length_m`
-// from `joint`, swung from the straight line through `proximal` towards `direction`.
+// The standing pose with the limb at `joint` bent to deg degrees between its segments (180: straight): the
+// distal joint moved to `length_m` from `joint`, swung from the line back to `proximal` towards `direction`.
 Pose BentLimb(const char* proximal, const char* joint, const char* distal, double length_m,
               const Eigen::Vector3d& direction, double deg) {
   Pose p = StandingPose();
