@@ -131,7 +131,10 @@ json CalibrationReport(const WandCalibrationSummary& s) {
                          {"initialisation", s.initialisation_seconds},
                          {"rounds", s.round_seconds},
                          {"covariance", s.covariance_seconds}};
-  report["uncertainty_relative_to"] = s.cameras.empty() ? "" : s.cameras.front().name;
+  // The cameras' centre and orientation SDs are of the rig's shape (calib/rig_shape_covariance.h).
+  report["uncertainty_gauge"] = "rig_shape";
+  report["largest_centre_error_median_m"] = s.largest_centre_error_median_m;
+  report["largest_centre_error_p95_m"] = s.largest_centre_error_p95_m;
   json cameras = json::array();
   for (const CameraCalibrationFigures& c : s.cameras) {
     cameras.push_back({{"name", c.name},

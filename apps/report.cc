@@ -215,16 +215,24 @@ class Builder {
         "The rig from above (x to the right, z downwards) and from the side (x, y up): cameras in red with "
         "their optical axes, the calibration's points (the wand sweep: the capture volume) in blue; metres.");
     if (const std::optional<json> report = Json(s, dir / "report.json", WhyMissing("calibrate", ""))) {
-      ReportTable t{{"camera", "points", "outliers", "RMS reprojection (px)", "coverage"}, {}};
+      ReportTable t{{"camera", "points", "outliers", "RMS reprojection (px)", "coverage", "centre SD (m)"},
+                    {}};
       for (const json& c : report->value("cameras", json::array()))
         t.rows.push_back({c.value("name", ""), Number(c.value("num_points", json())),
                           Number(c.value("num_outliers", json())),
-                          Number(c.value("rms_reprojection_px", json())),
-                          Number(c.value("coverage", json()))});
+                          Number(c.value("rms_reprojection_px", json())), Number(c.value("coverage", json())),
+                          c.contains("centre_sd_m") ? Number(c["centre_sd_m"]) : "-"});
       s.Text("Overall RMS reprojection error " + Number(report->value("rms_reprojection_px", json())) +
              " px over " + Number(report->value("num_observations", json())) + " observations; wand length " +
              Number(report->value("wand_length_mean_m", json())) + " m (sd " +
              Number(report->value("wand_length_sd_m", json())) + " m).");
+      if (report->value("largest_centre_error_median_m", 0.0) > 0)
+        s.Text(
+            "The noise leaves the rig's shape (each camera's centre relative to the others) uncertain by the "
+            "centre SDs below (largest axis); the largest centre error over the cameras is " +
+            Number(report->value("largest_centre_error_median_m", json())) + " m (median; 95% below " +
+            Number(report->value("largest_centre_error_p95_m", json())) +
+            " m), before the world frame adds its own placement.");
       s.Table(std::move(t));
     }
     CopyFigure(s, dir / "reprojection_histograms.png", "calibration_reprojection_histograms.png",

@@ -2,7 +2,10 @@
 // against a simulated session's truth (SESSION/truth, SESSION/takes/<take>/truth), written to
 // DIR/validation.json (DIR = OUT by default) with the keys the pipeline issue lists, and printed as tables:
 //   calibration: max_centre_error_m, max_rotation_error_deg, max_focal_error_rel, rms_reprojection_px
-//     (OUT/calibration/rig.json against SESSION/truth/rig.json, cameras by name, in the world the L-frame set)
+//     (OUT/calibration/rig.json against SESSION/truth/rig.json, cameras by name, in the world the L-frame set);
+//     max_shape_centre_error_m, the largest centre error after the best rigid alignment of the centres with
+//     the truth's (the rig's shape, which no world frame can do better than), and, from a wand calibration's
+//     report, predicted_shape_centre_error_m, the median of that largest error that its covariance predicts
 //   reconstruction.<take>: rms_error_m (measured samples rightly named), correct_fraction (true marker-frames
 //     with a sample of that name within kNearM), wrong_fraction (samples farther from their name's truth),
 //     swaps (a trajectory going from its marker to elsewhere between two frames), ghost_fraction (samples
@@ -27,6 +30,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command.h"
+#include "calib/rig_shape_covariance.h"
 #include "core/error.h"
 #include "core/io/csv.h"
 #include "core/io/dtw_path_csv.h"
@@ -52,12 +56,15 @@ nlohmann::json ValidateCalibration(const fs::path& truth, const fs::path& result
   const CameraRig t = ReadRigJson((truth / "truth" / "rig.json").string());
   const CameraRig r = ReadRigJson((results / "calibration" / "rig.json").string());
   double centre = 0, rotation = 0, focal = 0;
+  std::vector<Eigen::Vector3d> centres, true_centres;
   for (const Camera& c : r.cameras) {
     const auto k = t.IndexOf(c.name);
     if (!k)
       throw Error((results / "calibration" / "rig.json").string(), "cameras",
                   "'" + c.name + "' is not in the truth");
     const Camera& tc = t.cameras[*k];
+    centres.push_back(c.CentreInWorld());
+    true_centres.push_back(tc.CentreInWorld());
     centre = std::max(centre, (c.CentreInWorld() - tc.CentreInWorld()).norm());
     rotation = std::max(rotation,
                         c.cam_from_world.rotation.angularDistance(tc.cam_from_world.rotation) * 180 / M_PI);
@@ -65,9 +72,20 @@ nlohmann::json ValidateCalibration(const fs::path& truth, const fs::path& result
   }
   nlohmann::json j = {
       {"max_centre_error_m", centre}, {"max_rotation_error_deg", rotation}, {"max_focal_error_rel", focal}};
+  if (!centres.empty()) {
+    const Rigid3d truth_from_rig = BestRigidAlignment(centres, true_centres);
+    double shape = 0;
+    for (std::size_t k = 0; k < centres.size(); ++k)
+      shape = std::max(shape, (truth_from_rig * centres[k] - true_centres[k]).norm());
+    j["max_shape_centre_error_m"] = shape;
+  }
   const fs::path report = results / "calibration" / "report.json";
-  if (fs::exists(report))
-    j["rms_reprojection_px"] = ReadJsonFile(report.string()).value("rms_reprojection_px", 0.0);
+  if (fs::exists(report)) {
+    const nlohmann::json calibration = ReadJsonFile(report.string());
+    j["rms_reprojection_px"] = calibration.value("rms_reprojection_px", 0.0);
+    if (calibration.value("largest_centre_error_median_m", 0.0) > 0)
+      j["predicted_shape_centre_error_m"] = calibration["largest_centre_error_median_m"];
+  }
   return j;
 }
 
@@ -269,6 +287,13 @@ int Validate(const ValidateOptions& o) {
         "%.3f px\n",
         c["max_centre_error_m"].get<double>() * 1e3, c["max_rotation_error_deg"].get<double>(),
         c["max_focal_error_rel"].get<double>() * 100, c.value("rms_reprojection_px", 0.0));
+    if (c.contains("max_shape_centre_error_m")) {
+      std::printf("  the rig's shape (after the best rigid alignment with the truth): centres within %.2f mm",
+                  c["max_shape_centre_error_m"].get<double>() * 1e3);
+      if (c.contains("predicted_shape_centre_error_m"))
+        std::printf(", predicted %.2f mm (median)", c["predicted_shape_centre_error_m"].get<double>() * 1e3);
+      std::printf("\n");
+    }
   }
   if (v.contains("reconstruction")) {
     std::printf("%-14s %10s %10s %10s %6s %10s\n", "reconstruction", "RMS [mm]", "correct", "wrong", "swaps",

@@ -7,7 +7,6 @@
 #include <numeric>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
 #include <ceres/ceres.h>
 #include <ceres/product_manifold.h>
 #include <ceres/sphere_manifold.h>
@@ -15,8 +14,10 @@
 
 #include "calib/camera_resection.h"
 #include "calib/reprojection_tally.h"
+#include "calib/rig_shape_covariance.h"
 #include "core/camera_mapping.h"
 #include "core/error.h"
+#include "core/rotation_vector.h"
 #include "core/stopwatch.h"
 #include "core/triangulation.h"
 #include "core/units.h"
@@ -144,64 +145,86 @@ std::optional<PairPose> RelativePose(const std::vector<std::array<Eigen::Vector2
   return PairPose{Rigid3d(b_from_a.rotation, b_from_a.translation * (geometry.LengthM() / median)), weight};
 }
 
-// Unit-variance covariances of the cameras' centres, orientations and focal lengths at the solution of a
-// problem (scale them by the residual variance); std::nullopt when Ceres finds the problem rank-deficient.
-struct CameraCovariance {
-  Eigen::Matrix3d centre = Eigen::Matrix3d::Zero();    // m^2, of the centre in the first camera's frame.
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Zero();  // rad^2, of the rotation vector of R' R^T.
-  double fx = 0;                                       // px^2.
+// Unit-variance covariances of the cameras' poses in the rig's shape (calib/rig_shape_covariance.h) and of
+// their focal lengths, at the solution of a problem (scale them by the residual variance); std::nullopt when
+// Ceres finds the problem rank-deficient. Unused cameras get zeros.
+struct CameraCovariances {
+  RigShapeCovariance shape;      // Of the used cameras, in order.
+  std::vector<int> shape_index;  // Per camera, its index in shape; -1 when unused.
+  std::vector<double> fx;        // px^2.
 };
 
-std::optional<std::vector<CameraCovariance>> CameraCovariances(ceres::Problem& problem,
-                                                               std::vector<Camera>& cameras,
-                                                               const std::vector<bool>& used,
-                                                               const std::vector<const double*>& focal_blocks,
-                                                               int num_threads) {
+std::optional<CameraCovariances> ComputeCameraCovariances(ceres::Problem& problem,
+                                                          std::vector<Camera>& cameras,
+                                                          const std::vector<bool>& used,
+                                                          const std::vector<const double*>& focal_blocks,
+                                                          int num_threads) {
   ceres::Covariance::Options covariance_options;
   covariance_options.num_threads = num_threads;
   ceres::Covariance covariance(covariance_options);
-  std::vector<std::pair<const double*, const double*>> blocks;
   auto variable = [&](const double* block) { return !problem.IsParameterBlockConstant(block); };
+  std::vector<int> posed;  // Used cameras, in order.
+  std::vector<const double*> pose_blocks;
+  std::vector<std::pair<const double*, const double*>> blocks;
   for (std::size_t k = 0; k < cameras.size(); ++k) {
     if (!used[k]) continue;
+    posed.push_back(static_cast<int>(k));
     const double* q = cameras[k].cam_from_world.rotation.coeffs().data();
     const double* t = cameras[k].cam_from_world.translation.data();
+    if (variable(q)) pose_blocks.insert(pose_blocks.end(), {q, t});
     const double* focal = focal_blocks[k];
-    if (variable(q)) blocks.insert(blocks.end(), {{q, q}, {q, t}, {t, t}});
     const bool listed = std::find(blocks.begin(), blocks.end(), std::pair(focal, focal)) != blocks.end();
     if (variable(focal) && !listed) blocks.push_back({focal, focal});  // Shared blocks once.
   }
+  for (std::size_t a = 0; a < pose_blocks.size(); ++a)
+    for (std::size_t b = a; b < pose_blocks.size(); ++b) blocks.push_back({pose_blocks[a], pose_blocks[b]});
   if (!covariance.Compute(blocks, &problem)) return std::nullopt;
-  std::vector<CameraCovariance> out(cameras.size());
-  for (std::size_t k = 0; k < cameras.size(); ++k) {
-    if (!used[k]) continue;
-    const Camera& c = cameras[k];
-    const double* q = c.cam_from_world.rotation.coeffs().data();
-    const double* t = c.cam_from_world.translation.data();
-    if (variable(q)) {
-      // Ceres' quaternion increment is a half-angle on the left, q' = [cos |d|, sin |d| d / |d|] q, so the
-      // rotation vector is w = 2 d, R' = Exp(w) R, and the centre C = -R^T t moves by
-      // dC = -R^T [t]x w - R^T dt = -2 R^T [t]x d - R^T dt.
-      Eigen::Matrix<double, 6, 6, Eigen::RowMajor> joint;
-      Eigen::Matrix<double, 3, 3, Eigen::RowMajor> qq, qt, tt;
-      covariance.GetCovarianceBlockInTangentSpace(q, q, qq.data());
-      covariance.GetCovarianceBlockInTangentSpace(q, t, qt.data());
-      covariance.GetCovarianceBlockInTangentSpace(t, t, tt.data());
-      joint << qq, qt, qt.transpose(), tt;
-      const Eigen::Matrix3d r_t = c.cam_from_world.rotation.toRotationMatrix().transpose();
-      const Eigen::Vector3d& tr = c.cam_from_world.translation;
-      Eigen::Matrix3d skew;
-      skew << 0, -tr.z(), tr.y(), tr.z(), 0, -tr.x(), -tr.y(), tr.x(), 0;
-      Eigen::Matrix<double, 3, 6> jacobian;
-      jacobian << -2 * r_t * skew, -r_t;
-      out[k].centre = jacobian * joint * jacobian.transpose();
-      out[k].rotation = 4 * qq;  // Of w = 2 d.
+  // Ceres' quaternion increment is a half-angle on the left, q' = [cos |d|, sin |d| d / |d|] q, so the
+  // rotation vector is w = 2 d, R' = Exp(w) R, and the centre C = -R^T t moves by
+  // dC = -R^T [t]x w - R^T dt = -2 R^T [t]x d - R^T dt: (w, dC) = J (d, dt).
+  const int n = static_cast<int>(posed.size());
+  std::vector<Eigen::Matrix<double, 6, 6>> jacobians(n, Eigen::Matrix<double, 6, 6>::Zero());
+  std::vector<Rigid3d> poses;
+  for (int i = 0; i < n; ++i) {
+    const Rigid3d& pose = cameras[posed[i]].cam_from_world;
+    poses.push_back(pose);
+    const Eigen::Matrix3d r_t = pose.RotationMatrix().transpose();
+    jacobians[i] << 2 * Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Zero(),
+        -2 * r_t * CrossMatrix(pose.translation), -r_t;
+  }
+  Eigen::MatrixXd joint = Eigen::MatrixXd::Zero(6 * n, 6 * n);
+  for (int i = 0; i < n; ++i) {
+    const Camera& ci = cameras[posed[i]];
+    if (!variable(ci.cam_from_world.rotation.coeffs().data())) continue;
+    for (int j = i; j < n; ++j) {
+      const Camera& cj = cameras[posed[j]];
+      if (!variable(cj.cam_from_world.rotation.coeffs().data())) continue;
+      const double* qi = ci.cam_from_world.rotation.coeffs().data();
+      const double* ti = ci.cam_from_world.translation.data();
+      const double* qj = cj.cam_from_world.rotation.coeffs().data();
+      const double* tj = cj.cam_from_world.translation.data();
+      Eigen::Matrix<double, 3, 3, Eigen::RowMajor> qq, qt, tq, tt;
+      covariance.GetCovarianceBlockInTangentSpace(qi, qj, qq.data());
+      covariance.GetCovarianceBlockInTangentSpace(qi, tj, qt.data());
+      covariance.GetCovarianceBlockInTangentSpace(ti, qj, tq.data());
+      covariance.GetCovarianceBlockInTangentSpace(ti, tj, tt.data());
+      Eigen::Matrix<double, 6, 6> tangent;
+      tangent << qq, qt, tq, tt;
+      const Eigen::Matrix<double, 6, 6> block = jacobians[i] * tangent * jacobians[j].transpose();
+      joint.block<6, 6>(6 * i, 6 * j) = block;
+      joint.block<6, 6>(6 * j, 6 * i) = block.transpose();
     }
-    if (variable(focal_blocks[k])) {
-      Eigen::Matrix<double, 2, 2, Eigen::RowMajor> ff;  // (fx, fy).
-      covariance.GetCovarianceBlock(focal_blocks[k], focal_blocks[k], ff.data());
-      out[k].fx = ff(0, 0);
-    }
+  }
+  CameraCovariances out;
+  out.shape = RigShapeCovarianceOf(poses, joint);
+  out.shape_index.assign(cameras.size(), -1);
+  out.fx.assign(cameras.size(), 0);
+  for (int i = 0; i < n; ++i) out.shape_index[posed[i]] = i;
+  for (const int k : posed) {
+    if (!variable(focal_blocks[k])) continue;
+    Eigen::Matrix<double, 2, 2, Eigen::RowMajor> ff;  // (fx, fy).
+    covariance.GetCovarianceBlock(focal_blocks[k], focal_blocks[k], ff.data());
+    out.fx[k] = ff(0, 0);
   }
   return out;
 }
@@ -253,8 +276,12 @@ std::string WandCalibrationSummary::BriefReport() const {
     out << "  " << c.name << ": " << c.num_points << " points, RMS " << c.rms_reprojection_px << " px, "
         << c.num_outliers << " outliers, coverage " << c.coverage;
     if (c.focal_sd_rel > 0) out << ", focal +- " << c.focal_sd_rel * 100 << "%";
+    if (c.centre_sd_m > 0) out << ", centre +- " << c.centre_sd_m * 1000 << " mm";
     out << "\n";
   }
+  if (largest_centre_error_median_m > 0)
+    out << "  the rig's shape: the largest centre error is " << largest_centre_error_median_m * 1000
+        << " mm (median; 95% below " << largest_centre_error_p95_m * 1000 << " mm)\n";
   for (const std::string& w : warnings) out << "  warning: " << w << "\n";
   return out.str();
 }
@@ -496,7 +523,7 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
                                           : "nominal intrinsics solved from them (see its focal SD)"));
     }
   };
-  std::optional<std::vector<CameraCovariance>> covariances;
+  std::optional<CameraCovariances> covariances;
   std::vector<double> thresholds = options.outlier_thresholds_px;
   // Resection needs a round before the final one: without rejection rounds, one that rejects nothing.
   if (thresholds.empty() && unplaced_names() != "")
@@ -595,7 +622,8 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
         const Stopwatch covariance_stopwatch;
         std::vector<const double*> focal_blocks;
         for (int k = 0; k < num_cameras; ++k) focal_blocks.push_back(group_block(k, 0));
-        covariances = CameraCovariances(problem, cameras, camera_used, focal_blocks, options.num_threads);
+        covariances =
+            ComputeCameraCovariances(problem, cameras, camera_used, focal_blocks, options.num_threads);
         if (!covariances)
           summary.warnings.push_back("the cameras' covariance is rank-deficient: no uncertainty");
         summary.covariance_seconds = covariance_stopwatch.ElapsedS();
@@ -632,20 +660,24 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
     f.num_outliers = tally.NumOutliers(k);
     f.rms_reprojection_px = tally.RmsPx(k);
     f.coverage = tally.CoverageFraction(k);
-    if (covariances) {
-      const double variance = summary.residual_sigma_px * summary.residual_sigma_px;
-      const CameraCovariance& v = (*covariances)[k];
-      f.centre_sd_m = std::sqrt(
-          variance * std::max(0.0, v.centre.selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff()));
-      f.rotation_sd_deg = RadToDeg(std::sqrt(
-          variance * std::max(0.0, v.rotation.selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff())));
-      f.focal_sd_rel = std::sqrt(variance * v.fx) / cameras[k].fx_px();
+    if (covariances && covariances->shape_index[k] >= 0) {
+      const double sigma = summary.residual_sigma_px;
+      const CameraPoseCovariance pose = covariances->shape.Camera(covariances->shape_index[k]);
+      f.centre_sd_m = sigma * LargestAxisSd(pose.centre);
+      f.rotation_sd_deg = RadToDeg(sigma * LargestAxisSd(pose.rotation));
+      f.focal_sd_rel = sigma * std::sqrt(covariances->fx[k]) / cameras[k].fx_px();
     }
     if (f.num_points < 300)
       summary.warnings.push_back(f.name + ": only " + std::to_string(f.num_points) + " wand points");
     if (f.coverage < 0.5)
       summary.warnings.push_back(f.name + ": the wand covered " +
                                  std::to_string(static_cast<int>(16 * f.coverage)) + " of 16 image cells");
+  }
+  if (covariances) {
+    summary.largest_centre_error_median_m =
+        summary.residual_sigma_px * covariances->shape.LargestCentreErrorQuantile(0.5);
+    summary.largest_centre_error_p95_m =
+        summary.residual_sigma_px * covariances->shape.LargestCentreErrorQuantile(0.95);
   }
   for (Camera& c : cameras) c.cam_from_world.rotation.normalize();
   result.rig.cameras = cameras;

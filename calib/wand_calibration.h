@@ -81,8 +81,10 @@ struct CameraCalibrationFigures {
   double coverage = 0;  // Share of the 4x4 image cells holding at least one used point.
   int wand_found = 0, wand_not_found = 0, wand_ambiguous = 0;  // Camera frames, from detection.
   // Standard deviations that the noise leaves, from the final adjustment's covariance scaled by the residual
-  // variance: the largest axis of the centre's error ellipsoid and of the orientation's, and the focal length's
-  // relative to it. In the first camera's frame, whose pose is the gauge (zero for it); 0 when not estimated.
+  // variance: the largest axis of the centre's error ellipsoid and of the orientation's, in the rig's shape
+  // (calib/rig_shape_covariance.h: relative to the other cameras, which a world frame then places; the
+  // errors left after the best rigid alignment of the centres with a reference rig), and the focal length's
+  // relative to it; 0 when not estimated.
   double centre_sd_m = 0, rotation_sd_deg = 0, focal_sd_rel = 0;
 };
 
@@ -97,8 +99,12 @@ struct WandCalibrationSummary : StageSummary {
   double residual_sigma_px = 0;
   int num_observations = 0, num_parameters = 0;  // Residual pairs and free parameters of the final round.
   double wand_length_mean_m = 0, wand_length_sd_m = 0;  // End to end, triangulated with the final rig.
-  std::vector<CameraCalibrationFigures> cameras;        // In the rig's order.
-  std::vector<double> round_seconds;                    // Wall time of each adjustment round.
+  // The rig's shape (calib/rig_shape_covariance.h): the largest centre error over the cameras that the noise
+  // leaves, its median and 95th percentile, from the final adjustment's covariance (0 when not estimated). A
+  // world frame adds its own placement of the whole rig.
+  double largest_centre_error_median_m = 0, largest_centre_error_p95_m = 0;
+  std::vector<CameraCalibrationFigures> cameras;  // In the rig's order.
+  std::vector<double> round_seconds;              // Wall time of each adjustment round.
   double detection_seconds = 0, initialisation_seconds = 0;
   double covariance_seconds = 0;  // Of the uncertainty estimate, after the last round.
 

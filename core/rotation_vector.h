@@ -62,4 +62,12 @@ Eigen::Matrix<T, 3, 1> RotationVectorFromQuaternion(const Eigen::Quaternion<T>& 
   return scale * u;
 }
 
+// The cross-product matrix [v]x, for which [v]x u = v x u.
+template <typename T>
+Eigen::Matrix<T, 3, 3> CrossMatrix(const Eigen::Matrix<T, 3, 1>& v) {
+  Eigen::Matrix<T, 3, 3> m;
+  m << T(0), -v.z(), v.y(), v.z(), T(0), -v.x(), -v.y(), v.x(), T(0);
+  return m;
+}
+
 }  // namespace mocap

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "core/error.h"
+#include "core/rotation_vector.h"
 
 namespace mocap {
 
@@ -24,9 +25,7 @@ EpipolarGeometry::EpipolarGeometry(const CameraRig& rig) : n_(rig.NumCameras()) 
       if (a == b) continue;
       const Rigid3d b_from_a = rig.cameras[b].cam_from_world * rig.cameras[a].cam_from_world.Inverse();
       const Eigen::Vector3d& t = b_from_a.translation;
-      Eigen::Matrix3d skew;
-      skew << 0, -t.z(), t.y(), t.z(), 0, -t.x(), -t.y(), t.x(), 0;
-      essential_[a * n_ + b] = skew * b_from_a.rotation.toRotationMatrix();
+      essential_[a * n_ + b] = CrossMatrix(t) * b_from_a.rotation.toRotationMatrix();
     }
   }
 }

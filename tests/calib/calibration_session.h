@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 
+#include "calib/rig_shape_covariance.h"
 #include "calib/wand_calibration.h"
 #include "sim/scenario.h"
 #include "sim/session.h"
@@ -60,6 +61,17 @@ inline Rigid3d CamFromWorldLookingAt(const Eigen::Vector3d& centre, const Eigen:
   r.row(1) = z.cross(x);
   r.row(2) = z;
   return Rigid3d::FromMatrix(r, -r * centre);
+}
+
+// The rigid motion (no scale) that best aligns the rig's camera centres with the truth's (least squares):
+// truth_from_rig. The rigs list the same cameras in the same order.
+inline Rigid3d TruthFromRigByCentres(const CameraRig& rig, const CameraRig& truth) {
+  std::vector<Eigen::Vector3d> from, to;
+  for (int k = 0; k < rig.NumCameras(); ++k) {
+    from.push_back(rig.cameras[k].CentreInWorld());
+    to.push_back(truth.cameras[k].CentreInWorld());
+  }
+  return BestRigidAlignment(from, to);
 }
 
 inline double AngleDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {

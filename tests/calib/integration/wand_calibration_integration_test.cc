@@ -28,14 +28,15 @@ TEST(WandCalibration, DefaultScenarioMatchesTheTruthWithoutAlignment) {
   ASSERT_TRUE(frame.summary.IsUsable()) << frame.summary.message;
   const CameraRig rig = TransformRig(calibration.rig, frame.world_from_rig);
   // The acceptance's bounds: focal lengths within 0.1%, orientations within 0.05 degrees, the RMS within 10%
-  // of sigma sqrt(1 - p / n), the wand length SD below 0.5 mm. Centres: the issue asks for 1 mm, about what
-  // a 600-frame wave at 0.2 px holds, not less: seeds 1-4 of this scenario give 1.11, 0.92, 1.35 and 1.47 mm
-  // (the largest of 12 cameras; orientations 0.032-0.043 degrees). The adjustment's covariance (checked
-  // below against the errors) leaves each focal length to 0.9-1.4e-4 (one SD, relative), which at 4-6 m
-  // moves a centre along its optical axis by 0.4-0.8 mm (the depth-focal coupling of a volume much
-  // shallower than its distance); the L-frame's 5 s set the world's orientation to about 0.003 degrees
-  // (0.3 mm at 5 m); the largest of 12 cameras is 2-3 SD. So the centres' bound is 2 mm; the 2000-frame wave
-  // meets the issue's 1 mm (wand_calibration_robustness_test.cc).
+  // of sigma sqrt(1 - p / n), the wand length SD below 0.5 mm. Centres: the issue asks for 1 mm, which a
+  // 600-frame wave at 0.2 px does not hold. The adjustment states each centre's SD in the rig's shape (checked
+  // below against the errors): 0.32-0.56 mm along its largest axis, the optical axis (the depth-focal
+  // coupling: focal lengths are known to 0.9-1.4e-4, and at 4-6 m that moves a centre along its axis by
+  // 0.4-0.8 mm), before the L-frame's world adds its own. The largest of 12 such errors is about 2 SD: over
+  // seeds 1-24 of this scenario the largest centre error is 0.68-2.27 mm (median 1.12 mm; under 1 mm for 9
+  // of the 24; this seed, 1.11 mm), and 0.57-1.58 mm after the best rigid alignment with the truth (seeds
+  // 1-8), which no world frame can do better than. So the centres' bound here is 2 mm (seed 1; one seed in
+  // 24 exceeds it); the 2000-frame wave meets the issue's 1 mm (wand_calibration_robustness_test.cc).
   constexpr double kMaxFocalErrorRel = 1e-3;
   constexpr double kMaxCentreErrorM = 2e-3;
   constexpr double kMaxRotationErrorDeg = 0.05;
@@ -52,14 +53,21 @@ TEST(WandCalibration, DefaultScenarioMatchesTheTruthWithoutAlignment) {
     const CameraCalibrationFigures& f = s.cameras[k];
     ASSERT_GT(f.focal_sd_rel, 0) << got.name;
     EXPECT_LT(std::abs(got.fx_px() / want.fx_px() - 1), 5 * f.focal_sd_rel) << got.name;
-    if (k > 0) {  // Orientation relative to the first camera, whose pose is the gauge.
-      const Eigen::Quaterniond got_rel =
-          got.cam_from_world.rotation * rig.cameras[0].cam_from_world.rotation.conjugate();
-      const Eigen::Quaterniond want_rel =
-          want.cam_from_world.rotation * session.rig.cameras[0].cam_from_world.rotation.conjugate();
-      // The angle is the norm of a 3-D error whose largest axis has this SD: at most sqrt(3) SD in RMS.
-      EXPECT_LT(testing::AngleDeg(got_rel, want_rel), 5 * std::sqrt(3.0) * f.rotation_sd_deg) << got.name;
-    }
+  }
+  // The stated uncertainty of the rig's shape describes what is left after the best rigid alignment of the
+  // centres with the truth's (calib/rig_shape_covariance.h): each error is the norm of a 3-D error whose
+  // largest axis has the stated SD, so at most sqrt(3) SD in RMS, and 5 of them bound it.
+  const CameraRig aligned = TransformRig(rig, testing::TruthFromRigByCentres(rig, session.rig));
+  for (int k = 0; k < rig.NumCameras(); ++k) {
+    const Camera& got = aligned.cameras[k];
+    const Camera& want = session.rig.cameras[k];
+    const CameraCalibrationFigures& f = s.cameras[k];
+    ASSERT_GT(f.centre_sd_m, 0) << got.name;
+    EXPECT_LT((got.CentreInWorld() - want.CentreInWorld()).norm(), 5 * std::sqrt(3.0) * f.centre_sd_m)
+        << got.name;
+    EXPECT_LT(testing::AngleDeg(got.cam_from_world.rotation, want.cam_from_world.rotation),
+              5 * std::sqrt(3.0) * f.rotation_sd_deg)
+        << got.name;
   }
   const double n = 2.0 * s.num_observations, p = s.num_parameters;
   const double expected_rms_per_axis_px = kNoisePx * std::sqrt(1 - p / n);

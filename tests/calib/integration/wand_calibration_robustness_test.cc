@@ -155,6 +155,12 @@ double CentreErrorM(const CameraRig& rig, const sim::SimulatedSession& session, 
   return (rig.cameras[k].CentreInWorld() - session.rig.cameras[k].CentreInWorld()).norm();
 }
 
+// After the best rigid alignment of all centres with the truth's: the error that the rig's shape
+// uncertainty (CameraCalibrationFigures::centre_sd_m) describes.
+double ShapeCentreErrorM(const CameraRig& rig, const sim::SimulatedSession& session, int k) {
+  return CentreErrorM(TransformRig(rig, testing::TruthFromRigByCentres(rig, session.rig)), session, k);
+}
+
 TEST(WandCalibration, ACameraWithTwentyPointsIsPlacedByResection) {
   const sim::SimulatedSession session = testing::WandSession({.num_cameras = 6, .wand_frames = 300});
   const Take& full_take = session.wand->observed.take;
@@ -177,24 +183,26 @@ TEST(WandCalibration, ACameraWithTwentyPointsIsPlacedByResection) {
   const CameraRig rig = InWorld(calibration, session), full_rig = InWorld(full, session);
   // cam06, from nominal intrinsics (focal 11-28% off, no distortion) and 21 points at ~5 m: its focal length
   // is solved from 7 frames, and the depth-focal coupling moves it along its axis by its distance times the
-  // focal error. The adjustment states that focal SD (measured 2.1e-3: 1 cm at 5 m, against 0.03% and 1.5 mm
-  // for the full wave's cam06) and the centre's; the errors are within 5 of them (a standard normal exceeds
-  // 5 in 6e-7 of draws; the centre's is the norm of a 3-D error whose largest axis has that SD). The focal SD
-  // itself stays below 0.5%: 25 mm at 5 m, the accuracy a 20-point camera can have.
+  // focal error. The adjustment states that focal SD (measured 1.1e-3: 5.5 mm at 5 m; the full wave's cam06 is
+  // 1.6 mm from the truth) and the centre's in the rig's shape (measured 2.6 mm, the error 1.7 mm); the errors are
+  // within 5 of them (a standard normal exceeds 5 in 6e-7 of draws; the centre's is the norm of a 3-D error
+  // whose largest axis has that SD, after the best rigid alignment of the centres). The focal SD itself
+  // stays below 0.5%: 25 mm at 5 m, the accuracy a 20-point camera can have.
   constexpr double kMaxSparseFocalSdRel = 5e-3;
-  const double centre_m = CentreErrorM(rig, session, sparse);
+  const double centre_m = ShapeCentreErrorM(rig, session, sparse);
   const double focal_rel = std::abs(rig.cameras[sparse].fx_px() / session.rig.cameras[sparse].fx_px() - 1);
-  std::cout << "cam06 by resection: centre error " << centre_m * 1e3 << " mm (SD " << f.centre_sd_m * 1e3
+  std::cout << "cam06 by resection: centre error " << CentreErrorM(rig, session, sparse) * 1e3
+            << " mm in the world, " << centre_m * 1e3 << " mm in the rig's shape (SD " << f.centre_sd_m * 1e3
             << " mm), orientation SD " << f.rotation_sd_deg << " deg, focal error " << focal_rel << " (SD "
             << f.focal_sd_rel << "); from the full wave: centre error "
             << CentreErrorM(full_rig, session, sparse) * 1e3 << " mm\n";
   EXPECT_LT(f.focal_sd_rel, kMaxSparseFocalSdRel);
   EXPECT_LT(focal_rel, 5 * f.focal_sd_rel);
   EXPECT_LT(centre_m, 5 * std::sqrt(3.0) * f.centre_sd_m);
-  // The other cameras keep the full wave's accuracy: their focal SDs (2.4-4.0e-4) at ~5 m leave 1-2 mm
-  // along each axis, the full wave's errors are 1.0-3.6 mm and 5 mm bounds them (2.5-4 SD). Their focal
-  // lengths move from the full wave's by less than 3 of their SDs (measured up to 1.2; the centres move by
-  // 0.6-2.6 mm, about as much as their errors).
+  // The other cameras keep the full wave's accuracy: the full wave's errors in the world are 0.6-2.5 mm,
+  // with cam06 sparse 0.9-3.1 mm, and 5 mm bounds them. Their focal lengths move from the full wave's by
+  // less than 3 of their SDs (measured up to 0.75; the centres move by 0.6-1.8 mm, about as much as their
+  // errors).
   constexpr double kMaxOtherCentreErrorM = 5e-3;
   for (int k = 0; k < sparse; ++k) {
     const double shift_m = (rig.cameras[k].CentreInWorld() - full_rig.cameras[k].CentreInWorld()).norm();
@@ -219,12 +227,14 @@ TEST(WandCalibration, AResectedCameraWithFewPointsHoldsGivenIntrinsics) {
   EXPECT_TRUE(Warned(s, "cam06: 21 wand points, intrinsics held at their start")) << s.BriefReport();
   EXPECT_EQ(calibration.rig.cameras[sparse].intrinsics, session.rig.cameras[sparse].intrinsics);
   // With its intrinsics known, 21 points fix its pose: 0.2 px at 1400 px is 0.7 mm across each ray at 5 m,
-  // and the wand points' spread of about a metre across the view turns that into a few millimetres along
-  // the axis: the stated SD (measured 4.3 mm, the error 1.7 mm) bounds the error as above.
+  // and the wand points' spread of about a metre across the view turns that into a millimetre or so along
+  // the axis: the stated SD in the rig's shape (measured 0.7 mm, the error 1.5 mm in the world) bounds the
+  // error after the best rigid alignment as above.
   const CameraRig rig = InWorld(calibration, session);
-  const double centre_m = CentreErrorM(rig, session, sparse);
-  std::cout << "cam06 by resection, intrinsics given: centre error " << centre_m * 1e3 << " mm (SD "
-            << s.cameras[sparse].centre_sd_m * 1e3 << " mm)\n";
+  const double centre_m = ShapeCentreErrorM(rig, session, sparse);
+  std::cout << "cam06 by resection, intrinsics given: centre error "
+            << CentreErrorM(rig, session, sparse) * 1e3 << " mm in the world, " << centre_m * 1e3
+            << " mm in the rig's shape (SD " << s.cameras[sparse].centre_sd_m * 1e3 << " mm)\n";
   EXPECT_LT(centre_m, 5 * std::sqrt(3.0) * s.cameras[sparse].centre_sd_m);
 }
 
