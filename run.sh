@@ -63,7 +63,7 @@ TSAN_TARGETS=(core_tests similarity_tests ik_tests apps_tests mocap)
 TSAN_TESTS='^(core\.Parallel|core\.RunConcurrently|core\.JobGraph|similarity\.|ik\.|apps\.IndexCommand\.|apps\.TemplatesCommand\.)'
 TSAN_CLI_TESTS='^cli\.(PipelineRunsATinySessionSideBySide|DetectFindsSimulatedBlobs)$'
 TSAN_ALL_TARGETS=("${TSAN_TARGETS[@]}" reconstruct_tests)
-TSAN_ALL_TESTS='^(core\.Parallel|core\.RunConcurrently|core\.JobGraph|similarity\.|ik\.|apps\.IndexCommand\.|apps\.TemplatesCommand\.|reconstruct\.|cli\.PipelineRunsATinySessionSideBySide$|cli\.DetectFindsSimulatedBlobs$)'
+TSAN_ALL_TESTS="$TSAN_TESTS|^reconstruct\.|$TSAN_CLI_TESTS"
 
 
 run_tests() {
