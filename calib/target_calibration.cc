@@ -130,6 +130,7 @@ void TargetCalibrationOptions::Check() const {
   MOCAP_CHECK(outlier_threshold_sigmas == 0 || outlier_threshold_sigmas >= 2,
               "outlier_threshold_sigmas must be 0 or >= 2");
   MOCAP_CHECK(max_iterations >= 1, "max_iterations must be >= 1");
+  MOCAP_CHECK(max_plausible_rms_px > 0, "max_plausible_rms_px must be > 0");
   MOCAP_CHECK(num_threads >= 1, "num_threads must be >= 1");
 }
 
@@ -445,6 +446,14 @@ TargetCalibration CalibrateWithTarget(const TargetObservations& observations, co
     if (f.coverage < 0.5)
       summary.warnings.push_back(f.name + ": the target covered " +
                                  std::to_string(static_cast<int>(16 * f.coverage)) + " of 16 image cells");
+    if (f.rms_reprojection_px > options.max_plausible_rms_px) {
+      std::ostringstream warning;
+      warning.precision(3);
+      warning << f.name << ": RMS reprojection " << f.rms_reprojection_px
+              << " px, far above a target's corner noise (0.1-0.5 px): check the target's geometry (pattern, "
+                 "square size) and its point ids";
+      summary.warnings.push_back(warning.str());
+    }
   }
   for (Camera& c : cameras) c.cam_from_world.rotation.normalize();
   result.rig.cameras = cameras;

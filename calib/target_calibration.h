@@ -54,6 +54,9 @@ struct TargetCalibrationOptions {
   double outlier_threshold_sigmas = 0;  // 0: no rejection; else one more round without the points
                                         // farther than this many robust standard deviations.
   int max_iterations = 100;
+  // A camera whose final RMS exceeds this is named in a warning: detected corners are good to 0.1-0.5 px,
+  // so an RMS of pixels means the target's geometry or its point ids do not match what the cameras saw.
+  double max_plausible_rms_px = 1;
   int num_threads = 1;
   void Check() const;  // Throws std::invalid_argument naming the bad field.
 };

@@ -1,6 +1,8 @@
 #include "calib/target_calibration.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -215,6 +217,30 @@ TEST(TargetCalibration, AViewOfOneRowOfCornersIsLeftOut) {
   const TargetCalibration with_line =
       CalibrateWithTarget(scene.observations, scene.target, Nominal(scene.truth), keep_lines);
   EXPECT_EQ(with_line.summary.cameras[0].num_views, 15);
+}
+
+// A target whose geometry is not the board's (here its columns 50% too far apart, as with a wrong square
+// size along one axis) cannot fit: the RMS is pixels, and each camera is named in a warning.
+TEST(TargetCalibration, AnImplausibleRmsIsNamedInAWarning) {
+  BoardScene scene = MakeScene({.num_cameras = 2, .noise_px = 0.2});
+  CalibrationTarget stretched = scene.target;
+  for (auto& [id, p] : stretched.points_in_target) p.x() *= 1.5;
+  const TargetCalibration good =
+      CalibrateWithTarget(scene.observations, scene.target, Nominal(scene.truth), TargetCalibrationOptions{});
+  const TargetCalibration bad =
+      CalibrateWithTarget(scene.observations, stretched, Nominal(scene.truth), TargetCalibrationOptions{});
+  ASSERT_TRUE(good.summary.IsUsable()) << good.summary.message;
+  ASSERT_TRUE(bad.summary.IsUsable()) << bad.summary.message;
+  auto warned = [](const TargetCalibrationSummary& s, const std::string& camera) {
+    return std::any_of(s.warnings.begin(), s.warnings.end(),
+                       [&](const std::string& w) { return w.rfind(camera + ": RMS reprojection ", 0) == 0; });
+  };
+  for (const TargetCameraFigures& c : bad.summary.cameras) {
+    std::cout << c.name << ": RMS " << c.rms_reprojection_px << " px with the stretched target\n";
+    EXPECT_GT(c.rms_reprojection_px, TargetCalibrationOptions{}.max_plausible_rms_px) << c.name;
+    EXPECT_TRUE(warned(bad.summary, c.name)) << bad.summary.BriefReport();
+    EXPECT_FALSE(warned(good.summary, c.name)) << good.summary.BriefReport();
+  }
 }
 
 TEST(TargetCalibration, ACameraSharingNoFrameFailsNamingIt) {
