@@ -5,7 +5,8 @@
 //     (OUT/calibration/rig.json against SESSION/truth/rig.json, cameras by name, in the world the L-frame set);
 //     max_shape_centre_error_m, the largest centre error after the best rigid alignment of the centres with
 //     the truth's (the rig's shape, which no world frame can do better than), and, from a wand calibration's
-//     report, predicted_shape_centre_error_m, the median of that largest error that its covariance predicts
+//     report, predicted_shape_centre_error_median_m and _p95_m, the median and 95th percentile of that
+//     largest error that its covariance predicts
 //   reconstruction.<take>: rms_error_m (measured samples rightly named), correct_fraction (true marker-frames
 //     with a sample of that name within kNearM), wrong_fraction (samples farther from their name's truth),
 //     swaps (a trajectory going from its marker to elsewhere between two frames), ghost_fraction (samples
@@ -83,8 +84,10 @@ nlohmann::json ValidateCalibration(const fs::path& truth, const fs::path& result
   if (fs::exists(report)) {
     const nlohmann::json calibration = ReadJsonFile(report.string());
     j["rms_reprojection_px"] = calibration.value("rms_reprojection_px", 0.0);
-    if (calibration.value("largest_centre_error_median_m", 0.0) > 0)
-      j["predicted_shape_centre_error_m"] = calibration["largest_centre_error_median_m"];
+    if (calibration.value("largest_centre_error_median_m", 0.0) > 0) {
+      j["predicted_shape_centre_error_median_m"] = calibration["largest_centre_error_median_m"];
+      j["predicted_shape_centre_error_p95_m"] = calibration.value("largest_centre_error_p95_m", 0.0);
+    }
   }
   return j;
 }
@@ -290,8 +293,10 @@ int Validate(const ValidateOptions& o) {
     if (c.contains("max_shape_centre_error_m")) {
       std::printf("  the rig's shape (after the best rigid alignment with the truth): centres within %.2f mm",
                   c["max_shape_centre_error_m"].get<double>() * 1e3);
-      if (c.contains("predicted_shape_centre_error_m"))
-        std::printf(", predicted %.2f mm (median)", c["predicted_shape_centre_error_m"].get<double>() * 1e3);
+      if (c.contains("predicted_shape_centre_error_median_m"))
+        std::printf(", predicted %.2f mm (median; 95%% below %.2f mm)",
+                    c["predicted_shape_centre_error_median_m"].get<double>() * 1e3,
+                    c.value("predicted_shape_centre_error_p95_m", 0.0) * 1e3);
       std::printf("\n");
     }
   }

@@ -75,6 +75,14 @@ RigShapeCovariance RigShapeCovarianceOf(const std::vector<Rigid3d>& cam_from_wor
   return {removal * pose_covariance * removal.transpose()};
 }
 
+Eigen::Matrix<double, 6, 6> RotationAndCentreFromCeresTangent(const Rigid3d& cam_from_world) {
+  const Eigen::Matrix3d r_t = cam_from_world.RotationMatrix().transpose();
+  Eigen::Matrix<double, 6, 6> jacobian;
+  jacobian << 2 * Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Zero(),
+      -2 * r_t * CrossMatrix(cam_from_world.translation), -r_t;
+  return jacobian;
+}
+
 Rigid3d BestRigidAlignment(const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to) {
   if (from.size() != to.size() || from.empty())
     throw std::invalid_argument("rigid alignment: " + std::to_string(from.size()) + " points onto " +

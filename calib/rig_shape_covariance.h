@@ -49,6 +49,12 @@ struct RigShapeCovariance {
 RigShapeCovariance RigShapeCovarianceOf(const std::vector<Rigid3d>& cam_from_world,
                                         const Eigen::MatrixXd& pose_covariance);
 
+// The Jacobian of (w, dC) with respect to the increments of a pose in Ceres' parameterisation, for
+// cam_from_world = (R, t): the tangent d of ceres::EigenQuaternionManifold (an increment on the left by the
+// half-angle, q' = [cos |d|, sin |d| d / |d|] q, so w = 2 d) and the translation's dt. C = -R^T t moves by
+// dC = -R^T [t]x w - R^T dt. Columns (d, dt), rows (w, dC).
+Eigen::Matrix<double, 6, 6> RotationAndCentreFromCeresTangent(const Rigid3d& cam_from_world);
+
 // The rigid motion (no scale) that best aligns the points `from` with the points `to`, least squares
 // (Umeyama): to_from_from. With a rig's camera centres and a reference rig's, the errors it leaves are what
 // RigShapeCovariance describes. Throws std::invalid_argument when the counts differ or are zero.

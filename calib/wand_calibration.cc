@@ -17,7 +17,6 @@
 #include "calib/rig_shape_covariance.h"
 #include "core/camera_mapping.h"
 #include "core/error.h"
-#include "core/rotation_vector.h"
 #include "core/stopwatch.h"
 #include "core/triangulation.h"
 #include "core/units.h"
@@ -179,18 +178,12 @@ std::optional<CameraCovariances> ComputeCameraCovariances(ceres::Problem& proble
   for (std::size_t a = 0; a < pose_blocks.size(); ++a)
     for (std::size_t b = a; b < pose_blocks.size(); ++b) blocks.push_back({pose_blocks[a], pose_blocks[b]});
   if (!covariance.Compute(blocks, &problem)) return std::nullopt;
-  // Ceres' quaternion increment is a half-angle on the left, q' = [cos |d|, sin |d| d / |d|] q, so the
-  // rotation vector is w = 2 d, R' = Exp(w) R, and the centre C = -R^T t moves by
-  // dC = -R^T [t]x w - R^T dt = -2 R^T [t]x d - R^T dt: (w, dC) = J (d, dt).
   const int n = static_cast<int>(posed.size());
-  std::vector<Eigen::Matrix<double, 6, 6>> jacobians(n, Eigen::Matrix<double, 6, 6>::Zero());
+  std::vector<Eigen::Matrix<double, 6, 6>> jacobians;  // (w, dC) from Ceres' (d, dt), per used camera.
   std::vector<Rigid3d> poses;
-  for (int i = 0; i < n; ++i) {
-    const Rigid3d& pose = cameras[posed[i]].cam_from_world;
-    poses.push_back(pose);
-    const Eigen::Matrix3d r_t = pose.RotationMatrix().transpose();
-    jacobians[i] << 2 * Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Zero(),
-        -2 * r_t * CrossMatrix(pose.translation), -r_t;
+  for (const int k : posed) {
+    poses.push_back(cameras[k].cam_from_world);
+    jacobians.push_back(RotationAndCentreFromCeresTangent(poses.back()));
   }
   Eigen::MatrixXd joint = Eigen::MatrixXd::Zero(6 * n, 6 * n);
   for (int i = 0; i < n; ++i) {

@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <ceres/manifold.h>
 #include <gtest/gtest.h>
 
 #include "core/rotation_vector.h"
@@ -108,8 +109,8 @@ TEST(RigShapeCovariance, IsTheCovarianceOfTheErrorsLeftByTheBestRigidAlignment) 
     }
   }
   for (int k = 0; k < n; ++k) {
-    // A sample covariance of 20000 draws is within a few percent of the truth: bound each 3x3 block's
-    // difference by 10% of its largest element (variance ~ 2 / N, 4.5 SD at 1.4% each).
+    // A sample covariance of 20000 draws is within a few percent of the truth: an element's SD is about
+    // sqrt(2 / N) = 1% of the block's largest, so a bound of 10% of it is about 10 SD.
     const Eigen::Matrix3d centre = sample[k].bottomRightCorner<3, 3>();
     const Eigen::Matrix3d rotation = sample[k].topLeftCorner<3, 3>();
     const CameraPoseCovariance stated = shape.Camera(k);
@@ -124,6 +125,50 @@ TEST(RigShapeCovariance, IsTheCovarianceOfTheErrorsLeftByTheBestRigidAlignment) 
   }
   // The held first camera gets its share of the rig's uncertainty, not none.
   EXPECT_GT(LargestAxisSd(shape.Camera(0).centre), 1e-5);
+}
+
+// Ceres' quaternion tangent and translation increments, applied by ceres::EigenQuaternionManifold::Plus
+// and by adding to t, move (w, dC) by the stated Jacobian: central differences agree to their O(h^2).
+TEST(RigShapeCovariance, TheCeresTangentJacobianMatchesFiniteDifferences) {
+  const Rigid3d pose = testing::CamFromWorldLookingAt({4.2, 2.6, -2.1}, {0.1, 0.9, 0.3});
+  const Eigen::Matrix<double, 6, 6> jacobian = RotationAndCentreFromCeresTangent(pose);
+  const ceres::EigenQuaternionManifold manifold;
+  auto state = [&](const Eigen::Matrix<double, 6, 1>& delta) {
+    Rigid3d moved = pose;
+    manifold.Plus(pose.rotation.coeffs().data(), delta.data(), moved.rotation.coeffs().data());
+    moved.translation += delta.tail<3>();
+    Eigen::Matrix<double, 6, 1> x;
+    x.head<3>() =
+        RotationVectorFromQuaternion(Eigen::Quaterniond(moved.rotation * pose.rotation.conjugate()));
+    x.tail<3>() = Centre(moved) - Centre(pose);
+    return x;
+  };
+  constexpr double kStep = 1e-6;
+  for (int c = 0; c < 6; ++c) {
+    Eigen::Matrix<double, 6, 1> delta = Eigen::Matrix<double, 6, 1>::Zero();
+    delta(c) = kStep;
+    const Eigen::Matrix<double, 6, 1> numeric = (state(delta) - state(-delta)) / (2 * kStep);
+    // The centre is ~5 m out: rounding of 1e-16 * 5 m over 2e-6 is 3e-10; h^2 terms are smaller.
+    EXPECT_LT((numeric - jacobian.col(c)).norm(), 1e-8) << "column " << c << "\n"
+                                                        << numeric.transpose() << "\n"
+                                                        << jacobian.col(c).transpose();
+  }
+}
+
+TEST(RigShapeCovariance, BestRigidAlignmentRecoversAKnownMotion) {
+  const std::vector<Rigid3d> poses = Ring(7);
+  const Rigid3d to_from_from(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, -2, 0.5).normalized())),
+      Eigen::Vector3d(0.3, -1.2, 2.0));
+  std::vector<Eigen::Vector3d> from, to;
+  for (const Rigid3d& p : poses) {
+    from.push_back(Centre(p));
+    to.push_back(to_from_from * from.back());
+  }
+  const Rigid3d found = BestRigidAlignment(from, to);
+  EXPECT_LT(found.rotation.angularDistance(to_from_from.rotation), 1e-12);
+  EXPECT_LT((found.translation - to_from_from.translation).norm(), 1e-12);
+  EXPECT_THROW(BestRigidAlignment(from, {}), std::invalid_argument);
 }
 
 TEST(RigShapeCovariance, TwoCamerasKeepTheRotationAboutTheirBaseline) {
@@ -141,6 +186,16 @@ TEST(RigShapeCovariance, TwoCamerasKeepTheRotationAboutTheirBaseline) {
   for (int k = 0; k < 2; ++k) {
     EXPECT_LT(LargestAxisSd(shape.Camera(k).centre), 1e-12);
     EXPECT_NEAR(LargestAxisSd(shape.Camera(k).rotation), 1e-3, 1e-12);
+  }
+  // Along the baseline, a shift of both centres is a translation and goes; a change of their distance is
+  // the rig's shape and stays, half on each camera.
+  for (const double sign : {1.0, -1.0}) {
+    Eigen::VectorXd along = Eigen::VectorXd::Zero(12);
+    along.segment<3>(3) = Eigen::Vector3d(1e-3, 0, 0);
+    along.segment<3>(9) = Eigen::Vector3d(sign * 1e-3, 0, 0);
+    const RigShapeCovariance moved = RigShapeCovarianceOf(poses, along * along.transpose());
+    for (int k = 0; k < 2; ++k)
+      EXPECT_NEAR(LargestAxisSd(moved.Camera(k).centre), sign > 0 ? 0 : 1e-3, 1e-12) << "sign " << sign;
   }
 }
 
@@ -162,6 +217,14 @@ TEST(RigShapeCovariance, LargestCentreErrorQuantilesFollowTheChiDistribution) {
     // 20000 draws: the empirical quantile's probability is within 4 SD of q, sqrt(q (1 - q) / 20000).
     EXPECT_NEAR(probability_below(r), q, 4 * std::sqrt(q * (1 - q) / 20000)) << "quantile " << q;
   }
+  // Every camera with the same error: the largest is that one error, a single chi-3 of SD sigma.
+  RigShapeCovariance together{Eigen::MatrixXd::Zero(6 * kCameras, 6 * kCameras)};
+  for (int k = 0; k < kCameras; ++k)
+    for (int l = 0; l < kCameras; ++l)
+      together.joint.block<3, 3>(6 * k + 3, 6 * l + 3) = kSigmaM * kSigmaM * Eigen::Matrix3d::Identity();
+  const double r = together.LargestCentreErrorQuantile(0.5, 20000) / kSigmaM;
+  const double chi3 = std::erf(r / std::sqrt(2.0)) - std::sqrt(2 / M_PI) * r * std::exp(-r * r / 2);
+  EXPECT_NEAR(chi3, 0.5, 4 * std::sqrt(0.25 / 20000));
   // The same draws every time.
   EXPECT_EQ(shape.LargestCentreErrorQuantile(0.5), shape.LargestCentreErrorQuantile(0.5));
   EXPECT_THROW(shape.LargestCentreErrorQuantile(1.0), std::invalid_argument);

@@ -56,6 +56,17 @@ TEST(PipelineAcceptance, FastAgainstSlowWalkPathIsMoreHorizontalThanVertical) {
     EXPECT_GT(pair[cost]["path_slope"].get<double>(), 1.0);
     EXPECT_GT(pair[cost]["horizontal_steps"].get<long long>(), pair[cost]["vertical_steps"].get<long long>());
   }
+  // The calibration's validation: the rig's shape, after the best rigid alignment with the truth, within what
+  // the calibration's covariance predicts (1.5 times its 95th percentile: past the 99.9th, as in
+  // wand_calibration_integration_test.cc).
+  ASSERT_TRUE(v.contains("calibration")) << v.dump(2);
+  const nlohmann::json& c = v["calibration"];
+  ASSERT_TRUE(c.contains("max_shape_centre_error_m")) << c.dump(2);
+  ASSERT_TRUE(c.contains("predicted_shape_centre_error_p95_m")) << c.dump(2);
+  EXPECT_GT(c["predicted_shape_centre_error_median_m"].get<double>(), 0) << c.dump(2);
+  EXPECT_LT(c["max_shape_centre_error_m"].get<double>(),
+            1.5 * c["predicted_shape_centre_error_p95_m"].get<double>())
+      << c.dump(2);
 }
 
 }  // namespace
