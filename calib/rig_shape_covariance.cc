@@ -13,14 +13,17 @@
 #include "core/rotation_vector.h"
 
 namespace mocap {
+
 CameraPoseCovariance RigShapeCovariance::Camera(int k) const {
   return {joint.block<3, 3>(6 * k, 6 * k), joint.block<3, 3>(6 * k + 3, 6 * k + 3)};
 }
 
-double RigShapeCovariance::LargestCentreErrorQuantile(double q, int draws) const {
-  if (!(q > 0 && q < 1) || draws < 1)
-    throw std::invalid_argument("largest centre error: quantile " + std::to_string(q) + " of " +
-                                std::to_string(draws) + " draws");
+std::vector<double> RigShapeCovariance::LargestCentreErrorQuantiles(const std::vector<double>& quantiles,
+                                                                    int draws) const {
+  for (const double q : quantiles)
+    if (!(q > 0 && q < 1) || draws < 1)
+      throw std::invalid_argument("largest centre error: quantile " + std::to_string(q) + " of " +
+                                  std::to_string(draws) + " draws");
   const int n = NumCameras();
   // A square root of the centres' covariance (singular when cameras were held): V sqrt(D).
   Eigen::MatrixXd centres(3 * n, 3 * n);
@@ -39,10 +42,14 @@ double RigShapeCovariance::LargestCentreErrorQuantile(double q, int draws) const
     value = 0;
     for (int k = 0; k < n; ++k) value = std::max(value, error.segment<3>(3 * k).norm());
   }
-  const auto at =
-      largest.begin() + std::min<std::ptrdiff_t>(draws - 1, static_cast<std::ptrdiff_t>(q * draws));
-  std::nth_element(largest.begin(), at, largest.end());
-  return *at;
+  std::vector<double> out;
+  for (const double q : quantiles) {
+    const auto at =
+        largest.begin() + std::min<std::ptrdiff_t>(draws - 1, static_cast<std::ptrdiff_t>(q * draws));
+    std::nth_element(largest.begin(), at, largest.end());
+    out.push_back(*at);
+  }
+  return out;
 }
 
 RigShapeCovariance RigShapeCovarianceOf(const std::vector<Rigid3d>& cam_from_world,

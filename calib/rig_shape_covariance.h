@@ -35,10 +35,11 @@ struct RigShapeCovariance {
 
   int NumCameras() const { return static_cast<int>(joint.rows() / 6); }
   CameraPoseCovariance Camera(int k) const;
-  // Quantile q (in (0, 1)) of the largest centre error over the cameras, |dC_k| maximised over k (metres,
-  // in the covariance's units), from `draws` samples of the joint Gaussian (a fixed seed: the same figure
-  // every run; with 4000 draws the median is good to about 2%).
-  double LargestCentreErrorQuantile(double q, int draws = 4000) const;
+  // Quantiles (each in (0, 1)) of the largest centre error over the cameras, |dC_k| maximised over k (metres,
+  // in the covariance's units), from one set of `draws` samples of the joint Gaussian (a fixed seed: the
+  // same figures every run; with 4000 draws the median is good to about 2%). One value per quantile.
+  std::vector<double> LargestCentreErrorQuantiles(const std::vector<double>& quantiles,
+                                                  int draws = 4000) const;
 };
 
 // pose_covariance: 6n x 6n, the joint covariance of (w_0, dC_0, w_1, dC_1, ...) of the n cameras with the

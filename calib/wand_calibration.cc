@@ -667,10 +667,9 @@ WandCalibration CalibrateWithWand(const Take& wand_take, const CameraRig& initia
                                  std::to_string(static_cast<int>(16 * f.coverage)) + " of 16 image cells");
   }
   if (covariances) {
-    summary.largest_centre_error_median_m =
-        summary.residual_sigma_px * covariances->shape.LargestCentreErrorQuantile(0.5);
-    summary.largest_centre_error_p95_m =
-        summary.residual_sigma_px * covariances->shape.LargestCentreErrorQuantile(0.95);
+    const std::vector<double> largest = covariances->shape.LargestCentreErrorQuantiles({0.5, 0.95});
+    summary.largest_centre_error_median_m = summary.residual_sigma_px * largest[0];
+    summary.largest_centre_error_p95_m = summary.residual_sigma_px * largest[1];
   }
   for (Camera& c : cameras) c.cam_from_world.rotation.normalize();
   result.rig.cameras = cameras;

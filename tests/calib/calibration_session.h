@@ -1,10 +1,15 @@
 // tests/calib/calibration_session.h — simulated calibration captures for the calibration tests.
 #pragma once
 
+#include <algorithm>
+#include <string>
+#include <string_view>
+
 #include <Eigen/Geometry>
 
 #include "calib/rig_shape_covariance.h"
 #include "calib/wand_calibration.h"
+#include "core/summary.h"
 #include "sim/scenario.h"
 #include "sim/session.h"
 
@@ -72,6 +77,12 @@ inline Rigid3d TruthFromRigByCentres(const CameraRig& rig, const CameraRig& trut
     to.push_back(truth.cameras[k].CentreInWorld());
   }
   return BestRigidAlignment(from, to);
+}
+
+// Whether one of a stage's warnings contains `text`.
+inline bool Warned(const StageSummary& summary, std::string_view text) {
+  return std::any_of(summary.warnings.begin(), summary.warnings.end(),
+                     [&](const std::string& w) { return w.find(text) != std::string::npos; });
 }
 
 inline double AngleDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {

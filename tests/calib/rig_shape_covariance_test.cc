@@ -213,7 +213,7 @@ TEST(RigShapeCovariance, LargestCentreErrorQuantilesFollowTheChiDistribution) {
     return std::pow(chi3, kCameras);
   };
   for (const double q : {0.5, 0.95}) {
-    const double r = shape.LargestCentreErrorQuantile(q, 20000) / kSigmaM;
+    const double r = shape.LargestCentreErrorQuantiles({q}, 20000)[0] / kSigmaM;
     // 20000 draws: the empirical quantile's probability is within 4 SD of q, sqrt(q (1 - q) / 20000).
     EXPECT_NEAR(probability_below(r), q, 4 * std::sqrt(q * (1 - q) / 20000)) << "quantile " << q;
   }
@@ -222,12 +222,12 @@ TEST(RigShapeCovariance, LargestCentreErrorQuantilesFollowTheChiDistribution) {
   for (int k = 0; k < kCameras; ++k)
     for (int l = 0; l < kCameras; ++l)
       together.joint.block<3, 3>(6 * k + 3, 6 * l + 3) = kSigmaM * kSigmaM * Eigen::Matrix3d::Identity();
-  const double r = together.LargestCentreErrorQuantile(0.5, 20000) / kSigmaM;
+  const double r = together.LargestCentreErrorQuantiles({0.5}, 20000)[0] / kSigmaM;
   const double chi3 = std::erf(r / std::sqrt(2.0)) - std::sqrt(2 / M_PI) * r * std::exp(-r * r / 2);
   EXPECT_NEAR(chi3, 0.5, 4 * std::sqrt(0.25 / 20000));
   // The same draws every time.
-  EXPECT_EQ(shape.LargestCentreErrorQuantile(0.5), shape.LargestCentreErrorQuantile(0.5));
-  EXPECT_THROW(shape.LargestCentreErrorQuantile(1.0), std::invalid_argument);
+  EXPECT_EQ(shape.LargestCentreErrorQuantiles({0.5}), shape.LargestCentreErrorQuantiles({0.5}));
+  EXPECT_THROW(shape.LargestCentreErrorQuantiles({1.0}), std::invalid_argument);
 }
 
 TEST(RigShapeCovariance, RefusesACovarianceOfTheWrongSize) {

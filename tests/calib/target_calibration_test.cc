@@ -1,6 +1,5 @@
 #include "calib/target_calibration.h"
 
-#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -231,15 +230,11 @@ TEST(TargetCalibration, AnImplausibleRmsIsNamedInAWarning) {
       CalibrateWithTarget(scene.observations, stretched, Nominal(scene.truth), TargetCalibrationOptions{});
   ASSERT_TRUE(good.summary.IsUsable()) << good.summary.message;
   ASSERT_TRUE(bad.summary.IsUsable()) << bad.summary.message;
-  auto warned = [](const TargetCalibrationSummary& s, const std::string& camera) {
-    return std::any_of(s.warnings.begin(), s.warnings.end(),
-                       [&](const std::string& w) { return w.rfind(camera + ": RMS reprojection ", 0) == 0; });
-  };
   for (const TargetCameraFigures& c : bad.summary.cameras) {
     std::cout << c.name << ": RMS " << c.rms_reprojection_px << " px with the stretched target\n";
     EXPECT_GT(c.rms_reprojection_px, TargetCalibrationOptions{}.max_plausible_rms_px) << c.name;
-    EXPECT_TRUE(warned(bad.summary, c.name)) << bad.summary.BriefReport();
-    EXPECT_FALSE(warned(good.summary, c.name)) << good.summary.BriefReport();
+    EXPECT_TRUE(testing::Warned(bad.summary, c.name + ": RMS reprojection ")) << bad.summary.BriefReport();
+    EXPECT_FALSE(testing::Warned(good.summary, c.name + ": RMS reprojection ")) << good.summary.BriefReport();
   }
 }
 

@@ -138,11 +138,6 @@ Take WithSparseCam06(Take take) {
   return take;
 }
 
-bool Warned(const WandCalibrationSummary& s, const std::string& text) {
-  return std::any_of(s.warnings.begin(), s.warnings.end(),
-                     [&](const std::string& w) { return w.find(text) != std::string::npos; });
-}
-
 // The rig in the L-frame's world.
 CameraRig InWorld(const WandCalibration& calibration, const sim::SimulatedSession& session) {
   const WorldFrame frame =
@@ -176,10 +171,10 @@ TEST(WandCalibration, ACameraWithTwentyPointsIsPlacedByResection) {
   ASSERT_EQ(f.name, "cam06");
   EXPECT_EQ(f.num_points, 3 * kSparseFrames);
   // The resection's RANSAC may leave a point out (its count of inliers); the adjustment then uses all 21.
-  EXPECT_TRUE(Warned(s, "cam06: placed by resection from ")) << s.BriefReport();
-  EXPECT_TRUE(Warned(s, "wand points of 21 ")) << s.BriefReport();
-  EXPECT_TRUE(Warned(s, "cam06: 21 wand points, nominal intrinsics solved")) << s.BriefReport();
-  EXPECT_TRUE(Warned(s, "cam06: only 21 wand points")) << s.BriefReport();
+  EXPECT_TRUE(testing::Warned(s, "cam06: placed by resection from ")) << s.BriefReport();
+  EXPECT_TRUE(testing::Warned(s, "wand points of 21 ")) << s.BriefReport();
+  EXPECT_TRUE(testing::Warned(s, "cam06: 21 wand points, nominal intrinsics solved")) << s.BriefReport();
+  EXPECT_TRUE(testing::Warned(s, "cam06: only 21 wand points")) << s.BriefReport();
   const CameraRig rig = InWorld(calibration, session), full_rig = InWorld(full, session);
   // cam06, from nominal intrinsics (focal 11-28% off, no distortion) and 21 points at ~5 m: its focal length
   // is solved from 7 frames, and the depth-focal coupling moves it along its axis by its distance times the
@@ -224,7 +219,7 @@ TEST(WandCalibration, AResectedCameraWithFewPointsHoldsGivenIntrinsics) {
   const WandCalibrationSummary& s = calibration.summary;
   ASSERT_EQ(s.termination, Termination::kConverged) << s.message;
   const int sparse = 5;
-  EXPECT_TRUE(Warned(s, "cam06: 21 wand points, intrinsics held at their start")) << s.BriefReport();
+  EXPECT_TRUE(testing::Warned(s, "cam06: 21 wand points, intrinsics held at their start")) << s.BriefReport();
   EXPECT_EQ(calibration.rig.cameras[sparse].intrinsics, session.rig.cameras[sparse].intrinsics);
   // With its intrinsics known, 21 points fix its pose: 0.2 px at 1400 px is 0.7 mm across each ray at 5 m,
   // and the wand points' spread of about a metre across the view turns that into a millimetre or so along
